@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(crust VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(CRUST_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CRUST_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# --- dependencies (all Debian packages, see tools/setup) --------------------
+find_package(TBB CONFIG REQUIRED COMPONENTS tbb tbbmalloc)
+find_package(CGAL CONFIG REQUIRED)
+include(CGAL_TBB_support)  # defines CGAL::TBB_support (CGAL_LINKED_WITH_TBB)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(draco CONFIG REQUIRED)
+# OpenVDB ships a find module; it also carries its own FindTBB, so it is added
+# to the module path only after TBB has been found through its config file.
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
+find_package(OpenVDB QUIET)
+
+# --- the library: every pipeline step --------------------------------------
+file(GLOB_RECURSE CRUST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(crust_core STATIC ${CRUST_SOURCES})
+target_include_directories(crust_core PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(crust_core PRIVATE -Wall -Wextra)
+target_link_libraries(crust_core
+  PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
+  PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus)
+if(TARGET CGAL::TBB_support)
+  target_link_libraries(crust_core PRIVATE CGAL::TBB_support)
+endif()
+
+# --- the command line -------------------------------------------------------
+add_executable(crust ${PROJECT_SOURCE_DIR}/tools/crust/main.cpp)
+target_compile_options(crust PRIVATE -Wall -Wextra)
+target_link_libraries(crust PRIVATE crust_core)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(crust PRIVATE CLI11::CLI11)
+endif()
+
+# --- tests -------------------------------------------------------------------
+if(CRUST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(CRUST_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,28 @@
+// Job files: `crust run JOB.toml` reconstructs every input the job names into its output
+// pattern, with the job's pipeline parameters.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crust/config.hpp"
+
+namespace crust {
+
+struct JobItem {
+  std::filesystem::path input;
+  std::filesystem::path output;
+  std::filesystem::path report;  // empty for none
+};
+
+/// Resolves the job's inputs and output pattern: relative paths against `base_dir`,
+/// `{stem}` replaced by the input's file name without extension; an output that is a
+/// directory (existing, or written with a trailing '/') receives `{stem}.ply`.
+std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir);
+
+/// Runs every item one after another; a failed item is logged and the others go on.
+/// Returns the number of failed items.
+int run_job(const std::filesystem::path& job_file, const Config& config);
+
+}  // namespace crust

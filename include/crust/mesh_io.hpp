@@ -1,0 +1,22 @@
+// Mesh writers and readers. The format follows the extension: .ply (binary little endian,
+// double coordinates, the origin added back), .off (ASCII, full double precision).
+// Writing goes to a temporary file beside the target that is renamed on success; on any
+// failure the temporary is removed and no output file is left.
+#pragma once
+
+#include <filesystem>
+
+#include "crust/types.hpp"
+
+namespace crust {
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh);
+
+/// Reads a .ply or .off mesh (vertices and triangles; polygons are fan-triangulated).
+/// The origin is the bounding-box centre of the vertices, positions are relative to it.
+Mesh read_mesh(const std::filesystem::path& path);
+
+/// True when the writers know the extension of `path`.
+bool is_supported_mesh_format(const std::filesystem::path& path);
+
+}  // namespace crust

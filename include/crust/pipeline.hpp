@@ -1,0 +1,26 @@
+// The whole reconstruction as the user sees it (thesis Fig. 6.1):
+//   read -> prepare (recentre, duplicates) -> CRUST core -> mesh -> write.
+// Later stages (grid, denoising, decimation, repair, replay) are steps added here.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "crust/config.hpp"
+#include "crust/report.hpp"
+#include "crust/types.hpp"
+
+namespace crust {
+
+/// Reconstructs a mesh from points as read from `source`. Vertices that no triangle uses
+/// are dropped (counted in the report); vertex_input_index maps vertices to file indices.
+Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source);
+
+/// Reads INPUT, reconstructs and writes OUTPUT (atomically). Fills `report`.
+void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
+                      const Config& config, Report& report);
+
+/// The worker count a config asks for (0 = all hardware threads).
+int effective_threads(const Config& config);
+
+}  // namespace crust

@@ -1,0 +1,19 @@
+// Point readers. The format follows the file extension (case-insensitive):
+//   .ply             ASCII, binary little and big endian; float/double/int x,y,z among any
+//                    other vertex properties; other elements are skipped.
+//   .xyz .pts .txt .csv  text, whitespace or comma separated, extra columns ignored,
+//                    lines starting with '#' and empty lines skipped.
+//   .off             the vertices of an OFF mesh (faces ignored).
+// Non-finite points are dropped and counted. A truncated or malformed file throws
+// crust::Error (kind input) whose message names the file and what is wrong.
+#pragma once
+
+#include <filesystem>
+
+#include "crust/types.hpp"
+
+namespace crust {
+
+PointCloud read_points(const std::filesystem::path& path);
+
+}  // namespace crust

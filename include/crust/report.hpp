@@ -1,0 +1,50 @@
+// The run report: one record per stage (seconds and counts) and the memory peaks; this is
+// the thesis's Table 11.1 for our code. Stages log one spdlog line each.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace crust {
+
+struct StageRecord {
+  std::string name;
+  double seconds = 0;
+  std::vector<std::pair<std::string, double>> counts;
+};
+
+struct Report {
+  std::string input;
+  std::string output;
+  std::vector<StageRecord> stages;
+  std::uint64_t peak_rss_bytes = 0;
+  std::uint64_t peak_private_bytes = 0;
+  std::vector<std::pair<std::string, double>> summary;  // totals: points, triangles, ...
+
+  const StageRecord* stage(const std::string& name) const;
+  double count(const std::string& stage, const std::string& key, double fallback = -1) const;
+  std::string to_json() const;
+  void write_json(const std::string& path) const;  // atomic
+};
+
+/// Times one stage; on finish() (or destruction) it appends the record and logs it.
+class StageTimer {
+ public:
+  StageTimer(Report& report, std::string name);
+  ~StageTimer();
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+  void count(const std::string& key, double value);
+  void finish();
+
+ private:
+  Report& report_;
+  StageRecord record_;
+  std::chrono::steady_clock::time_point start_;
+  bool done_ = false;
+};
+
+}  // namespace crust

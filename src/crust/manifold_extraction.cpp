@@ -1,0 +1,309 @@
+// Manifold extraction with a priority queue (thesis 8.6).
+#include "crust/manifold_extraction.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <optional>
+#include <queue>
+
+#include "crust/voronoi.hpp"
+#include "edge_adjacency.hpp"
+
+namespace crust {
+namespace {
+
+using detail::EdgeAdjacency;
+
+enum : std::uint8_t { kFree = 0, kManifold = 1 };
+
+Vec3 raw_normal(const std::vector<Vec3>& p, const Triangle& t) {
+  return cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
+}
+bool traverses(const Triangle& t, PointId u, PointId v) {
+  return (t[0] == u && t[1] == v) || (t[1] == u && t[2] == v) || (t[2] == u && t[0] == v);
+}
+PointId apex(const Triangle& t, PointId u, PointId v) {
+  for (PointId x : t)
+    if (x != u && x != v) return x;
+  return kNone;
+}
+
+struct Choice {
+  FaceId face = kNone;
+  Triangle oriented{};
+  bool deferred = false;  // a valid choice exists but its apex would pinch a vertex now
+};
+
+class Extractor {
+ public:
+  Extractor(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, const PrimarySurface& s,
+            const Tetrahedra& tets, const CrustParams& params)
+      : P(points), N(normals), S(s), T(tets), prm(params), adj(detail::build_edge_adjacency(s.triangles)),
+        oriented(s.triangles.size()), state(s.triangles.size(), kFree), edge_count(adj.edge_count(), 0),
+        edge_first(adj.edge_count(), kNone), used(points.size(), 0),
+        cos_max(std::cos(params.max_normal_angle_deg * std::numbers::pi / 180.0)) {
+    build_point_triangles();
+  }
+
+  std::vector<Triangle> run(ExtractionStats& stats) {
+    for (int pass = 0; pass < 2; ++pass)  // pass 0: strict start triangles, pass 1: relaxed
+      for (PointId p = 0; p < P.size(); ++p) {
+        if (used[p]) continue;
+        const FaceId start = find_start(p, pass == 0);
+        if (start == kNone) continue;
+        ++stats.start_triangles;
+        accept(start, oriented_by_normals(S.triangles[start]), kNone);
+        grow(stats);
+      }
+    for (PointId p = 0; p < P.size(); ++p) stats.unused_points += !used[p];
+    return std::move(out);
+  }
+
+ private:
+  const std::vector<Vec3>& P;
+  const std::vector<Vec3>& N;
+  const PrimarySurface& S;
+  const Tetrahedra& T;
+  const CrustParams& prm;
+  EdgeAdjacency adj;
+  std::vector<Triangle> oriented;
+  std::vector<std::uint8_t> state;
+  std::vector<std::uint8_t> edge_count;
+  std::vector<FaceId> edge_first;
+  std::vector<std::uint8_t> used;
+  std::vector<std::size_t> pt_offsets;
+  std::vector<FaceId> pt_tris;
+  double cos_max;
+  std::priority_queue<std::pair<double, FaceId>, std::vector<std::pair<double, FaceId>>, std::greater<>> queue;
+  std::vector<std::pair<FaceId, int>> deferred;
+  std::vector<Triangle> out;
+
+  void build_point_triangles() {
+    pt_offsets.assign(P.size() + 1, 0);
+    for (const auto& t : S.triangles)
+      for (PointId p : t) ++pt_offsets[p + 1];
+    for (std::size_t i = 0; i < P.size(); ++i) pt_offsets[i + 1] += pt_offsets[i];
+    pt_tris.resize(pt_offsets.back());
+    std::vector<std::size_t> fill(pt_offsets.begin(), pt_offsets.end() - 1);
+    for (FaceId t = 0; t < S.triangles.size(); ++t)
+      for (PointId p : S.triangles[t]) pt_tris[fill[p]++] = t;
+  }
+
+  std::size_t edge_degree(std::uint32_t e) const { return adj.offsets[e + 1] - adj.offsets[e]; }
+
+  FaceId find_start(PointId p, bool strict) const {
+    for (std::size_t k = pt_offsets[p]; k < pt_offsets[p + 1]; ++k) {
+      const FaceId t = pt_tris[k];
+      if (state[t] != kFree) continue;
+      bool ok = true;
+      for (int j = 0; j < 3 && ok; ++j) {
+        const std::uint32_t e = adj.tri_edges[t][j];
+        ok = !used[S.triangles[t][j]] && edge_count[e] == 0 && (!strict || edge_degree(e) == 2);
+      }
+      if (ok) return t;
+    }
+    return kNone;
+  }
+
+  Triangle oriented_by_normals(Triangle t) const {
+    const Vec3 n = N[t[0]] + N[t[1]] + N[t[2]];
+    if (dot(raw_normal(P, t), n) < 0) std::swap(t[1], t[2]);
+    return t;
+  }
+
+  // An edge (a,b) of a new triangle `tri` may join the manifold when no manifold triangle
+  // uses it yet, or exactly one does and traverses it the other way.
+  bool edge_accepts(std::uint32_t e, const Triangle& tri) const {
+    if (edge_count[e] == 0) return true;
+    if (edge_count[e] >= 2) return false;
+    const auto [a, b] = adj.edge_ends[e];
+    return traverses(tri, a, b) != traverses(oriented[edge_first[e]], a, b);
+  }
+
+  bool valid(FaceId s, const Triangle& ts, std::uint32_t via) const {
+    if (state[s] != kFree) return false;
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t e = adj.tri_edges[s][j];
+      if (e != via && !edge_accepts(e, ts)) return false;
+    }
+    return true;
+  }
+
+  double cos_angle(const Triangle& a, const Triangle& b) const {
+    const Vec3 na = normalized(raw_normal(P, a)), nb = normalized(raw_normal(P, b));
+    return dot(na, nb);
+  }
+
+  std::optional<FaceId> walk_first_tetrahedron(FaceId t, PointId u, PointId v, std::uint32_t e,
+                                               const std::vector<std::pair<FaceId, Triangle>>& options) const {
+    const Triangle& ot = oriented[t];
+    const CellId c0 = S.cell[t];
+    const int i0 = S.opposite[t];
+    const bool front = dot(raw_normal(P, ot), P[T.vertices[c0][i0]] - P[u]) > 0;
+    CellId cur = front ? c0 : T.neighbours[c0][i0];
+    PointId w = apex(ot, u, v);
+    for (int step = 0; step < 512 && cur != kNone; ++step) {
+      PointId x = kNone;
+      int iw = -1;
+      for (int i = 0; i < 4; ++i) {
+        const PointId q = T.vertices[cur][i];
+        if (q == w) iw = i;
+        else if (q != u && q != v) x = q;
+      }
+      if (x == kNone || iw < 0) return std::nullopt;
+      for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) {
+        const FaceId s = adj.tris[k];
+        if (apex(S.triangles[s], u, v) != x) continue;
+        if (s == t) return std::nullopt;  // walked all the way round
+        for (const auto& o : options)
+          if (o.first == s) return s;
+      }
+      cur = T.neighbours[cur][iw];
+      w = x;
+    }
+    return std::nullopt;
+  }
+
+  Choice choose(FaceId t, int j) const {
+    const std::uint32_t e = adj.tri_edges[t][j];
+    auto [u, v] = adj.edge_ends[e];
+    if (!traverses(oriented[t], u, v)) std::swap(u, v);  // t runs u -> v, the next runs v -> u
+    std::vector<std::pair<FaceId, Triangle>> options;
+    for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) {
+      const FaceId s = adj.tris[k];
+      if (s == t || state[s] != kFree) continue;
+      const Triangle ts{v, u, apex(S.triangles[s], u, v)};
+      if (cos_angle(oriented[t], ts) < cos_max || !valid(s, ts, e)) continue;
+      options.emplace_back(s, ts);
+    }
+    if (options.empty()) return {};
+    std::size_t best = 0;
+    if (prm.extraction_rule == ExtractionRule::smallest_angle) {
+      for (std::size_t i = 1; i < options.size(); ++i)
+        if (cos_angle(oriented[t], options[i].second) > cos_angle(oriented[t], options[best].second)) best = i;
+    } else {
+      std::optional<FaceId> walked;
+      if (prm.extraction_rule == ExtractionRule::first_tetrahedron) walked = walk_first_tetrahedron(t, u, v, e, options);
+      const auto length = [&](const Triangle& ts) { return norm(P[ts[2]] - P[u]) + norm(P[ts[2]] - P[v]); };
+      for (std::size_t i = 0; i < options.size(); ++i) {
+        if (walked) {
+          if (options[i].first == *walked) best = i;
+        } else if (length(options[i].second) < length(options[best].second)) {
+          best = i;
+        }
+      }
+    }
+    Choice c{options[best].first, options[best].second, false};
+    c.deferred = !apex_connects(c.face, c.oriented);
+    return c;
+  }
+
+  // The apex of a new triangle may join a used point only through one of the point's
+  // boundary edges; otherwise the point would carry two separate fans.
+  bool apex_connects(FaceId s, const Triangle& ts) const {
+    const PointId x = ts[2];
+    if (!used[x]) return true;
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t e = adj.tri_edges[s][j];
+      const auto [a, b] = adj.edge_ends[e];
+      if ((a == x || b == x) && edge_count[e] == 1) return true;
+    }
+    return false;
+  }
+
+  void accept(FaceId s, const Triangle& ts, FaceId from) {
+    state[s] = kManifold;
+    oriented[s] = ts;
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t e = adj.tri_edges[s][j];
+      if (edge_count[e]++ == 0) edge_first[e] = s;
+      used[ts[j]] = 1;
+    }
+    out.push_back(ts);
+    queue.emplace(from == kNone ? 0.0 : 1.0 - cos_angle(oriented[from], ts), s);
+  }
+
+  void drain() {
+    while (!queue.empty()) {
+      const FaceId t = queue.top().second;
+      queue.pop();
+      for (int j = 0; j < 3; ++j) extend(t, j);
+    }
+  }
+
+  // Tries to continue the manifold over edge j of t. A choice whose apex would pinch a
+  // used point is deferred unless `allow_pinch`.
+  bool extend(FaceId t, int j, bool allow_pinch = false) {
+    if (edge_count[adj.tri_edges[t][j]] != 1) return false;
+    const Choice c = choose(t, j);
+    if (c.face == kNone) return false;
+    if (c.deferred && !allow_pinch) {
+      deferred.emplace_back(t, j);
+      return false;
+    }
+    accept(c.face, c.oriented, t);
+    return true;
+  }
+
+  // Drains the queue; then retries the deferred edges, and when none of them can proceed
+  // without pinching, lets one pinch (where two fronts meet) so that growth goes on and
+  // closes the wedge between them.
+  void grow(ExtractionStats& stats) {
+    drain();
+    while (!deferred.empty()) {
+      bool progress = false;
+      auto pending = std::move(deferred);
+      deferred.clear();
+      for (const auto& [t, j] : pending) {
+        ++stats.deferred_retries;
+        if (extend(t, j)) progress = true, drain();
+      }
+      if (progress) continue;
+      for (const auto& [t, j] : pending)
+        if (extend(t, j, true)) {
+          if (std::getenv("CRUST_DEBUG")) {
+            const Triangle& a = oriented[t]; const Triangle& b = out.back();
+            std::fprintf(stderr, "PINCH t=(%u %u %u) new=(%u %u %u) cos=%.3f options=%zu\n", a[0], a[1], a[2], b[0], b[1], b[2], cos_angle(a, b), adj.offsets[adj.tri_edges[t][j]+1]-adj.offsets[adj.tri_edges[t][j]]);
+            const PointId x = b[2];
+            for (std::size_t k = pt_offsets[x]; k < pt_offsets[x+1]; ++k) { FaceId f = pt_tris[k]; std::fprintf(stderr, "   at x: cand (%u %u %u) state %d\n", S.triangles[f][0], S.triangles[f][1], S.triangles[f][2], state[f]); }
+          }
+          progress = true;
+          ++stats.pinches;
+          drain();
+          break;
+        }
+      if (!progress) break;
+      for (const auto& item : pending) deferred.push_back(item);
+    }
+    deferred.clear();
+  }
+};
+
+}  // namespace
+
+PrimarySurface primary_surface(const Tetrahedra& tets, const FaceMarks& marks) {
+  PrimarySurface s;
+  for (CellId c = 0; c < tets.size(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      const CellId d = tets.neighbours[c][i];
+      if (!(marks[c] >> i & 1u) || (d != kNone && d < c)) continue;
+      s.triangles.push_back(cell_face(tets, c, i));
+      s.cell.push_back(c);
+      s.opposite.push_back(static_cast<std::uint8_t>(i));
+    }
+  return s;
+}
+
+std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                       const PrimarySurface& surface, const Tetrahedra& tets,
+                                       const CrustParams& params, ExtractionStats* stats) {
+  ExtractionStats local;
+  std::vector<Triangle> triangles = Extractor(points, normals, surface, tets, params).run(local);
+  if (params.orient_outward) local.flipped_components = orient_closed_components_outward(points, triangles);
+  if (stats) *stats = local;
+  return triangles;
+}
+
+}  // namespace crust

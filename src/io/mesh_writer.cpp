@@ -1,0 +1,169 @@
+// write_mesh: binary PLY or ASCII OFF, written to a temporary file and renamed into place.
+#include "crust/mesh_io.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include "crust/atomic_file.hpp"
+#include "crust/error.hpp"
+#include "io/file_buffer.hpp"
+
+namespace crust {
+
+namespace {
+
+/// Collects bytes in memory and hands them to the stream in large blocks.
+class BlockWriter {
+ public:
+  explicit BlockWriter(std::ofstream& out) : out_(out) { buffer_.reserve(kBlock + 64); }
+
+  void text(std::string_view s) {
+    buffer_.append(s);
+    maybe_flush();
+  }
+  void number(double v) {
+    std::array<char, 32> chars;
+    const auto end = std::to_chars(chars.data(), chars.data() + chars.size(), v).ptr;
+    text({chars.data(), static_cast<std::size_t>(end - chars.data())});
+  }
+  void number(std::uint64_t v) {
+    std::array<char, 24> chars;
+    const auto end = std::to_chars(chars.data(), chars.data() + chars.size(), v).ptr;
+    text({chars.data(), static_cast<std::size_t>(end - chars.data())});
+  }
+  template <class T>
+  void little_endian(T v) {
+    auto bytes = std::bit_cast<std::array<char, sizeof(T)>>(v);
+    if constexpr (std::endian::native == std::endian::big) std::reverse(bytes.begin(), bytes.end());
+    buffer_.append(bytes.data(), bytes.size());
+    maybe_flush();
+  }
+  void flush() {  // after a failure the stream stays failed and write_mesh reports it
+    if (out_) out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kBlock = std::size_t{1} << 20;
+  void maybe_flush() {
+    if (buffer_.size() >= kBlock) flush();
+  }
+
+  std::ofstream& out_;
+  std::string buffer_;
+};
+
+void write_ply(BlockWriter& w, const Mesh& mesh) {
+  w.text("ply\nformat binary_little_endian 1.0\ncomment written by crust\nelement vertex ");
+  w.number(std::uint64_t{mesh.vertices.size()});
+  w.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
+  w.number(std::uint64_t{mesh.triangles.size()});
+  w.text("\nproperty list uchar int vertex_indices\nend_header\n");
+  for (const Vec3& v : mesh.vertices) {
+    const Vec3 p = mesh.origin + v;
+    w.little_endian(p.x);
+    w.little_endian(p.y);
+    w.little_endian(p.z);
+  }
+  for (const Triangle& t : mesh.triangles) {
+    w.little_endian(std::uint8_t{3});
+    for (const PointId i : t) w.little_endian(static_cast<std::int32_t>(i));
+  }
+}
+
+void write_off(BlockWriter& w, const Mesh& mesh) {
+  w.text("OFF\n");
+  w.number(std::uint64_t{mesh.vertices.size()});
+  w.text(" ");
+  w.number(std::uint64_t{mesh.triangles.size()});
+  w.text(" 0\n");
+  for (const Vec3& v : mesh.vertices) {
+    const Vec3 p = mesh.origin + v;
+    w.number(p.x);
+    w.text(" ");
+    w.number(p.y);
+    w.text(" ");
+    w.number(p.z);
+    w.text("\n");
+  }
+  for (const Triangle& t : mesh.triangles) {
+    w.text("3");
+    for (const PointId i : t) {
+      w.text(" ");
+      w.number(std::uint64_t{i});
+    }
+    w.text("\n");
+  }
+}
+
+using MeshWriter = void (*)(BlockWriter&, const Mesh&);
+
+struct MeshFormat {
+  std::string_view extension;
+  MeshWriter write;
+};
+
+constexpr std::array<MeshFormat, 2> kFormats{{{".ply", write_ply}, {".off", write_off}}};
+
+const MeshFormat* find_format(const std::filesystem::path& path) {
+  const std::string ext = io::lowercase_extension(path);
+  for (const MeshFormat& f : kFormats) {
+    if (f.extension == ext) return &f;
+  }
+  return nullptr;
+}
+
+void check_indices(const std::filesystem::path& path, const Mesh& mesh) {
+  if (mesh.vertices.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    throw resource_error(path.string() + ": too many vertices for a mesh file");
+  }
+  for (const Triangle& t : mesh.triangles) {
+    for (const PointId i : t) {
+      if (i >= mesh.vertices.size()) {
+        throw geometry_error(path.string() + ": triangle with vertex index " + std::to_string(i) +
+                             " out of range (" + std::to_string(mesh.vertices.size()) +
+                             " vertices)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool is_supported_mesh_format(const std::filesystem::path& path) {
+  return find_format(path) != nullptr;
+}
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
+  const MeshFormat* format = find_format(path);
+  if (!format) {
+    throw input_error(path.string(), "unsupported output format '" + io::lowercase_extension(path) +
+                                         "' (supported: .ply, .off)");
+  }
+  check_indices(path, mesh);
+  AtomicOutput output(path);
+  std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw resource_error(path.string() + ": cannot create the output file (" +
+                         std::strerror(errno) + ")");
+  }
+  BlockWriter writer(out);
+  format->write(writer, mesh);
+  writer.flush();
+  out.close();
+  if (out.fail()) {
+    throw resource_error(path.string() + ": writing failed (" + std::strerror(errno) +
+                         "); is the disk full?");
+  }
+  output.commit();
+}
+
+}  // namespace crust

@@ -1,0 +1,208 @@
+// PLY reading: the header (ply_header.cpp) says what is where; the element readers below
+// take x, y, z from 'vertex', the index lists from 'face', and skip everything else.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "crust/error.hpp"
+#include "io/ply_header.hpp"
+#include "io/ply_sources.hpp"
+#include "io/readers.hpp"
+#include "io/text_scan.hpp"
+
+namespace crust::io {
+
+namespace {
+
+/// Where the wanted data sit in the header.
+struct PlyPlan {
+  const PlyElement* vertex = nullptr;
+  std::array<int, 3> xyz{-1, -1, -1};
+  const PlyElement* face = nullptr;  // only when faces are wanted
+  int face_list = -1;
+};
+
+std::string plural(const PlyElement& e) {
+  return e.name == "vertex" ? "vertices" : "'" + e.name + "' elements";
+}
+std::string singular(const PlyElement& e) {
+  return e.name == "vertex" ? "vertex" : "'" + e.name + "' element";
+}
+
+template <class Source>
+class ElementReader {
+ public:
+  ElementReader(const std::string& file, Source source) : file_(file), src_(std::move(source)) {}
+
+  void read_vertices(const PlyPlan& plan, std::vector<Vec3>& out);
+  void read_faces(const PlyPlan& plan, std::vector<Triangle>& out);
+  void skip_element(const PlyElement& e);
+
+ private:
+  [[noreturn]] void truncated(const PlyElement& e, std::uint64_t k) const {
+    throw input_error(file_, "truncated: expected " + std::to_string(e.count) + " " + plural(e) +
+                                 ", file ends in " + singular(e) + " " + std::to_string(k) +
+                                 " at " + src_.where());
+  }
+  bool skip_property(const PlyProperty& p) {
+    if (!p.is_list) return src_.skip(p.type, 1);
+    std::uint64_t n = 0;
+    return list_count(p, n) && src_.skip(p.type, n);
+  }
+  bool list_count(const PlyProperty& p, std::uint64_t& n) {
+    double v = 0;
+    if (!src_.value(p.count_type, v)) return false;
+    if (!(v >= 0) || v != std::floor(v) || v > 1e9) {
+      throw input_error(
+          file_, "bad list length " + number_text(v) + " of '" + p.name + "' at " + src_.where());
+    }
+    n = static_cast<std::uint64_t>(v);
+    return true;
+  }
+  bool read_polygon(const PlyProperty& p, std::uint64_t vertex_count, std::uint64_t k);
+
+  const std::string& file_;
+  Source src_;
+  std::vector<PointId> polygon_;
+};
+
+template <class Source>
+void ElementReader<Source>::read_vertices(const PlyPlan& plan, std::vector<Vec3>& out) {
+  const PlyElement& e = *plan.vertex;
+  std::vector<int> role(e.properties.size(), -1);
+  for (int c = 0; c < 3; ++c) role[static_cast<std::size_t>(plan.xyz[c])] = c;
+  const std::size_t min_bytes = std::max<std::size_t>(1, Source::kBinary ? e.record_size() : 6);
+  out.reserve(std::min<std::uint64_t>(e.count, src_.remaining() / min_bytes));
+  for (std::uint64_t k = 0; k < e.count; ++k) {
+    std::array<double, 3> c{};
+    for (std::size_t i = 0; i < role.size(); ++i) {
+      const PlyProperty& p = e.properties[i];
+      const bool ok = role[i] >= 0 ? src_.value(p.type, c[static_cast<std::size_t>(role[i])])
+                                   : skip_property(p);
+      if (!ok) truncated(e, k);
+    }
+    out.push_back({c[0], c[1], c[2]});
+  }
+}
+
+template <class Source>
+void ElementReader<Source>::read_faces(const PlyPlan& plan, std::vector<Triangle>& out) {
+  const PlyElement& e = *plan.face;
+  const auto list = static_cast<std::size_t>(plan.face_list);
+  out.reserve(std::min<std::uint64_t>(e.count, src_.remaining() / 4));
+  for (std::uint64_t k = 0; k < e.count; ++k) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const bool ok = i == list ? read_polygon(e.properties[i], plan.vertex->count, k)
+                                : skip_property(e.properties[i]);
+      if (!ok) truncated(e, k);
+    }
+    fan_triangulate(polygon_, out);
+  }
+}
+
+template <class Source>
+bool ElementReader<Source>::read_polygon(const PlyProperty& p, std::uint64_t vertex_count,
+                                         std::uint64_t k) {
+  std::uint64_t n = 0;
+  if (!list_count(p, n)) return false;
+  if (n < 3) {
+    throw input_error(file_, "face " + std::to_string(k) + " has " + std::to_string(n) +
+                                 " vertices (at least 3 needed) at " + src_.where());
+  }
+  polygon_.clear();
+  for (std::uint64_t j = 0; j < n; ++j) {
+    double v = 0;
+    if (!src_.value(p.type, v)) return false;
+    if (!(v >= 0 && v < static_cast<double>(vertex_count)) || v != std::floor(v)) {
+      throw input_error(file_, "face " + std::to_string(k) + ": vertex index " + number_text(v) +
+                                   " out of range (" + std::to_string(vertex_count) +
+                                   " vertices) at " + src_.where());
+    }
+    polygon_.push_back(static_cast<PointId>(v));
+  }
+  return true;
+}
+
+template <class Source>
+void ElementReader<Source>::skip_element(const PlyElement& e) {
+  if constexpr (Source::kBinary) {
+    if (!e.has_lists()) {
+      const std::uint64_t complete = src_.skip_records(e.record_size(), e.count);
+      if (complete < e.count) truncated(e, complete);
+      return;
+    }
+  }
+  for (std::uint64_t k = 0; k < e.count; ++k) {
+    for (const PlyProperty& p : e.properties) {
+      if (!skip_property(p)) truncated(e, k);
+    }
+  }
+}
+
+PlyPlan make_plan(const std::string& file, const PlyHeader& header, Faces faces) {
+  PlyPlan plan;
+  for (const PlyElement& e : header.elements) {
+    if (!plan.vertex && e.name == "vertex") plan.vertex = &e;
+    if (!plan.face && e.name == "face" && faces == Faces::read) plan.face = &e;
+  }
+  if (!plan.vertex) throw input_error(file, "no 'vertex' element in the PLY header");
+  for (int c = 0; c < 3; ++c) {
+    const char* name = c == 0 ? "x" : (c == 1 ? "y" : "z");
+    const int i = plan.vertex->find(name);
+    if (i < 0 || plan.vertex->properties[static_cast<std::size_t>(i)].is_list) {
+      throw input_error(file,
+                        std::string("the 'vertex' element has no scalar property '") + name + "'");
+    }
+    plan.xyz[static_cast<std::size_t>(c)] = i;
+  }
+  if (plan.face) {
+    if (plan.vertex->count > kNone) throw input_error(file, "too many vertices for a mesh");
+    plan.face_list = plan.face->find("vertex_indices");
+    if (plan.face_list < 0) plan.face_list = plan.face->find("vertex_index");
+    const auto list = static_cast<std::size_t>(plan.face_list);
+    if (plan.face_list < 0 || !plan.face->properties[list].is_list) {
+      throw input_error(file, "the 'face' element has no 'vertex_indices' list");
+    }
+  }
+  return plan;
+}
+
+template <class Source>
+RawMesh read_elements(const std::string& file, const PlyHeader& header, const PlyPlan& plan,
+                      Source source) {
+  ElementReader<Source> reader(file, std::move(source));
+  RawMesh mesh;
+  bool vertices_done = false;
+  bool faces_done = plan.face == nullptr;
+  for (const PlyElement& e : header.elements) {
+    if (vertices_done && faces_done) break;  // nothing wanted follows
+    if (&e == plan.vertex) {
+      reader.read_vertices(plan, mesh.vertices);
+      vertices_done = true;
+    } else if (&e == plan.face) {
+      reader.read_faces(plan, mesh.triangles);
+      faces_done = true;
+    } else {
+      reader.skip_element(e);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace
+
+RawMesh read_ply(const std::string& file, std::string_view data, Faces faces) {
+  const PlyHeader header = parse_ply_header(file, data);
+  const PlyPlan plan = make_plan(file, header, faces);
+  if (header.format == PlyFormat::ascii) {
+    return read_elements(file, header, plan,
+                         AsciiSource(file, data.substr(header.data_offset), header.header_lines));
+  }
+  const bool big = header.format == PlyFormat::binary_big_endian;
+  return read_elements(file, header, plan, BinarySource(data, header.data_offset, big));
+}
+
+}  // namespace crust::io

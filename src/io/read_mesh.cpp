@@ -1,0 +1,44 @@
+// read_mesh: a .ply or .off mesh, recentred on the bounding-box centre of its vertices.
+#include "crust/mesh_io.hpp"
+
+#include <string>
+
+#include "crust/error.hpp"
+#include "io/file_buffer.hpp"
+#include "io/readers.hpp"
+
+namespace crust {
+
+namespace {
+
+io::RawMesh read_raw(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::string ext = io::lowercase_extension(path);
+  if (ext != ".ply" && ext != ".off") {
+    throw input_error(file, "cannot read a mesh from '" + ext + "' (supported: .ply, .off)");
+  }
+  const io::FileBuffer buffer = io::load_file(path);
+  return ext == ".ply" ? io::read_ply(file, buffer.view(), io::Faces::read)
+                       : io::read_off(file, buffer.view(), io::Faces::read);
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::filesystem::path& path) {
+  io::RawMesh raw = read_raw(path);
+  Bounds bounds;
+  for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
+    if (!is_finite(raw.vertices[i])) {
+      throw input_error(path.string(), "vertex " + std::to_string(i) + " is not finite");
+    }
+    bounds.extend(raw.vertices[i]);
+  }
+  Mesh mesh;
+  mesh.origin = bounds.empty() ? Vec3{} : bounds.centre();
+  for (Vec3& v : raw.vertices) v -= mesh.origin;
+  mesh.vertices = std::move(raw.vertices);
+  mesh.triangles = std::move(raw.triangles);
+  return mesh;
+}
+
+}  // namespace crust

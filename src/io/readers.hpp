@@ -1,0 +1,40 @@
+// Internal: the format readers behind read_points and read_mesh. Each parses a whole file
+// held in memory and returns every vertex record (finite or not) in file order; the
+// callers drop non-finite points (read_points) or recentre (read_mesh).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "crust/types.hpp"
+
+namespace crust::io {
+
+struct RawMesh {
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;  // polygons fan-triangulated
+};
+
+enum class Faces { skip, read };
+
+/// PLY (ascii, binary little/big endian): x, y, z of the 'vertex' element, and with
+/// Faces::read the 'vertex_indices' (or 'vertex_index') lists of the 'face' element.
+RawMesh read_ply(const std::string& file, std::string_view data, Faces faces);
+
+/// OFF and its NOFF/COFF/... variants (ASCII).
+RawMesh read_off(const std::string& file, std::string_view data, Faces faces);
+
+/// Text points: the first three numbers of each line. `pts` enables the .pts conventions
+/// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
+std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts);
+
+/// Appends the fan triangulation (p0, pi, pi+1) of a polygon.
+inline void fan_triangulate(const std::vector<PointId>& polygon, std::vector<Triangle>& out) {
+  for (std::size_t i = 1; i + 1 < polygon.size(); ++i) {
+    out.push_back({polygon[0], polygon[i], polygon[i + 1]});
+  }
+}
+
+}  // namespace crust::io

@@ -1,0 +1,294 @@
+// Declares every configuration key once and reads TOML files and overrides into Config.
+#include "crust/config.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <toml++/toml.h>
+#include <utility>
+
+#include "crust/error.hpp"
+
+namespace crust {
+namespace {
+
+struct KeyDecl {
+  std::string name;         // dotted: "crust.theta_deg"
+  std::string description;  // one line
+  std::string range;        // human-readable valid values
+  std::function<void(Config&, const toml::node&, const std::string& where)> set;
+  std::function<std::string(const Config&)> show;  // TOML literal of the current value
+};
+
+std::string fmt_double(double v) {
+  std::ostringstream s;
+  s.precision(std::numeric_limits<double>::max_digits10);
+  s << v;
+  std::string out = s.str();
+  if (out.find_first_of(".eEn") == std::string::npos) out += ".0";
+  return out;
+}
+
+std::string toml_quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+[[noreturn]] void bad_value(const std::string& where, const std::string& key, const std::string& range) {
+  throw config_error(where + ": key '" + key + "' must be " + range);
+}
+
+template <class Get>
+KeyDecl real_key(std::string name, Get get, double lo, double hi, std::string desc) {
+  std::string range = "a number in [" + fmt_double(lo) + ", " + fmt_double(hi) + "]";
+  KeyDecl k{std::move(name), std::move(desc), range, {}, {}};
+  k.set = [get, lo, hi, range, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    const auto v = n.value<double>();
+    if (!v || !(n.is_number()) || *v < lo || *v > hi) bad_value(where, key, range);
+    get(c) = *v;
+  };
+  k.show = [get](const Config& c) { return fmt_double(get(const_cast<Config&>(c))); };
+  return k;
+}
+
+template <class Get>
+KeyDecl int_key(std::string name, Get get, std::int64_t lo, std::int64_t hi, std::string desc) {
+  std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  KeyDecl k{std::move(name), std::move(desc), range, {}, {}};
+  k.set = [get, lo, hi, range, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    const auto v = n.as_integer();
+    if (!v || v->get() < lo || v->get() > hi) bad_value(where, key, range);
+    get(c) = static_cast<std::remove_reference_t<decltype(get(c))>>(v->get());
+  };
+  k.show = [get](const Config& c) { return std::to_string(get(const_cast<Config&>(c))); };
+  return k;
+}
+
+template <class Get>
+KeyDecl string_key(std::string name, Get get, std::string desc) {
+  KeyDecl k{std::move(name), std::move(desc), "a string", {}, {}};
+  k.set = [get, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    const auto v = n.as_string();
+    if (!v) bad_value(where, key, "a string");
+    get(c) = v->get();
+  };
+  k.show = [get](const Config& c) { return toml_quote(get(const_cast<Config&>(c))); };
+  return k;
+}
+
+template <class Get>
+KeyDecl string_list_key(std::string name, Get get, std::string desc) {
+  KeyDecl k{std::move(name), std::move(desc), "a string or a list of strings", {}, {}};
+  k.set = [get, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    std::vector<std::string> values;
+    if (const auto v = n.as_string()) {
+      values.push_back(v->get());
+    } else if (const auto* a = n.as_array()) {
+      for (const auto& item : *a) {
+        const auto s = item.as_string();
+        if (!s) bad_value(where, key, "a string or a list of strings");
+        values.push_back(s->get());
+      }
+    } else {
+      bad_value(where, key, "a string or a list of strings");
+    }
+    get(c) = std::move(values);
+  };
+  k.show = [get](const Config& c) {
+    std::string out = "[";
+    for (const auto& v : get(const_cast<Config&>(c))) out += (out.size() > 1 ? ", " : "") + toml_quote(v);
+    return out + "]";
+  };
+  return k;
+}
+
+template <class Get>
+KeyDecl bool_key(std::string name, Get get, std::string desc) {
+  KeyDecl k{std::move(name), std::move(desc), "true or false", {}, {}};
+  k.set = [get, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    const auto v = n.as_boolean();
+    if (!v) bad_value(where, key, "true or false");
+    get(c) = v->get();
+  };
+  k.show = [get](const Config& c) { return get(const_cast<Config&>(c)) ? "true" : "false"; };
+  return k;
+}
+
+template <class E, class Get>
+KeyDecl enum_key(std::string name, Get get, std::vector<std::pair<std::string, E>> choices,
+                 std::string desc) {
+  std::string range = "one of";
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    range += (i ? ", \"" : " \"") + choices[i].first + "\"";
+  KeyDecl k{std::move(name), std::move(desc), range, {}, {}};
+  k.set = [get, choices, range, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    const auto v = n.as_string();
+    if (v) {
+      for (const auto& [text, value] : choices)
+        if (text == v->get()) { get(c) = value; return; }
+    }
+    bad_value(where, key, range);
+  };
+  k.show = [get, choices](const Config& c) {
+    for (const auto& [text, value] : choices)
+      if (value == get(const_cast<Config&>(c))) return "\"" + text + "\"";
+    return std::string("\"?\"");
+  };
+  return k;
+}
+
+// ---- the declarations: every key of the job, once ------------------------
+const std::vector<KeyDecl>& declarations() {
+  static const std::vector<KeyDecl> keys = {
+      string_list_key("inputs", [](Config& c) -> std::vector<std::string>& { return c.job.inputs; },
+                      "job: point files to reconstruct, relative to the job file"),
+      string_key("output", [](Config& c) -> std::string& { return c.job.output; },
+                 "job: output file pattern ({stem} = input file name without extension) or a directory"),
+      string_key("report", [](Config& c) -> std::string& { return c.job.report; },
+                 "job: JSON report file pattern ({stem} as in output); empty for none"),
+      int_key("run.threads", [](Config& c) -> int& { return c.run.threads; }, 0, 1024,
+              "worker threads; 0 = all hardware threads"),
+      enum_key<DelaunayMode>("crust.delaunay",
+               [](Config& c) -> DelaunayMode& { return c.crust.delaunay; },
+               {{"auto", DelaunayMode::automatic}, {"sequential", DelaunayMode::sequential},
+                {"parallel", DelaunayMode::parallel}},
+               "Delaunay build: auto (sequential, measured faster on 2 cores), sequential, or parallel (TBB, lock grid)"),
+      enum_key<NormalMethod>("crust.normals",
+               [](Config& c) -> NormalMethod& { return c.crust.normals; },
+               {{"average", NormalMethod::average}, {"pole", NormalMethod::pole}},
+               "normal estimate: average of Voronoi vertices in the pole's half-space (8.4) or the pole vector (8.3)"),
+      real_key("crust.theta_deg", [](Config& c) -> double& { return c.crust.theta_deg; }, 0.0, 90.0,
+               "Voronoi filtering angle theta in degrees (4.4)"),
+      bool_key("crust.prefilter", [](Config& c) -> bool& { return c.crust.prefilter; },
+               "tetrahedra prefiltering: a tet with 3 or 4 marked faces keeps the 2 most coplanar (8.7)"),
+      enum_key<ExtractionRule>("crust.extraction_rule",
+               [](Config& c) -> ExtractionRule& { return c.crust.extraction_rule; },
+               {{"shortest_edge", ExtractionRule::shortest_edge},
+                {"smallest_angle", ExtractionRule::smallest_angle},
+                {"first_tetrahedron", ExtractionRule::first_tetrahedron}},
+               "manifold extraction: choice among several triangles on one edge (8.6)"),
+      real_key("crust.max_normal_angle_deg",
+               [](Config& c) -> double& { return c.crust.max_normal_angle_deg; }, 1.0, 180.0,
+               "manifold extraction never joins two triangles whose normals differ by more (degrees)"),
+      bool_key("crust.orient_outward", [](Config& c) -> bool& { return c.crust.orient_outward; },
+               "orient every closed component so that its normals point outwards"),
+  };
+  return keys;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+const KeyDecl& find_key(const std::string& name, const std::string& where) {
+  const auto& keys = declarations();
+  for (const auto& k : keys)
+    if (k.name == name) return k;
+  const KeyDecl* best = nullptr;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& k : keys) {
+    const std::size_t d = edit_distance(name, k.name);
+    if (d < best_d) best_d = d, best = &k;
+  }
+  std::string msg = where + ": unknown key '" + name + "'";
+  if (best && best_d <= std::max<std::size_t>(3, name.size() / 3))
+    msg += " (did you mean '" + best->name + "'?)";
+  msg += "; `crust config --defaults` lists every key";
+  throw config_error(msg);
+}
+
+void apply_table(const toml::table& table, const std::string& prefix, Config& config,
+                 const std::string& where) {
+  for (const auto& [k, node] : table) {
+    const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      apply_table(*sub, name, config, where);
+      continue;
+    }
+    find_key(name, where).set(config, node, where);
+  }
+}
+
+std::string render(const Config& config, bool with_descriptions) {
+  std::ostringstream out;
+  out << "# crust configuration. Every key is listed with its "
+      << (with_descriptions ? "default" : "value") << ".\n";
+  std::string section;
+  for (const auto& k : declarations()) {
+    const auto dot = k.name.find('.');
+    const std::string group = dot == std::string::npos ? std::string() : k.name.substr(0, dot);
+    if (group != section) {
+      section = group;
+      out << "\n[" << section << "]\n";
+    }
+    if (with_descriptions) out << "# " << k.description << " (" << k.range << ")\n";
+    out << (dot == std::string::npos ? k.name : k.name.substr(dot + 1)) << " = " << k.show(config) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+void load_config_file(const std::filesystem::path& path, Config& config) {
+  const std::string where = path.string();
+  if (!std::filesystem::exists(path)) throw config_error(where + ": config file not found");
+  toml::table table;
+  try {
+    table = toml::parse_file(where);
+  } catch (const toml::parse_error& e) {
+    throw config_error(where + ":" + std::to_string(e.source().begin.line) + ": " +
+                       std::string(e.description()));
+  }
+  apply_table(table, "", config, where);
+}
+
+void apply_override(const std::string& assignment, Config& config) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw config_error("--set '" + assignment + "': expected key=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const std::string where = "--set " + key;
+  const KeyDecl& decl = find_key(key, where);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    std::string quoted;
+    for (char ch : value) quoted += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+    try {
+      parsed = toml::parse("v = \"" + quoted + "\"");
+    } catch (const toml::parse_error&) {
+      throw config_error(where + ": cannot parse value '" + value + "'");
+    }
+  }
+  decl.set(config, *parsed.get("v"), where);
+}
+
+std::string defaults_as_toml() { return render(Config{}, true); }
+
+std::string config_as_toml(const Config& config) { return render(config, false); }
+
+std::vector<std::string> config_keys() {
+  std::vector<std::string> names;
+  for (const auto& k : declarations()) names.push_back(k.name);
+  return names;
+}
+
+}  // namespace crust

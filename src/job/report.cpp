@@ -1,0 +1,105 @@
+// Stage records, their log lines and the JSON report.
+#include "crust/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <spdlog/spdlog.h>
+
+#include "crust/atomic_file.hpp"
+#include "crust/error.hpp"
+
+namespace crust {
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\', out += ch;
+    else if (static_cast<unsigned char>(ch) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+      out += buf;
+    } else out += ch;
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  if (v == std::floor(v) && std::fabs(v) < 9e15) return std::to_string(static_cast<long long>(v));
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void json_counts(std::ostringstream& out, const std::vector<std::pair<std::string, double>>& counts) {
+  for (const auto& [k, v] : counts) out << ", " << json_string(k) << ": " << json_number(v);
+}
+
+}  // namespace
+
+const StageRecord* Report::stage(const std::string& name) const {
+  for (const auto& s : stages)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+double Report::count(const std::string& stage_name, const std::string& key, double fallback) const {
+  if (const StageRecord* s = stage(stage_name))
+    for (const auto& [k, v] : s->counts)
+      if (k == key) return v;
+  return fallback;
+}
+
+std::string Report::to_json() const {
+  std::ostringstream out;
+  out << "{\n  \"input\": " << json_string(input) << ",\n  \"output\": " << json_string(output)
+      << ",\n  \"peak_rss_bytes\": " << peak_rss_bytes << ",\n  \"peak_private_bytes\": " << peak_private_bytes;
+  for (const auto& [k, v] : summary) out << ",\n  " << json_string(k) << ": " << json_number(v);
+  out << ",\n  \"stages\": [";
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    out << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(stages[i].name)
+        << ", \"seconds\": " << json_number(stages[i].seconds);
+    json_counts(out, stages[i].counts);
+    out << "}";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+void Report::write_json(const std::string& path) const {
+  AtomicOutput file(path);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary);
+    out << to_json();
+    out.flush();
+    if (!out) throw resource_error(path + ": cannot write the report");
+  }
+  file.commit();
+}
+
+StageTimer::StageTimer(Report& report, std::string name)
+    : report_(report), start_(std::chrono::steady_clock::now()) {
+  record_.name = std::move(name);
+}
+
+StageTimer::~StageTimer() {
+  if (!done_ && std::uncaught_exceptions() == 0) finish();
+}
+
+void StageTimer::count(const std::string& key, double value) { record_.counts.emplace_back(key, value); }
+
+void StageTimer::finish() {
+  if (done_) return;
+  done_ = true;
+  record_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::string counts;
+  for (const auto& [k, v] : record_.counts) counts += " " + k + "=" + json_number(v);
+  spdlog::info("[{}] {:.3f} s{}", record_.name, record_.seconds, counts);
+  report_.stages.push_back(std::move(record_));
+}
+
+}  // namespace crust

@@ -1,0 +1,233 @@
+// write_mesh / read_mesh round trips, AtomicOutput, and what a failed write leaves behind.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crust/atomic_file.hpp"
+#include "crust/mesh_io.hpp"
+#include "io_test_support.hpp"
+
+namespace crust {
+namespace {
+
+using test::error_message;
+using test::TempDir;
+using test::write_file;
+using Strings = std::vector<std::string>;
+using Triangles = std::vector<Triangle>;
+
+/// A tetrahedron far from the origin, with coordinates that need all 53 bits.
+Mesh far_tetrahedron() {
+  Mesh mesh;
+  mesh.origin = {6000000.0, -3500000.25, 1234.5};
+  mesh.vertices = {{0.1, 0.2, 0.3},
+                   {-12.345678901234567, 0, 1e-7},
+                   {3.3333333333333335, 7, -0.1},
+                   {0, 0, 8.875}};
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  mesh.vertex_input_index = {10, 11, 12, 13};
+  return mesh;
+}
+
+std::vector<Vec3> absolute(const Mesh& mesh) {
+  std::vector<Vec3> points;
+  for (const Vec3& v : mesh.vertices) points.push_back(mesh.origin + v);
+  return points;
+}
+
+class MeshRoundTrip : public ::testing::TestWithParam<std::string> {
+ protected:
+  TempDir dir_;
+};
+
+INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip, ::testing::Values(".ply", ".off", ".PLY"));
+
+TEST_P(MeshRoundTrip, CoordinatesAndTrianglesAreIdentical) {
+  const Mesh mesh = far_tetrahedron();
+  const auto path = dir_ / ("mesh" + GetParam());
+  write_mesh(path, mesh);
+  const Mesh back = read_mesh(path);
+
+  EXPECT_EQ(absolute(back), absolute(mesh));
+  EXPECT_EQ(back.triangles, mesh.triangles);
+  EXPECT_TRUE(back.vertex_input_index.empty());
+  Bounds bounds;
+  for (const Vec3& p : absolute(mesh)) bounds.extend(p);
+  EXPECT_EQ(back.origin, bounds.centre());
+  EXPECT_EQ(dir_.entries(), Strings{path.filename().string()});
+}
+
+TEST_P(MeshRoundTrip, EmptyMesh) {
+  const auto path = dir_ / ("empty" + GetParam());
+  write_mesh(path, Mesh{});
+  const Mesh back = read_mesh(path);
+  EXPECT_TRUE(back.vertices.empty());
+  EXPECT_TRUE(back.triangles.empty());
+  EXPECT_EQ(back.origin, Vec3{});
+}
+
+TEST(MeshWriter, PlyIsBinaryLittleEndianWithDoubleCoordinates) {
+  TempDir dir;
+  const Mesh mesh = far_tetrahedron();
+  write_mesh(dir / "m.ply", mesh);
+  const std::string bytes = test::read_file(dir / "m.ply");
+  ASSERT_TRUE(bytes.starts_with("ply\nformat binary_little_endian 1.0\n"));
+  const std::string tail =
+      "element vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::size_t header_end = bytes.find(tail);
+  ASSERT_NE(header_end, std::string::npos);
+  EXPECT_EQ(bytes.size(), header_end + tail.size() + 4 * 3 * 8 + 4 * (1 + 3 * 4));
+}
+
+/// Shortest round-trip form (std::to_chars), so 6000000 may come out as 6e+06.
+TEST(MeshWriter, OffIsAsciiWithRoundTripDigits) {
+  TempDir dir;
+  Mesh mesh;
+  mesh.origin = {6000000, 0, 0};
+  mesh.vertices = {{0.1, 1.0 / 3.0, -2}, {1, 0, 0}, {0, 1, 0}};
+  mesh.triangles = {{0, 1, 2}};
+  write_mesh(dir / "m.off", mesh);
+  EXPECT_EQ(test::read_file(dir / "m.off"),
+            "OFF\n3 1 0\n6000000.1 0.3333333333333333 -2\n6000001 0 0\n6e+06 1 0\n3 0 1 2\n");
+}
+
+TEST(MeshWriter, UnknownExtensionThrowsAndWritesNothing) {
+  TempDir dir;
+  const std::string message = error_message([&] { write_mesh(dir / "m.stl", far_tetrahedron()); });
+  EXPECT_TRUE(test::contains(message, "unsupported output format '.stl' (supported: .ply, .off)"));
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MeshWriter, KnowsItsFormats) {
+  EXPECT_TRUE(is_supported_mesh_format("a.ply"));
+  EXPECT_TRUE(is_supported_mesh_format("dir/b.OFF"));
+  EXPECT_FALSE(is_supported_mesh_format("c.obj"));
+  EXPECT_FALSE(is_supported_mesh_format("ply"));
+}
+
+TEST(MeshWriter, MissingDirectoryThrowsAndLeavesNothing) {
+  TempDir dir;
+  const auto target = dir / "no_such_dir" / "m.ply";
+  const std::string message =
+      error_message([&] { write_mesh(target, far_tetrahedron()); }, Error::Kind::resource);
+  EXPECT_TRUE(test::contains(message, target.string()));
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MeshWriter, FailedRenameRemovesTheTemporary) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "m.off" / "occupied");  // the target is a directory
+  const std::string message =
+      error_message([&] { write_mesh(dir / "m.off", far_tetrahedron()); }, Error::Kind::resource);
+  EXPECT_TRUE(test::contains(message, "m.off"));
+  EXPECT_EQ(dir.entries(), Strings{"m.off"});
+}
+
+TEST(MeshWriter, TriangleIndexOutOfRangeIsRejectedBeforeWriting) {
+  TempDir dir;
+  Mesh mesh = far_tetrahedron();
+  mesh.triangles.push_back({0, 1, 4});
+  error_message([&] { write_mesh(dir / "m.ply", mesh); }, Error::Kind::geometry);
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MeshWriter, ReplacesAnExistingFile) {
+  TempDir dir;
+  write_file(dir / "m.off", "old contents");
+  write_mesh(dir / "m.off", far_tetrahedron());
+  EXPECT_EQ(absolute(read_mesh(dir / "m.off")), absolute(far_tetrahedron()));
+  EXPECT_EQ(dir.entries(), Strings{"m.off"});
+}
+
+TEST(MeshReader, PolygonsAreFanTriangulated) {
+  TempDir dir;
+  write_file(dir / "p.ply",
+             "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 2\nproperty uchar flags\n"
+             "property list uchar uint vertex_index\nproperty float quality\nend_header\n"
+             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 0\n2 2 0\n"
+             "7 4 0 1 2 3 0.5\n0 5 1 4 5 2 3 1.0\n");
+  EXPECT_EQ(read_mesh(dir / "p.ply").triangles,
+            (Triangles{{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}, {1, 2, 3}}));
+  write_file(dir / "p.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 2\n5 0 1 2 3 4 255 0 0\n");
+  const Mesh off = read_mesh(dir / "p.off");
+  EXPECT_EQ(off.triangles, (Triangles{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
+  EXPECT_EQ(off.origin, (Vec3{1, 1, 1}));
+  EXPECT_EQ(off.vertices[4], (Vec3{1, 1, 1}));
+}
+
+TEST(MeshReader, ReadsBinaryFacesAfterOtherElements) {
+  TempDir dir;
+  std::string bytes =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement edge 1\nproperty int a\nproperty int b\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (double v : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0})
+    test::append_binary(bytes, v, true);
+  test::append_binary(bytes, std::int32_t{0}, true);
+  test::append_binary(bytes, std::int32_t{1}, true);
+  test::append_binary(bytes, std::uint8_t{3}, true);
+  for (std::int32_t i : {2, 1, 0}) test::append_binary(bytes, i, true);
+  write_file(dir / "b.ply", bytes);
+  const Mesh mesh = read_mesh(dir / "b.ply");
+  EXPECT_EQ(mesh.triangles, (Triangles{{2, 1, 0}}));
+  EXPECT_EQ(mesh.origin, (Vec3{0.5, 1, 0}));
+}
+
+TEST(MeshReader, Errors) {
+  TempDir dir;
+  write_file(dir / "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
+  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "range.off"); }),
+                             "line 6: vertex index 3 out of range (3 vertices)"));
+  write_file(
+      dir / "range.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n3 0 0 -1\n");
+  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "range.ply"); }), "out of range"));
+  write_file(dir / "short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "short.off"); }),
+                             "truncated: expected 2 faces, file ends in face 1"));
+  write_file(dir / "m.obj", "v 0 0 0\n");
+  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "m.obj"); }), "'.obj'"));
+}
+
+TEST(AtomicOutput, TemporaryBesideTargetIsRemovedWithoutCommit) {
+  TempDir dir;
+  {
+    AtomicOutput out(dir / "result.ply");
+    EXPECT_EQ(out.target(), dir / "result.ply");
+    EXPECT_EQ(out.temp_path().parent_path(), dir.path());
+    EXPECT_TRUE(out.temp_path().filename().string().starts_with(".result.ply.tmp-"));
+    AtomicOutput other(dir / "result.ply");
+    EXPECT_NE(other.temp_path(), out.temp_path());
+    write_file(out.temp_path(), "partial");
+    EXPECT_EQ(dir.entries().size(), 1u);
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(AtomicOutput, CommitMovesTheTemporaryOntoTheTarget) {
+  TempDir dir;
+  {
+    AtomicOutput out(dir / "result.txt");
+    write_file(out.temp_path(), "complete");
+    out.commit();
+  }
+  EXPECT_EQ(dir.entries(), Strings{"result.txt"});
+  EXPECT_EQ(test::read_file(dir / "result.txt"), "complete");
+}
+
+TEST(AtomicOutput, CommitWithoutTemporaryThrowsResourceError) {
+  TempDir dir;
+  AtomicOutput out(dir / "never_written.txt");
+  const std::string message = error_message([&] { out.commit(); }, Error::Kind::resource);
+  EXPECT_TRUE(test::contains(message, "never_written.txt"));
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+}  // namespace
+}  // namespace crust

@@ -1,0 +1,97 @@
+// The crust command line: parse, load the config, run the pipeline, report, exit status.
+//   0 success, 1 bad input or failure (one clear error line), 2 wrong usage.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "crust/config.hpp"
+#include "crust/error.hpp"
+#include "crust/job.hpp"
+#include "crust/pipeline.hpp"
+
+namespace {
+
+struct ReconstructArgs {
+  std::string input, output, config_file, report;
+  std::vector<std::string> overrides;
+  int threads = -1;
+};
+
+crust::Config load_config(const ReconstructArgs& a) {
+  crust::Config config;
+  if (!a.config_file.empty()) crust::load_config_file(a.config_file, config);
+  for (const auto& s : a.overrides) crust::apply_override(s, config);
+  if (a.threads >= 0) config.run.threads = a.threads;
+  return config;
+}
+
+int run_reconstruct(const ReconstructArgs& a) {
+  const crust::Config config = load_config(a);
+  crust::Report report;
+  crust::reconstruct_file(a.input, a.output, config, report);
+  if (!a.report.empty()) report.write_json(a.report);
+  spdlog::info("wrote {} ({} vertices, {} triangles)", a.output, report.count("assemble", "vertices"),
+               report.count("assemble", "triangles"));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("crust");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%H:%M:%S %^%l%$ %v");
+
+  CLI::App app{"crust: surface reconstruction from scattered points (CRUST with Varnuska's improvements)"};
+  app.require_subcommand(1);
+  bool verbose = false, quiet = false;
+  app.add_flag("-v,--verbose", verbose, "more log output");
+  app.add_flag("-q,--quiet", quiet, "only warnings and errors");
+
+  ReconstructArgs rec;
+  auto* reconstruct = app.add_subcommand("reconstruct", "reconstruct a mesh from a point file");
+  reconstruct->add_option("INPUT", rec.input, "point file (.ply .xyz .pts .txt .csv .off)")->required();
+  reconstruct->add_option("OUTPUT", rec.output, "mesh file; format from the extension (.ply .off)")->required();
+  reconstruct->add_option("-c,--config", rec.config_file, "TOML configuration file");
+  reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
+  reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
+  reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::NonNegativeNumber);
+
+  ReconstructArgs job;
+  auto* run = app.add_subcommand("run", "run a job file: its inputs, output pattern and parameters");
+  run->add_option("JOB", job.config_file, "job file (TOML)")->required();
+  run->add_option("--set", job.overrides, "override one key: key=value (repeatable)");
+  run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::NonNegativeNumber);
+
+  auto* config = app.add_subcommand("config", "show configuration keys");
+  bool defaults = false;
+  config->add_flag("--defaults", defaults, "print every key with its default and description, as TOML");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  spdlog::set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
+
+  try {
+    if (*config) {
+      if (!defaults) {
+        std::cerr << "crust config: nothing to do (try --defaults)\n";
+        return 2;
+      }
+      std::cout << crust::defaults_as_toml();
+      return 0;
+    }
+    if (*run) return crust::run_job(job.config_file, load_config(job)) == 0 ? 0 : 1;
+    return run_reconstruct(rec);
+  } catch (const crust::Error& e) {
+    spdlog::error("{}", e.what());
+    return e.kind() == crust::Error::Kind::usage ? 2 : 1;
+  } catch (const std::exception& e) {
+    spdlog::error("unexpected failure: {}", e.what());
+    return 1;
+  }
+}
