@@ -26,6 +26,7 @@ struct ExtractionStats {
   std::size_t start_triangles = 0;     // growth restarts (one per region)
   std::size_t deferred_retries = 0;    // edges retried after the queue ran dry
   std::size_t pinches = 0;             // continuations allowed to touch a used point's other fan
+  std::size_t pinched_triangles_removed = 0;  // fans dropped at vertices left pinched
   std::size_t unused_points = 0;       // points on no extracted triangle
   std::size_t flipped_components = 0;  // closed components turned outwards
 };

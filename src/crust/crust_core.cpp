@@ -63,6 +63,7 @@ std::vector<Triangle> crust_reconstruct(const std::vector<Vec3>& points, const C
     extraction.count("triangles", static_cast<double>(triangles.size()));
     extraction.count("start_triangles", static_cast<double>(es.start_triangles));
     extraction.count("pinches", static_cast<double>(es.pinches));
+    extraction.count("pinched_triangles_removed", static_cast<double>(es.pinched_triangles_removed));
     extraction.count("unused_points", static_cast<double>(es.unused_points));
     extraction.count("flipped_components", static_cast<double>(es.flipped_components));
     return triangles;

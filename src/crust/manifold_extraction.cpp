@@ -1,13 +1,13 @@
 // Manifold extraction with a priority queue (thesis 8.6).
 #include "crust/manifold_extraction.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <optional>
 #include <queue>
 
+#include "crust/pinched_vertices.hpp"
 #include "crust/voronoi.hpp"
 #include "edge_adjacency.hpp"
 
@@ -263,19 +263,12 @@ class Extractor {
       if (progress) continue;
       for (const auto& [t, j] : pending)
         if (extend(t, j, true)) {
-          if (std::getenv("CRUST_DEBUG")) {
-            const Triangle& a = oriented[t]; const Triangle& b = out.back();
-            std::fprintf(stderr, "PINCH t=(%u %u %u) new=(%u %u %u) cos=%.3f options=%zu\n", a[0], a[1], a[2], b[0], b[1], b[2], cos_angle(a, b), adj.offsets[adj.tri_edges[t][j]+1]-adj.offsets[adj.tri_edges[t][j]]);
-            const PointId x = b[2];
-            for (std::size_t k = pt_offsets[x]; k < pt_offsets[x+1]; ++k) { FaceId f = pt_tris[k]; std::fprintf(stderr, "   at x: cand (%u %u %u) state %d\n", S.triangles[f][0], S.triangles[f][1], S.triangles[f][2], state[f]); }
-          }
           progress = true;
           ++stats.pinches;
           drain();
           break;
         }
-      if (!progress) break;
-      for (const auto& item : pending) deferred.push_back(item);
+      if (!progress) break;  // the strict round above has already re-deferred the others
     }
     deferred.clear();
   }
@@ -301,6 +294,13 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
                                        const CrustParams& params, ExtractionStats* stats) {
   ExtractionStats local;
   std::vector<Triangle> triangles = Extractor(points, normals, surface, tets, params).run(local);
+  local.pinched_triangles_removed = remove_pinched_fans(triangles, points.size());
+  if (local.pinched_triangles_removed) {
+    std::vector<std::uint8_t> used(points.size(), 0);
+    for (const Triangle& t : triangles)
+      for (PointId p : t) used[p] = 1;
+    local.unused_points = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
+  }
   if (params.orient_outward) local.flipped_components = orient_closed_components_outward(points, triangles);
   if (stats) *stats = local;
   return triangles;

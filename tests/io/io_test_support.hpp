@@ -1,12 +1,11 @@
-// Helpers for the io tests: a temporary directory per test, file contents, error messages.
+// Helpers for the io tests: file contents, binary encoding, error messages. Scratch
+// directories come from support/test_data.hpp (crust::test::TempDir).
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <charconv>
 #include <cstdint>
@@ -20,45 +19,19 @@
 
 #include "crust/error.hpp"
 #include "crust/types.hpp"
+#include "support/test_data.hpp"
 
-namespace crust::test {
+namespace crust::test::io {
 
 namespace fs = std::filesystem;
 
-/// A fresh directory under the system temp directory, removed with its contents.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "crust_io_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-    if (info) name += std::string("_") + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const fs::path& path() const { return path_; }
-  fs::path operator/(std::string_view name) const { return path_ / name; }
-  /// Names of the entries of the directory (hidden ones included), sorted.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_))
-      names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+/// Names of the entries of `dir` (hidden ones included), sorted.
+inline std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 inline void write_file(const fs::path& path, std::string_view bytes) {
   std::ofstream out(path, std::ios::binary);
@@ -93,7 +66,7 @@ std::string error_message(F&& f, Error::Kind kind = Error::Kind::input) {
   return {};
 }
 
-}  // namespace crust::test
+}  // namespace crust::test::io
 
 namespace crust {
 
@@ -104,7 +77,7 @@ inline void PrintTo(const Vec3& v, std::ostream* os) {
 
 }  // namespace crust
 
-namespace crust::test {
+namespace crust::test::io {
 
 /// EXPECT_TRUE(contains(message, "truncated")) prints both strings when it fails.
 inline ::testing::AssertionResult contains(std::string_view text, std::string_view part) {
@@ -112,4 +85,4 @@ inline ::testing::AssertionResult contains(std::string_view text, std::string_vi
   return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
 }
 
-}  // namespace crust::test
+}  // namespace crust::test::io

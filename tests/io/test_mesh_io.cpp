@@ -12,9 +12,9 @@
 namespace crust {
 namespace {
 
-using test::error_message;
 using test::TempDir;
-using test::write_file;
+using test::io::error_message;
+using test::io::write_file;
 using Strings = std::vector<std::string>;
 using Triangles = std::vector<Triangle>;
 
@@ -39,7 +39,7 @@ std::vector<Vec3> absolute(const Mesh& mesh) {
 
 class MeshRoundTrip : public ::testing::TestWithParam<std::string> {
  protected:
-  TempDir dir_;
+  TempDir dir_{"io"};
 };
 
 INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip, ::testing::Values(".ply", ".off", ".PLY"));
@@ -56,7 +56,7 @@ TEST_P(MeshRoundTrip, CoordinatesAndTrianglesAreIdentical) {
   Bounds bounds;
   for (const Vec3& p : absolute(mesh)) bounds.extend(p);
   EXPECT_EQ(back.origin, bounds.centre());
-  EXPECT_EQ(dir_.entries(), Strings{path.filename().string()});
+  EXPECT_EQ(test::io::entries(dir_.path()), Strings{path.filename().string()});
 }
 
 TEST_P(MeshRoundTrip, EmptyMesh) {
@@ -69,10 +69,10 @@ TEST_P(MeshRoundTrip, EmptyMesh) {
 }
 
 TEST(MeshWriter, PlyIsBinaryLittleEndianWithDoubleCoordinates) {
-  TempDir dir;
+  TempDir dir("io");
   const Mesh mesh = far_tetrahedron();
   write_mesh(dir / "m.ply", mesh);
-  const std::string bytes = test::read_file(dir / "m.ply");
+  const std::string bytes = test::io::read_file(dir / "m.ply");
   ASSERT_TRUE(bytes.starts_with("ply\nformat binary_little_endian 1.0\n"));
   const std::string tail =
       "element vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
@@ -84,21 +84,22 @@ TEST(MeshWriter, PlyIsBinaryLittleEndianWithDoubleCoordinates) {
 
 /// Shortest round-trip form (std::to_chars), so 6000000 may come out as 6e+06.
 TEST(MeshWriter, OffIsAsciiWithRoundTripDigits) {
-  TempDir dir;
+  TempDir dir("io");
   Mesh mesh;
   mesh.origin = {6000000, 0, 0};
   mesh.vertices = {{0.1, 1.0 / 3.0, -2}, {1, 0, 0}, {0, 1, 0}};
   mesh.triangles = {{0, 1, 2}};
   write_mesh(dir / "m.off", mesh);
-  EXPECT_EQ(test::read_file(dir / "m.off"),
+  EXPECT_EQ(test::io::read_file(dir / "m.off"),
             "OFF\n3 1 0\n6000000.1 0.3333333333333333 -2\n6000001 0 0\n6e+06 1 0\n3 0 1 2\n");
 }
 
 TEST(MeshWriter, UnknownExtensionThrowsAndWritesNothing) {
-  TempDir dir;
+  TempDir dir("io");
   const std::string message = error_message([&] { write_mesh(dir / "m.stl", far_tetrahedron()); });
-  EXPECT_TRUE(test::contains(message, "unsupported output format '.stl' (supported: .ply, .off)"));
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_TRUE(
+      test::io::contains(message, "unsupported output format '.stl' (supported: .ply, .off)"));
+  EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 TEST(MeshWriter, KnowsItsFormats) {
@@ -109,41 +110,41 @@ TEST(MeshWriter, KnowsItsFormats) {
 }
 
 TEST(MeshWriter, MissingDirectoryThrowsAndLeavesNothing) {
-  TempDir dir;
+  TempDir dir("io");
   const auto target = dir / "no_such_dir" / "m.ply";
   const std::string message =
       error_message([&] { write_mesh(target, far_tetrahedron()); }, Error::Kind::resource);
-  EXPECT_TRUE(test::contains(message, target.string()));
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_TRUE(test::io::contains(message, target.string()));
+  EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 TEST(MeshWriter, FailedRenameRemovesTheTemporary) {
-  TempDir dir;
+  TempDir dir("io");
   std::filesystem::create_directories(dir / "m.off" / "occupied");  // the target is a directory
   const std::string message =
       error_message([&] { write_mesh(dir / "m.off", far_tetrahedron()); }, Error::Kind::resource);
-  EXPECT_TRUE(test::contains(message, "m.off"));
-  EXPECT_EQ(dir.entries(), Strings{"m.off"});
+  EXPECT_TRUE(test::io::contains(message, "m.off"));
+  EXPECT_EQ(test::io::entries(dir.path()), Strings{"m.off"});
 }
 
 TEST(MeshWriter, TriangleIndexOutOfRangeIsRejectedBeforeWriting) {
-  TempDir dir;
+  TempDir dir("io");
   Mesh mesh = far_tetrahedron();
   mesh.triangles.push_back({0, 1, 4});
   error_message([&] { write_mesh(dir / "m.ply", mesh); }, Error::Kind::geometry);
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 TEST(MeshWriter, ReplacesAnExistingFile) {
-  TempDir dir;
+  TempDir dir("io");
   write_file(dir / "m.off", "old contents");
   write_mesh(dir / "m.off", far_tetrahedron());
   EXPECT_EQ(absolute(read_mesh(dir / "m.off")), absolute(far_tetrahedron()));
-  EXPECT_EQ(dir.entries(), Strings{"m.off"});
+  EXPECT_EQ(test::io::entries(dir.path()), Strings{"m.off"});
 }
 
 TEST(MeshReader, PolygonsAreFanTriangulated) {
-  TempDir dir;
+  TempDir dir("io");
   write_file(dir / "p.ply",
              "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
              "property float z\nelement face 2\nproperty uchar flags\n"
@@ -160,17 +161,17 @@ TEST(MeshReader, PolygonsAreFanTriangulated) {
 }
 
 TEST(MeshReader, ReadsBinaryFacesAfterOtherElements) {
-  TempDir dir;
+  TempDir dir("io");
   std::string bytes =
       "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
       "property double z\nelement edge 1\nproperty int a\nproperty int b\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   for (double v : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0})
-    test::append_binary(bytes, v, true);
-  test::append_binary(bytes, std::int32_t{0}, true);
-  test::append_binary(bytes, std::int32_t{1}, true);
-  test::append_binary(bytes, std::uint8_t{3}, true);
-  for (std::int32_t i : {2, 1, 0}) test::append_binary(bytes, i, true);
+    test::io::append_binary(bytes, v, true);
+  test::io::append_binary(bytes, std::int32_t{0}, true);
+  test::io::append_binary(bytes, std::int32_t{1}, true);
+  test::io::append_binary(bytes, std::uint8_t{3}, true);
+  for (std::int32_t i : {2, 1, 0}) test::io::append_binary(bytes, i, true);
   write_file(dir / "b.ply", bytes);
   const Mesh mesh = read_mesh(dir / "b.ply");
   EXPECT_EQ(mesh.triangles, (Triangles{{2, 1, 0}}));
@@ -178,25 +179,34 @@ TEST(MeshReader, ReadsBinaryFacesAfterOtherElements) {
 }
 
 TEST(MeshReader, Errors) {
-  TempDir dir;
+  TempDir dir("io");
   write_file(dir / "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
-  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "range.off"); }),
-                             "line 6: vertex index 3 out of range (3 vertices)"));
+  EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "range.off"); }),
+                                 "line 6: vertex index 3 out of range (3 vertices)"));
   write_file(
       dir / "range.ply",
       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n3 0 0 -1\n");
-  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "range.ply"); }), "out of range"));
+  EXPECT_TRUE(
+      test::io::contains(error_message([&] { read_mesh(dir / "range.ply"); }), "out of range"));
   write_file(dir / "short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "short.off"); }),
-                             "truncated: expected 2 faces, file ends in face 1"));
+  EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "short.off"); }),
+                                 "truncated: expected 2 faces, file ends in face 1"));
   write_file(dir / "m.obj", "v 0 0 0\n");
-  EXPECT_TRUE(test::contains(error_message([&] { read_mesh(dir / "m.obj"); }), "'.obj'"));
+  EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "m.obj"); }), "'.obj'"));
+}
+
+TEST(MeshReader, CgalDemoMesh) {
+  const auto path = test::cgal_data_file("data/meshes/bunny00.off");
+  if (!path) GTEST_SKIP() << "the CGAL demo data are not available";
+  const Mesh mesh = read_mesh(*path);
+  EXPECT_EQ(mesh.vertices.size(), 37706u);
+  EXPECT_EQ(mesh.triangles.size(), 75408u);
 }
 
 TEST(AtomicOutput, TemporaryBesideTargetIsRemovedWithoutCommit) {
-  TempDir dir;
+  TempDir dir("io");
   {
     AtomicOutput out(dir / "result.ply");
     EXPECT_EQ(out.target(), dir / "result.ply");
@@ -205,28 +215,28 @@ TEST(AtomicOutput, TemporaryBesideTargetIsRemovedWithoutCommit) {
     AtomicOutput other(dir / "result.ply");
     EXPECT_NE(other.temp_path(), out.temp_path());
     write_file(out.temp_path(), "partial");
-    EXPECT_EQ(dir.entries().size(), 1u);
+    EXPECT_EQ(test::io::entries(dir.path()).size(), 1u);
   }
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 TEST(AtomicOutput, CommitMovesTheTemporaryOntoTheTarget) {
-  TempDir dir;
+  TempDir dir("io");
   {
     AtomicOutput out(dir / "result.txt");
     write_file(out.temp_path(), "complete");
     out.commit();
   }
-  EXPECT_EQ(dir.entries(), Strings{"result.txt"});
-  EXPECT_EQ(test::read_file(dir / "result.txt"), "complete");
+  EXPECT_EQ(test::io::entries(dir.path()), Strings{"result.txt"});
+  EXPECT_EQ(test::io::read_file(dir / "result.txt"), "complete");
 }
 
 TEST(AtomicOutput, CommitWithoutTemporaryThrowsResourceError) {
-  TempDir dir;
+  TempDir dir("io");
   AtomicOutput out(dir / "never_written.txt");
   const std::string message = error_message([&] { out.commit(); }, Error::Kind::resource);
-  EXPECT_TRUE(test::contains(message, "never_written.txt"));
-  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_TRUE(test::io::contains(message, "never_written.txt"));
+  EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 namespace crust {
 namespace {
 
-using test::error_message;
 using test::TempDir;
-using test::write_file;
+using test::io::error_message;
+using test::io::write_file;
 using Points = std::vector<Vec3>;
 using Indices = std::vector<std::uint64_t>;
 
@@ -38,14 +38,14 @@ class PlyBuilder {
       return *this;
     }
     const bool big = format_ == "binary_big_endian";
-    if (type == "char") test::append_binary(body_, static_cast<std::int8_t>(v), big);
-    if (type == "uchar") test::append_binary(body_, static_cast<std::uint8_t>(v), big);
-    if (type == "short") test::append_binary(body_, static_cast<std::int16_t>(v), big);
-    if (type == "ushort") test::append_binary(body_, static_cast<std::uint16_t>(v), big);
-    if (type == "int") test::append_binary(body_, static_cast<std::int32_t>(v), big);
-    if (type == "uint") test::append_binary(body_, static_cast<std::uint32_t>(v), big);
-    if (type == "float") test::append_binary(body_, static_cast<float>(v), big);
-    if (type == "double") test::append_binary(body_, v, big);
+    if (type == "char") test::io::append_binary(body_, static_cast<std::int8_t>(v), big);
+    if (type == "uchar") test::io::append_binary(body_, static_cast<std::uint8_t>(v), big);
+    if (type == "short") test::io::append_binary(body_, static_cast<std::int16_t>(v), big);
+    if (type == "ushort") test::io::append_binary(body_, static_cast<std::uint16_t>(v), big);
+    if (type == "int") test::io::append_binary(body_, static_cast<std::int32_t>(v), big);
+    if (type == "uint") test::io::append_binary(body_, static_cast<std::uint32_t>(v), big);
+    if (type == "float") test::io::append_binary(body_, static_cast<float>(v), big);
+    if (type == "double") test::io::append_binary(body_, v, big);
     return *this;
   }
   PlyBuilder& end_record() {
@@ -78,7 +78,7 @@ PlyBuilder xyz_float_ply(const std::string& format, const std::vector<Vec3>& poi
 
 class PlyFormats : public ::testing::TestWithParam<std::string> {
  protected:
-  TempDir dir_;
+  TempDir dir_{"io"};
 };
 
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PlyFormats,
@@ -190,10 +190,11 @@ TEST_P(PlyFormats, TruncatedVertexDataNamesFileAndVertex) {
   bytes.resize(data + 5 * per_vertex + 2);  // five whole vertices and part of the sixth
   write_file(dir_ / "cut.ply", bytes);
   const std::string message = error_message([&] { read_points(dir_ / "cut.ply"); });
-  EXPECT_TRUE(test::contains(message, "cut.ply"));
-  EXPECT_TRUE(test::contains(message, "truncated: expected 10 vertices, file ends in vertex 5"));
+  EXPECT_TRUE(test::io::contains(message, "cut.ply"));
+  EXPECT_TRUE(
+      test::io::contains(message, "truncated: expected 10 vertices, file ends in vertex 5"));
   if (GetParam() != "ascii") {
-    EXPECT_TRUE(test::contains(message, "at byte offset " + std::to_string(bytes.size())));
+    EXPECT_TRUE(test::io::contains(message, "at byte offset " + std::to_string(bytes.size())));
   }
 }
 
@@ -208,8 +209,8 @@ TEST_P(PlyFormats, TruncatedElementBeforeVertexIsReported) {
   ply.value("uchar", 1);  // the file ends inside the second range_grid record
   write_file(dir_ / "grid.ply", ply.bytes());
   const std::string message = error_message([&] { read_points(dir_ / "grid.ply"); });
-  EXPECT_TRUE(test::contains(message, "truncated: expected 3 'range_grid' elements"));
-  EXPECT_TRUE(test::contains(message, "'range_grid' element 1"));
+  EXPECT_TRUE(test::io::contains(message, "truncated: expected 3 'range_grid' elements"));
+  EXPECT_TRUE(test::io::contains(message, "'range_grid' element 1"));
 }
 
 class PlyErrors : public ::testing::Test {
@@ -218,37 +219,38 @@ class PlyErrors : public ::testing::Test {
     write_file(dir_ / "bad.ply", bytes);
     return error_message([&] { read_points(dir_ / "bad.ply"); });
   }
-  TempDir dir_;
+  TempDir dir_{"io"};
 };
 
 TEST_F(PlyErrors, MissingMagic) {
   const std::string message = message_for("PLY\nformat ascii 1.0\nend_header\n");
-  EXPECT_TRUE(test::contains(message, "bad.ply"));
-  EXPECT_TRUE(test::contains(message, "missing ply magic"));
+  EXPECT_TRUE(test::io::contains(message, "bad.ply"));
+  EXPECT_TRUE(test::io::contains(message, "missing ply magic"));
 }
 
 TEST_F(PlyErrors, MalformedHeaderNamesTheLine) {
   const std::string message = message_for(
       "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty flot x\nend_header\n");
-  EXPECT_TRUE(test::contains(message, "malformed header at line 4"));
-  EXPECT_TRUE(test::contains(message, "'flot'"));
-  EXPECT_TRUE(test::contains(
+  EXPECT_TRUE(test::io::contains(message, "malformed header at line 4"));
+  EXPECT_TRUE(test::io::contains(message, "'flot'"));
+  EXPECT_TRUE(test::io::contains(
       message_for("ply\nformat ascii 1.0\nelement vertex many\nend_header\n"), "line 3"));
-  EXPECT_TRUE(test::contains(message_for("ply\nformat ascii 1.0\nproperty float x\nend_header\n"),
-                             "property before any element"));
   EXPECT_TRUE(
-      test::contains(message_for("ply\nformat text 1.0\nend_header\n"), "unknown format 'text'"));
-  EXPECT_TRUE(
-      test::contains(message_for("ply\nformat ascii 1.0\nelement vertex 0\n"), "no end_header"));
+      test::io::contains(message_for("ply\nformat ascii 1.0\nproperty float x\nend_header\n"),
+                         "property before any element"));
+  EXPECT_TRUE(test::io::contains(message_for("ply\nformat text 1.0\nend_header\n"),
+                                 "unknown format 'text'"));
+  EXPECT_TRUE(test::io::contains(message_for("ply\nformat ascii 1.0\nelement vertex 0\n"),
+                                 "no end_header"));
 }
 
 TEST_F(PlyErrors, NoVertexElementOrNoCoordinate) {
-  EXPECT_TRUE(test::contains(message_for("ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
-                             "no 'vertex' element"));
+  EXPECT_TRUE(test::io::contains(message_for("ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
+                                 "no 'vertex' element"));
   EXPECT_TRUE(
-      test::contains(message_for("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
-                                 "property float y\nend_header\n"),
-                     "no scalar property 'z'"));
+      test::io::contains(message_for("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
+                                     "property float y\nend_header\n"),
+                         "no scalar property 'z'"));
 }
 
 TEST_F(PlyErrors, AsciiBadNumberNamesTheLine) {
@@ -259,8 +261,8 @@ TEST_F(PlyErrors, AsciiBadNumberNamesTheLine) {
       .line("property float z");
   std::string bytes = ply.bytes() + "1 2 3\n4 five 6\n7 8 9\n";
   const std::string message = message_for(bytes);
-  EXPECT_TRUE(test::contains(message, "line " + std::to_string(ply.header_lines() + 2)));
-  EXPECT_TRUE(test::contains(message, "'five'"));
+  EXPECT_TRUE(test::io::contains(message, "line " + std::to_string(ply.header_lines() + 2)));
+  EXPECT_TRUE(test::io::contains(message, "'five'"));
 }
 
 TEST_F(PlyErrors, FaceIndexListLengthMustBeSane) {
@@ -271,7 +273,7 @@ TEST_F(PlyErrors, FaceIndexListLengthMustBeSane) {
       .line("property float y")
       .line("property float z");
   ply.value("char", -1);
-  EXPECT_TRUE(test::contains(message_for(ply.bytes()), "bad list length"));
+  EXPECT_TRUE(test::io::contains(message_for(ply.bytes()), "bad list length"));
 }
 
 class TextReader : public ::testing::Test {
@@ -284,7 +286,7 @@ class TextReader : public ::testing::Test {
     write_file(dir_ / name, text);
     return error_message([&] { read_points(dir_ / name); });
   }
-  TempDir dir_;
+  TempDir dir_{"io"};
 };
 
 TEST_F(TextReader, SeparatorsExtraColumnsCommentsAndBlankLines) {
@@ -319,12 +321,12 @@ TEST_F(TextReader, ParsesExactDoubles) {
 
 TEST_F(TextReader, BadLinesNameTheLineNumber) {
   std::string message = message_for("short.xyz", "# header\n1 2 3\n\n1 2\n");
-  EXPECT_TRUE(test::contains(message, "short.xyz"));
-  EXPECT_TRUE(test::contains(message, "line 4"));
+  EXPECT_TRUE(test::io::contains(message, "short.xyz"));
+  EXPECT_TRUE(test::io::contains(message, "line 4"));
   message = message_for("word.csv", "1,2,3\n1,x,3\n");
-  EXPECT_TRUE(test::contains(message, "line 2"));
-  EXPECT_TRUE(test::contains(message, "'x'"));
-  EXPECT_TRUE(test::contains(message_for("junk.txt", "1 2 3abc\n"), "line 1"));
+  EXPECT_TRUE(test::io::contains(message, "line 2"));
+  EXPECT_TRUE(test::io::contains(message, "'x'"));
+  EXPECT_TRUE(test::io::contains(message_for("junk.txt", "1 2 3abc\n"), "line 1"));
 }
 
 TEST_F(TextReader, NanAndInfAreDroppedAndCounted) {
@@ -341,14 +343,14 @@ TEST_F(TextReader, PtsCountLineIsSkipped) {
   EXPECT_EQ(cloud.positions, (Points{Vec3{1, 2, 3}, Vec3{4, 5, 6}}));
   EXPECT_EQ(cloud.points_in_file, 2u);
   // Only .pts files have a count line; elsewhere a lone number is an error.
-  EXPECT_TRUE(test::contains(message_for("count.xyz", "2\n1 2 3\n4 5 6\n"), "line 1"));
+  EXPECT_TRUE(test::io::contains(message_for("count.xyz", "2\n1 2 3\n4 5 6\n"), "line 1"));
 }
 
 TEST_F(TextReader, PtsHoppeRecords) {
   const PointCloud cloud = read(
       "cactus.pts", "# Created by ioa3d\nd 1 1 1\ns 1 1 1\ng 1 0 0\np 0.5 0.25 0.125\np 1 2 3\n");
   EXPECT_EQ(cloud.positions, (Points{Vec3{0.5, 0.25, 0.125}, Vec3{1, 2, 3}}));
-  EXPECT_TRUE(test::contains(message_for("tag.pts", "q 1 2 3\n"), "line 1"));
+  EXPECT_TRUE(test::io::contains(message_for("tag.pts", "q 1 2 3\n"), "line 1"));
 }
 
 TEST_F(TextReader, OnlyCommentsGiveAnEmptyCloud) {
@@ -373,41 +375,58 @@ TEST_F(TextReader, OffVerticesWithHeaderVariantsAndComments) {
 }
 
 TEST_F(TextReader, OffErrors) {
-  EXPECT_TRUE(test::contains(message_for("t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"),
-                             "truncated: expected 3 vertices, file ends in vertex 2"));
-  EXPECT_TRUE(test::contains(message_for("b.off", "OFF\n2 0 0\n0 0 0\n1 zero 0\n"), "line 4"));
-  EXPECT_TRUE(
-      test::contains(message_for("v.off", "4OFF\n1 0 0\n0 0 0 0\n"), "unsupported OFF variant"));
-  EXPECT_TRUE(test::contains(message_for("bin.off", "OFF BINARY\n"), "binary OFF"));
+  EXPECT_TRUE(test::io::contains(message_for("t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"),
+                                 "truncated: expected 3 vertices, file ends in vertex 2"));
+  EXPECT_TRUE(test::io::contains(message_for("b.off", "OFF\n2 0 0\n0 0 0\n1 zero 0\n"), "line 4"));
+  EXPECT_TRUE(test::io::contains(message_for("v.off", "4OFF\n1 0 0\n0 0 0 0\n"),
+                                 "unsupported OFF variant"));
+  EXPECT_TRUE(test::io::contains(message_for("bin.off", "OFF BINARY\n"), "binary OFF"));
 }
 
 class ReadPointsErrors : public ::testing::Test {
  protected:
-  TempDir dir_;
+  TempDir dir_{"io"};
 };
 
 TEST_F(ReadPointsErrors, EmptyFile) {
   write_file(dir_ / "empty.ply", "");
   const std::string message = error_message([&] { read_points(dir_ / "empty.ply"); });
-  EXPECT_TRUE(test::contains(message, "empty.ply"));
-  EXPECT_TRUE(test::contains(message, "file is empty"));
+  EXPECT_TRUE(test::io::contains(message, "empty.ply"));
+  EXPECT_TRUE(test::io::contains(message, "file is empty"));
 }
 
 TEST_F(ReadPointsErrors, MissingFile) {
   const std::string message = error_message([&] { read_points(dir_ / "absent.xyz"); });
-  EXPECT_TRUE(test::contains(message, "absent.xyz"));
-  EXPECT_TRUE(test::contains(message, "cannot open"));
+  EXPECT_TRUE(test::io::contains(message, "absent.xyz"));
+  EXPECT_TRUE(test::io::contains(message, "cannot open"));
 }
 
 TEST_F(ReadPointsErrors, UnknownExtensionListsSupportedOnes) {
   write_file(dir_ / "points.abc", "1 2 3\n");
   const std::string message = error_message([&] { read_points(dir_ / "points.abc"); });
-  EXPECT_TRUE(test::contains(message, "points.abc"));
-  EXPECT_TRUE(test::contains(message, "'.abc'"));
-  EXPECT_TRUE(test::contains(message, ".ply, .xyz, .pts, .txt, .csv, .off"));
+  EXPECT_TRUE(test::io::contains(message, "points.abc"));
+  EXPECT_TRUE(test::io::contains(message, "'.abc'"));
+  EXPECT_TRUE(test::io::contains(message, ".ply, .xyz, .pts, .txt, .csv, .off"));
   write_file(dir_ / "noext", "1 2 3\n");
   EXPECT_TRUE(
-      test::contains(error_message([&] { read_points(dir_ / "noext"); }), "no file extension"));
+      test::io::contains(error_message([&] { read_points(dir_ / "noext"); }), "no file extension"));
+}
+
+/// Files of the CGAL demo archive (skipped when the archive is not installed).
+TEST(RealFiles, CgalDemoPointSets) {
+  const std::vector<std::pair<std::string, std::size_t>> cases{
+      {"data/meshes/bunny00.off", 37706},
+      {"data/points_3/kitten.xyz", 5210},
+      {"data/points_3/b9_training.ply", 22300},  // binary little endian
+      {"data/points_3/hippo1.ply", 6104},
+  };
+  for (const auto& [file, points] : cases) {
+    const auto path = test::cgal_data_file(file);
+    if (!path) GTEST_SKIP() << file << " is not available";
+    const PointCloud cloud = read_points(*path);
+    EXPECT_EQ(cloud.positions.size(), points) << file;
+    EXPECT_EQ(cloud.dropped_nonfinite, 0u) << file;
+  }
 }
 
 }  // namespace
