@@ -37,8 +37,4 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
                                        const PrimarySurface& surface, const Tetrahedra& tets,
                                        const CrustParams& params, ExtractionStats* stats = nullptr);
 
-/// Turns every closed edge-connected component with negative signed volume inside out.
-/// Returns the number of components flipped.
-std::size_t orient_closed_components_outward(const std::vector<Vec3>& points, std::vector<Triangle>& triangles);
-
 }  // namespace crust

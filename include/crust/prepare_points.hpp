@@ -1,6 +1,7 @@
 // Input preparation: recentre in double on the bounding-box centre (huge georeferenced
 // offsets lose no precision), merge exact duplicates while remembering their file
-// indices, and reject sets that cannot be tetrahedronized.
+// indices, put the points in a spatial (Morton) order, and reject sets that cannot be
+// tetrahedronized.
 #pragma once
 
 #include <string>
@@ -13,7 +14,7 @@ namespace crust {
 
 struct PreparedPoints {
   Vec3 origin;                                 // add to positions for file coordinates
-  std::vector<Vec3> positions;                 // distinct points, recentred
+  std::vector<Vec3> positions;                 // distinct points, recentred, in Morton order
   std::vector<std::uint64_t> input_index;      // file index of each distinct point (first occurrence)
   std::vector<std::pair<std::uint64_t, PointId>> duplicates;  // (file index, point it merged into)
 };

@@ -2,11 +2,14 @@
 #include "crust/manifold_extraction.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <spdlog/spdlog.h>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <queue>
 
+#include "crust/mesh_orientation.hpp"
 #include "crust/pinched_vertices.hpp"
 #include "crust/voronoi.hpp"
 #include "edge_adjacency.hpp"
@@ -79,6 +82,7 @@ class Extractor {
   std::priority_queue<std::pair<double, FaceId>, std::vector<std::pair<double, FaceId>>, std::greater<>> queue;
   std::vector<std::pair<FaceId, int>> deferred;
   std::vector<Triangle> out;
+  mutable std::vector<std::pair<FaceId, Triangle>> options_;
 
   void build_point_triangles() {
     pt_offsets.assign(P.size() + 1, 0);
@@ -170,7 +174,8 @@ class Extractor {
     const std::uint32_t e = adj.tri_edges[t][j];
     auto [u, v] = adj.edge_ends[e];
     if (!traverses(oriented[t], u, v)) std::swap(u, v);  // t runs u -> v, the next runs v -> u
-    std::vector<std::pair<FaceId, Triangle>> options;
+    auto& options = options_;  // reused: choose() runs once per growth step
+    options.clear();
     for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) {
       const FaceId s = adj.tris[k];
       if (s == t || state[s] != kFree) continue;
@@ -293,8 +298,18 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
                                        const PrimarySurface& surface, const Tetrahedra& tets,
                                        const CrustParams& params, ExtractionStats* stats) {
   ExtractionStats local;
-  std::vector<Triangle> triangles = Extractor(points, normals, surface, tets, params).run(local);
+  auto t0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what) {
+    const auto now = std::chrono::steady_clock::now();
+    spdlog::debug("[manifold_extraction] {}: {:.3f} s", what, std::chrono::duration<double>(now - t0).count());
+    t0 = now;
+  };
+  Extractor extractor(points, normals, surface, tets, params);
+  lap("adjacency");
+  std::vector<Triangle> triangles = extractor.run(local);
+  lap("growth");
   local.pinched_triangles_removed = remove_pinched_fans(triangles, points.size());
+  lap("pinched fans");
   if (local.pinched_triangles_removed) {
     std::vector<std::uint8_t> used(points.size(), 0);
     for (const Triangle& t : triangles)
@@ -302,6 +317,7 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
     local.unused_points = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
   }
   if (params.orient_outward) local.flipped_components = orient_closed_components_outward(points, triangles);
+  lap("orientation");
   if (stats) *stats = local;
   return triangles;
 }

@@ -2,9 +2,11 @@
 #include "crust/prepare_points.hpp"
 
 #include <numeric>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include "crust/error.hpp"
+#include "crust/morton.hpp"
 
 namespace crust {
 
@@ -28,15 +30,22 @@ PreparedPoints prepare_points(const PointCloud& cloud, const std::string& source
     if (p.z != q.z) return p.z < q.z;
     return a < b;
   });
-  // Keep the first occurrence in file order; keep the survivors in file order too.
+  // Keep the first occurrence in file order.
   std::vector<PointId> representative(n);
   for (std::size_t k = 0; k < n; ++k)
     representative[order[k]] = (k > 0 && pos[order[k]] == pos[order[k - 1]]) ? representative[order[k - 1]] : order[k];
 
+  // The distinct points in Morton order: every later stage walks them (and the cells the
+  // Delaunay makes of them) with far fewer cache misses than in file order.
+  std::vector<std::uint64_t> code(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { code[i] = morton_code(pos[i], bounds); });
+  tbb::parallel_sort(order.begin(), order.end(),
+                     [&](PointId a, PointId b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+
   PreparedPoints out;
   out.origin = bounds.centre();
   std::vector<PointId> new_id(n, kNone);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const PointId i : order) {
     if (representative[i] != i) continue;
     new_id[i] = static_cast<PointId>(out.positions.size());
     out.positions.push_back(pos[i] - out.origin);

@@ -49,12 +49,16 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
     stage.count("dropped_nonfinite", static_cast<double>(cloud.dropped_nonfinite));
     stage.count("duplicates_merged", static_cast<double>(prepared.duplicates.size()));
     stage.count("points", static_cast<double>(prepared.positions.size()));
-    if (cloud.dropped_nonfinite)
-      spdlog::warn("{}: dropped {} points with NaN/Inf coordinates", source, cloud.dropped_nonfinite);
     if (!prepared.duplicates.empty())
       spdlog::warn("{}: merged {} exact duplicate points", source, prepared.duplicates.size());
   }
-  const std::vector<Triangle> triangles = crust_reconstruct(prepared.positions, config.crust, threads, report);
+  std::vector<Triangle> triangles;
+  try {
+    triangles = crust_reconstruct(prepared.positions, config.crust, threads, report);
+  } catch (const Error& e) {  // the core knows no file names: say which input is degenerate
+    if (e.kind() != Error::Kind::geometry) throw;
+    throw geometry_error(source + ": " + e.what());
+  }
   StageTimer stage(report, "assemble");
   Mesh mesh = assemble_mesh(prepared, triangles);
   stage.count("vertices", static_cast<double>(mesh.vertices.size()));
@@ -74,6 +78,9 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   report.output = output.string();
   if (!is_supported_mesh_format(output))
     throw Error(Error::Kind::usage, output.string() + ": unsupported output format (use .ply or .off)");
+  const std::filesystem::path output_dir = output.parent_path();
+  if (!output_dir.empty() && !std::filesystem::is_directory(output_dir))  // fail before the work, not after
+    throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
   PointCloud cloud;
   {
     StageTimer stage(report, "read");

@@ -3,56 +3,88 @@
 
 #include <algorithm>
 
+#include "crust/vertex_triangles.hpp"
+
 namespace crust {
 namespace {
 
-// Fan label of each triangle around one vertex v: triangles sharing an edge through v
-// (a second common vertex) belong to the same fan.
-std::vector<int> fan_labels(const std::vector<Triangle>& tris, const std::vector<FaceId>& around, PointId v) {
-  std::vector<int> label(around.size());
+// The two corners of triangle t other than v.
+std::array<PointId, 2> others(const Triangle& t, PointId v) {
+  return t[0] == v ? std::array{t[1], t[2]} : (t[1] == v ? std::array{t[2], t[0]} : std::array{t[0], t[1]});
+}
+
+// Marks for removal the triangles of every fan of v but the largest; triangles sharing an
+// edge through v (a second common corner) belong to one fan. Returns how many it marked.
+struct Scratch {
+  std::vector<FaceId> around;
+  std::vector<int> label, size;
+};
+
+std::size_t drop_small_fans(const std::vector<Triangle>& tris, const VertexTriangles& vt, PointId v,
+                            std::vector<std::uint8_t>& removed, Scratch& scratch) {
+  auto& around = scratch.around;
+  around.clear();
+  for (FaceId t : vt.of(v))
+    if (!removed[t]) around.push_back(t);
+  if (around.size() < 2) return 0;
+  auto& label = scratch.label;
+  label.resize(around.size());
   for (std::size_t i = 0; i < around.size(); ++i) label[i] = static_cast<int>(i);
   const auto find = [&](int x) {
     while (label[x] != x) x = label[x] = label[label[x]];
     return x;
   };
-  for (std::size_t i = 0; i < around.size(); ++i)
+  for (std::size_t i = 0; i < around.size(); ++i) {
+    const auto a = others(tris[around[i]], v);
     for (std::size_t j = i + 1; j < around.size(); ++j) {
-      bool share = false;
-      for (PointId a : tris[around[i]])
-        for (PointId b : tris[around[j]]) share |= a == b && a != v;
-      if (share) label[find(static_cast<int>(i))] = find(static_cast<int>(j));
+      const auto b = others(tris[around[j]], v);
+      if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1])
+        label[find(static_cast<int>(i))] = find(static_cast<int>(j));
     }
-  for (std::size_t i = 0; i < around.size(); ++i) label[i] = find(static_cast<int>(i));
-  return label;
+  }
+  auto& size = scratch.size;
+  size.assign(around.size(), 0);
+  for (std::size_t i = 0; i < around.size(); ++i) ++size[label[i] = find(static_cast<int>(i))];
+  const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  if (size[keep] == static_cast<int>(around.size())) return 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < around.size(); ++i)
+    if (label[i] != keep) removed[around[i]] = 1, ++n;
+  return n;
 }
 
 }  // namespace
 
 std::size_t remove_pinched_fans(std::vector<Triangle>& triangles, std::size_t vertex_count) {
-  std::size_t removed_total = 0;
-  for (int round = 0; round < 64; ++round) {
-    std::vector<std::vector<FaceId>> around(vertex_count);
-    for (FaceId t = 0; t < triangles.size(); ++t)
-      for (PointId p : triangles[t]) around[p].push_back(t);
-    std::vector<std::uint8_t> remove(triangles.size(), 0);
-    std::size_t removed = 0;
-    for (PointId v = 0; v < vertex_count; ++v) {
-      if (around[v].size() < 2) continue;
-      const std::vector<int> label = fan_labels(triangles, around[v], v);
-      std::vector<int> size(label.size(), 0);
-      for (int l : label) ++size[l];
-      const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
-      for (std::size_t i = 0; i < label.size(); ++i)
-        if (label[i] != keep && !remove[around[v][i]]) remove[around[v][i]] = 1, ++removed;
+  const VertexTriangles vt = vertex_triangles(triangles, vertex_count);
+  std::vector<std::uint8_t> removed(triangles.size(), 0);
+  std::vector<PointId> suspects(vertex_count);
+  for (PointId v = 0; v < vertex_count; ++v) suspects[v] = v;
+  std::size_t total = 0;
+  Scratch scratch;
+  while (!suspects.empty()) {
+    std::vector<PointId> next;
+    for (const PointId v : suspects) {
+      const std::size_t before = total;
+      total += drop_small_fans(triangles, vt, v, removed, scratch);
+      if (total == before) continue;
+      // Removing triangles may split the fans of their other corners.
+      for (FaceId t : vt.of(v))
+        if (removed[t])
+          for (PointId p : triangles[t])
+            if (p != v) next.push_back(p);
     }
-    if (removed == 0) break;
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    suspects = std::move(next);
+  }
+  if (total) {
     std::size_t out = 0;
     for (FaceId t = 0; t < triangles.size(); ++t)
-      if (!remove[t]) triangles[out++] = triangles[t];
+      if (!removed[t]) triangles[out++] = triangles[t];
     triangles.resize(out);
-    removed_total += removed;
   }
-  return removed_total;
+  return total;
 }
 
 }  // namespace crust

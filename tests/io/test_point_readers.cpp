@@ -90,8 +90,11 @@ TEST_P(PlyFormats, ReadsFloatCoordinates) {
   const PointCloud cloud = read_points(dir_ / "p.ply");
   ASSERT_EQ(cloud.positions.size(), 3u);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3 expected{double(float(points[i].x)), double(float(points[i].y)),
-                        double(float(points[i].z))};
+    // The float nearest to each coordinate (through a volatile: GCC 12 at -O3 folds
+    // double(float(x)) back to x here).
+    volatile float fx = static_cast<float>(points[i].x), fy = static_cast<float>(points[i].y),
+                   fz = static_cast<float>(points[i].z);
+    const Vec3 expected{fx, fy, fz};
     EXPECT_EQ(cloud.positions[i], expected) << i;
   }
   EXPECT_EQ(cloud.input_index, (Indices{0, 1, 2}));

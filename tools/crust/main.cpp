@@ -57,13 +57,13 @@ int main(int argc, char** argv) {
   reconstruct->add_option("-c,--config", rec.config_file, "TOML configuration file");
   reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
   reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
-  reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::NonNegativeNumber);
+  reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
 
   ReconstructArgs job;
   auto* run = app.add_subcommand("run", "run a job file: its inputs, output pattern and parameters");
   run->add_option("JOB", job.config_file, "job file (TOML)")->required();
   run->add_option("--set", job.overrides, "override one key: key=value (repeatable)");
-  run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::NonNegativeNumber);
+  run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
 
   auto* config = app.add_subcommand("config", "show configuration keys");
   bool defaults = false;

@@ -1,8 +1,9 @@
-// Turns closed components with negative volume inside out, so closed surfaces face outwards.
+// Turns closed components with negative volume inside out.
+#include "crust/mesh_orientation.hpp"
+
 #include <numeric>
 
-#include "crust/manifold_extraction.hpp"
-#include "edge_adjacency.hpp"
+#include "crust/vertex_triangles.hpp"
 
 namespace crust {
 namespace {
@@ -15,17 +16,23 @@ FaceId find_root(std::vector<FaceId>& parent, FaceId x) {
 }  // namespace
 
 std::size_t orient_closed_components_outward(const std::vector<Vec3>& points, std::vector<Triangle>& triangles) {
-  const detail::EdgeAdjacency adj = detail::build_edge_adjacency(triangles);
+  const VertexTriangles vt = vertex_triangles(triangles, points.size());
   std::vector<FaceId> parent(triangles.size());
   std::iota(parent.begin(), parent.end(), FaceId{0});
   std::vector<std::uint8_t> open(triangles.size(), 0);
-  for (std::size_t e = 0; e < adj.edge_count(); ++e) {
-    const std::size_t n = adj.offsets[e + 1] - adj.offsets[e];
-    for (std::size_t k = adj.offsets[e] + 1; k < adj.offsets[e + 1]; ++k)
-      parent[find_root(parent, adj.tris[k])] = find_root(parent, adj.tris[adj.offsets[e]]);
-    if (n != 2)
-      for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) open[adj.tris[k]] = 1;
-  }
+  for (FaceId t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+      int sharing = 0;
+      for (FaceId s : vt.of(a)) {
+        if (s == t) continue;
+        const Triangle& o = triangles[s];
+        if (o[0] != b && o[1] != b && o[2] != b) continue;
+        ++sharing;
+        parent[find_root(parent, s)] = find_root(parent, t);
+      }
+      if (sharing != 1) open[t] = 1;
+    }
   std::vector<double> volume(triangles.size(), 0.0);
   std::vector<std::uint8_t> component_open(triangles.size(), 0);
   for (FaceId t = 0; t < triangles.size(); ++t) {
