@@ -15,7 +15,7 @@ namespace crust {
 /// A face shared by two cells is tested once and carries the same bit in both cells.
 using FaceMarks = std::vector<std::uint8_t>;
 
-/// The test at one vertex p (normal n) for a face with dual Voronoi edge w1-w2: the interval
+/// The test at one vertex p (unit normal n) for a face with dual Voronoi edge w1-w2: the interval
 /// of angles <(w1 - p, n), <(w2 - p, n)> intersects [pi/2 - theta, pi/2 + theta].
 bool edge_crosses_band(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& w2, double theta);
 

@@ -2,7 +2,6 @@
 #include "crust/voronoi_filter.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -11,15 +10,36 @@
 
 namespace crust {
 
+namespace {
+
+// cos of the angle between w - p and the unit normal n (1 when w == p).
+double cos_to(const Vec3& p, const Vec3& n, const Vec3& w) {
+  const Vec3 d = w - p;
+  const double len = norm(d);
+  return len > 0 ? dot(d, n) / len : 1.0;
+}
+
+bool edge_test(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& w2, double sin_theta) {
+  const double ca = cos_to(p, n, w1), cb = cos_to(p, n, w2);
+  return std::fmin(ca, cb) <= sin_theta && std::fmax(ca, cb) >= -sin_theta;
+}
+
+bool ray_test(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& outward, double sin_theta) {
+  const Vec3 n_out = dot(n, outward) < 0 ? -n : n;
+  return -cos_to(p, n_out, w1) > -sin_theta;  // <(p - w1, n_out) < pi/2 + theta
+}
+
+}  // namespace
+
+// With a = <(w1 - p, n) and b = <(w2 - p, n): max(a, b) >= pi/2 - theta and
+// min(a, b) <= pi/2 + theta, i.e. min(cos a, cos b) <= sin theta and
+// max(cos a, cos b) >= -sin theta. No acos in the inner loop.
 bool edge_crosses_band(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& w2, double theta) {
-  const double a = angle_between(w1 - p, n), b = angle_between(w2 - p, n);
-  const double half = std::numbers::pi / 2;
-  return std::fmax(a, b) >= half - theta && std::fmin(a, b) <= half + theta;
+  return edge_test(p, n, w1, w2, std::sin(theta));
 }
 
 bool ray_crosses_band(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& outward, double theta) {
-  const Vec3 n_out = dot(n, outward) < 0 ? -n : n;
-  return angle_between(p - w1, n_out) < std::numbers::pi / 2 + theta;
+  return ray_test(p, n, w1, outward, std::sin(theta));
 }
 
 int mirror_index(const Tetrahedra& tets, CellId c, CellId d) {
@@ -31,6 +51,7 @@ int mirror_index(const Tetrahedra& tets, CellId c, CellId d) {
 FaceMarks mark_surface_faces(const std::vector<Vec3>& points, const Tetrahedra& tets,
                              const std::vector<Vec3>& centres, const std::vector<Vec3>& normals,
                              double theta) {
+  const double sin_theta = std::sin(theta);
   FaceMarks owned(tets.size(), 0);
   // Pass 1: each face is tested by its owner (the cell with the smaller id, or the only cell).
   tbb::parallel_for(tbb::blocked_range<CellId>(0, static_cast<CellId>(tets.size()), 4096), [&](const auto& r) {
@@ -44,8 +65,8 @@ FaceMarks mark_surface_faces(const std::vector<Vec3>& points, const Tetrahedra& 
         bool marked = true;
         for (int k = 0; k < 3 && marked; ++k) {
           const PointId p = f[k];
-          marked = d == kNone ? ray_crosses_band(points[p], normals[p], centres[c], outward, theta)
-                              : edge_crosses_band(points[p], normals[p], centres[c], centres[d], theta);
+          marked = d == kNone ? ray_test(points[p], normals[p], centres[c], outward, sin_theta)
+                              : edge_test(points[p], normals[p], centres[c], centres[d], sin_theta);
         }
         if (marked) mask |= std::uint8_t(1u << i);
       }

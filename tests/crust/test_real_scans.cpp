@@ -50,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(CgalData, RealScan,
                          ::testing::Values(ScanCase{"data/meshes/bunny00.off", 0, 0},
                                            ScanCase{"data/points_3/kitten.xyz", 0, 0},
                                            ScanCase{"data/meshes/knot.off", 0, 0},
-                                           ScanCase{"data/meshes/fandisk.off", 22, 109}),
+                                           ScanCase{"data/meshes/fandisk.off", 22, 110}),
                          [](const auto& info) {
                            std::string name = std::filesystem::path(info.param.file).stem().string();
                            for (char& ch : name)

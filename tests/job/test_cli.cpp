@@ -4,7 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <set>

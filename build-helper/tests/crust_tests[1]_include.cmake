@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-helper/tests/crust_tests[1]_tests.cmake")
-  include("/work/main/build-helper/tests/crust_tests[1]_tests.cmake")
-else()
-  add_test(crust_tests_NOT_BUILT crust_tests_NOT_BUILT)
-endif()
