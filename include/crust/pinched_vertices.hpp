@@ -12,7 +12,9 @@ namespace crust {
 
 /// Removes, at every pinched vertex, the triangles of all fans but the largest, until no
 /// vertex is pinched (removing triangles can split a neighbour's fan). Returns the number
-/// of triangles removed. Assumes no edge has more than two triangles.
-std::size_t remove_pinched_fans(std::vector<Triangle>& triangles, std::size_t vertex_count);
+/// of triangles removed. Assumes no edge has more than two triangles. With `suspects`, only
+/// those vertices (and the neighbours of removed triangles) are examined.
+std::size_t remove_pinched_fans(std::vector<Triangle>& triangles, std::size_t vertex_count,
+                                const std::vector<PointId>* suspects = nullptr);
 
 }  // namespace crust

@@ -7,7 +7,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
-#include <spdlog/spdlog.h>
+#include <algorithm>
 
 #include "crust/error.hpp"
 
@@ -39,14 +39,23 @@ void check_dimension(int dimension, std::size_t points) {
   throw geometry_error("fewer than 4 distinct points");
 }
 
+// Cell ids follow the cells' smallest point id (a counting sort): the points are in
+// Morton order, so cells that are near in space get near ids and every later pass over
+// cells, faces and triangles walks memory mostly in order.
 template <class Dt>
-Tetrahedra export_cells(Dt& dt, DelaunayStats* stats) {
-  CellId next = 0;
+Tetrahedra export_cells(Dt& dt, std::size_t point_count, DelaunayStats* stats) {
+  const auto min_vertex = [](auto c) {
+    return std::min({c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()});
+  };
+  std::vector<CellId> first(point_count + 1, 0);
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) ++first[min_vertex(c) + 1];
+  for (std::size_t p = 0; p < point_count; ++p) first[p + 1] += first[p];
+  const CellId count = first[point_count];
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
-    c->info() = dt.is_infinite(c) ? kNone : next++;
+    c->info() = dt.is_infinite(c) ? kNone : first[min_vertex(c)]++;
   Tetrahedra tets;
-  tets.vertices.resize(next);
-  tets.neighbours.resize(next);
+  tets.vertices.resize(count);
+  tets.neighbours.resize(count);
   std::size_t hull = 0;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     const CellId id = c->info();
@@ -57,7 +66,7 @@ Tetrahedra export_cells(Dt& dt, DelaunayStats* stats) {
     }
   }
   if (stats) {
-    stats->cells = next;
+    stats->cells = count;
     stats->hull_faces = hull;
   }
   return tets;
@@ -73,7 +82,7 @@ Tetrahedra build(const std::vector<Vec3>& points, DelaunayStats* stats, LockArgs
     check_dimension(dt.dimension(), points.size());
     if (dt.number_of_vertices() != points.size())
       throw geometry_error("the Delaunay tetrahedronization lost points (duplicates were not merged)");
-    tets = export_cells(dt, stats);
+    tets = export_cells(dt, points.size(), stats);
   }  // the CGAL triangulation is released here, before the next stages allocate
   return tets;
 }

@@ -1,12 +1,11 @@
 // Edges of a triangle soup: edge ids per triangle corner and the triangles of each edge.
 #pragma once
 
-#include <algorithm>
 #include <array>
-#include <tbb/parallel_sort.h>
 #include <vector>
 
 #include "crust/types.hpp"
+#include "crust/vertex_triangles.hpp"
 
 namespace crust::detail {
 
@@ -19,32 +18,31 @@ struct EdgeAdjacency {
   std::size_t edge_count() const { return edge_ends.size(); }
 };
 
-inline EdgeAdjacency build_edge_adjacency(const std::vector<Triangle>& triangles) {
-  struct Rec { PointId a, b; FaceId t; std::uint32_t k; };
-  std::vector<Rec> recs;
-  recs.reserve(triangles.size() * 3);
-  for (FaceId t = 0; t < triangles.size(); ++t)
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      recs.push_back({a, b, t, k});
-    }
-  tbb::parallel_sort(recs.begin(), recs.end(), [](const Rec& x, const Rec& y) {
-    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.t < y.t);
-  });
+/// Linear in the triangles: an edge's triangles are found among the triangles of one end.
+inline EdgeAdjacency build_edge_adjacency(const std::vector<Triangle>& triangles, const VertexTriangles& vt) {
   EdgeAdjacency adj;
-  adj.tri_edges.resize(triangles.size());
-  adj.tris.resize(recs.size());
-  for (std::size_t i = 0; i < recs.size(); ++i) {
-    if (i == 0 || recs[i].a != recs[i - 1].a || recs[i].b != recs[i - 1].b) {
-      adj.edge_ends.push_back({recs[i].a, recs[i].b});
-      adj.offsets.push_back(i);
+  adj.tri_edges.assign(triangles.size(), {kNone, kNone, kNone});
+  adj.tris.reserve(triangles.size() * 3);
+  for (FaceId t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      if (adj.tri_edges[t][k] != kNone) continue;
+      const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+      const auto e = static_cast<std::uint32_t>(adj.edge_ends.size());
+      adj.edge_ends.push_back({std::min(a, b), std::max(a, b)});
+      adj.offsets.push_back(adj.tris.size());
+      for (const FaceId s : vt.of(a)) {
+        const Triangle& o = triangles[s];
+        for (int j = 0; j < 3; ++j) {
+          const PointId x = o[j], y = o[(j + 1) % 3];
+          if ((x == a && y == b) || (x == b && y == a)) {
+            adj.tri_edges[s][j] = e;
+            adj.tris.push_back(s);
+            break;
+          }
+        }
+      }
     }
-    const auto e = static_cast<std::uint32_t>(adj.edge_ends.size() - 1);
-    adj.tri_edges[recs[i].t][recs[i].k] = e;
-    adj.tris[i] = recs[i].t;
-  }
-  adj.offsets.push_back(recs.size());
+  adj.offsets.push_back(adj.tris.size());
   return adj;
 }
 

@@ -7,9 +7,8 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <queue>
+#include <tbb/parallel_for.h>
 
-#include "crust/mesh_orientation.hpp"
 #include "crust/pinched_vertices.hpp"
 #include "crust/voronoi.hpp"
 #include "edge_adjacency.hpp"
@@ -33,6 +32,41 @@ PointId apex(const Triangle& t, PointId u, PointId v) {
   return kNone;
 }
 
+// The growth queue: the thesis orders triangles by the angle to the triangle they were
+// reached from. A binary heap over millions of triangles is dominated by cache misses;
+// buckets of 2 sin(angle / 2) (0.1 degree wide near 0) with FIFO order inside a bucket keep
+// the order that matters (flat continuations first) at O(1) per operation.
+class BucketQueue {
+ public:
+  static constexpr int kBuckets = 2048;
+  void push(double one_minus_cos, FaceId t) {
+    const double key = std::sqrt(std::fmax(0.0, 2.0 * one_minus_cos));  // 2 sin(angle/2) in [0, 2]
+    const int b = std::min(kBuckets - 1, static_cast<int>(key * (kBuckets / 2)));
+    buckets_[b].items.push_back(t);
+    if (b < cursor_) cursor_ = b;
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  FaceId pop() {
+    while (buckets_[cursor_].head == buckets_[cursor_].items.size()) {
+      buckets_[cursor_].items.clear();
+      buckets_[cursor_].head = 0;
+      ++cursor_;
+    }
+    --size_;
+    return buckets_[cursor_].items[buckets_[cursor_].head++];
+  }
+
+ private:
+  struct Bucket {
+    std::vector<FaceId> items;
+    std::size_t head = 0;
+  };
+  std::array<Bucket, kBuckets> buckets_{};
+  int cursor_ = 0;
+  std::size_t size_ = 0;
+};
+
 struct Choice {
   FaceId face = kNone;
   Triangle oriented{};
@@ -43,11 +77,16 @@ class Extractor {
  public:
   Extractor(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, const PrimarySurface& s,
             const Tetrahedra& tets, const CrustParams& params)
-      : P(points), N(normals), S(s), T(tets), prm(params), adj(detail::build_edge_adjacency(s.triangles)),
+      : P(points), N(normals), S(s), T(tets), prm(params), vt(vertex_triangles(s.triangles, points.size())),
+        adj(detail::build_edge_adjacency(s.triangles, vt)),
         oriented(s.triangles.size()), state(s.triangles.size(), kFree), edge_count(adj.edge_count(), 0),
         edge_first(adj.edge_count(), kNone), used(points.size(), 0),
-        cos_max(std::cos(params.max_normal_angle_deg * std::numbers::pi / 180.0)) {
-    build_point_triangles();
+        unit(s.triangles.size()), cos_max(std::cos(params.max_normal_angle_deg * std::numbers::pi / 180.0)),
+        comp(s.triangles.size(), 0) {
+    tbb::parallel_for(std::size_t{0}, s.triangles.size(), [&](std::size_t t) {
+      const Vec3 n = normalized(raw_normal(P, S.triangles[t]));
+      unit[t] = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
+    });
   }
 
   std::vector<Triangle> run(ExtractionStats& stats) {
@@ -61,8 +100,15 @@ class Extractor {
         grow(stats);
       }
     for (PointId p = 0; p < P.size(); ++p) stats.unused_points += !used[p];
-    return std::move(out);
+    if (prm.orient_outward) stats.flipped_components = orient_closed_components();
+    std::vector<Triangle> triangles;
+    triangles.reserve(accepted.size());
+    for (const FaceId s : accepted) triangles.push_back(oriented[s]);
+    return triangles;
   }
+
+  /// Apex points of the pinches: the only points that can end with several fans.
+  const std::vector<PointId>& pinch_points() const { return pinched; }
 
  private:
   const std::vector<Vec3>& P;
@@ -70,36 +116,27 @@ class Extractor {
   const PrimarySurface& S;
   const Tetrahedra& T;
   const CrustParams& prm;
+  VertexTriangles vt;  // candidate triangles of each point
   EdgeAdjacency adj;
   std::vector<Triangle> oriented;
   std::vector<std::uint8_t> state;
   std::vector<std::uint8_t> edge_count;
   std::vector<FaceId> edge_first;
   std::vector<std::uint8_t> used;
-  std::vector<std::size_t> pt_offsets;
-  std::vector<FaceId> pt_tris;
+  std::vector<std::array<float, 3>> unit;  // unit normal of each candidate as listed in S
   double cos_max;
-  std::priority_queue<std::pair<double, FaceId>, std::vector<std::pair<double, FaceId>>, std::greater<>> queue;
+  BucketQueue queue;
   std::vector<std::pair<FaceId, int>> deferred;
-  std::vector<Triangle> out;
+  std::vector<FaceId> accepted;     // extracted candidates, in order
+  std::vector<std::uint32_t> comp;  // component label of each extracted candidate
+  std::vector<std::uint32_t> comp_parent;
+  std::vector<PointId> pinched;
   mutable std::vector<std::pair<FaceId, Triangle>> options_;
-
-  void build_point_triangles() {
-    pt_offsets.assign(P.size() + 1, 0);
-    for (const auto& t : S.triangles)
-      for (PointId p : t) ++pt_offsets[p + 1];
-    for (std::size_t i = 0; i < P.size(); ++i) pt_offsets[i + 1] += pt_offsets[i];
-    pt_tris.resize(pt_offsets.back());
-    std::vector<std::size_t> fill(pt_offsets.begin(), pt_offsets.end() - 1);
-    for (FaceId t = 0; t < S.triangles.size(); ++t)
-      for (PointId p : S.triangles[t]) pt_tris[fill[p]++] = t;
-  }
 
   std::size_t edge_degree(std::uint32_t e) const { return adj.offsets[e + 1] - adj.offsets[e]; }
 
   FaceId find_start(PointId p, bool strict) const {
-    for (std::size_t k = pt_offsets[p]; k < pt_offsets[p + 1]; ++k) {
-      const FaceId t = pt_tris[k];
+    for (const FaceId t : vt.of(p)) {
       if (state[t] != kFree) continue;
       bool ok = true;
       for (int j = 0; j < 3 && ok; ++j) {
@@ -135,9 +172,14 @@ class Extractor {
     return true;
   }
 
-  double cos_angle(const Triangle& a, const Triangle& b) const {
-    const Vec3 na = normalized(raw_normal(P, a)), nb = normalized(raw_normal(P, b));
-    return dot(na, nb);
+  // Unit normal of candidate s in the orientation `ts` (cached per candidate).
+  Vec3 normal_of(FaceId s, const Triangle& ts) const {
+    const auto& n = unit[s];
+    const double sign = traverses(S.triangles[s], ts[0], ts[1]) ? 1.0 : -1.0;
+    return {sign * n[0], sign * n[1], sign * n[2]};
+  }
+  double cos_angle(FaceId a, const Triangle& ta, FaceId b, const Triangle& tb) const {
+    return dot(normal_of(a, ta), normal_of(b, tb));
   }
 
   std::optional<FaceId> walk_first_tetrahedron(FaceId t, PointId u, PointId v, std::uint32_t e,
@@ -180,14 +222,16 @@ class Extractor {
       const FaceId s = adj.tris[k];
       if (s == t || state[s] != kFree) continue;
       const Triangle ts{v, u, apex(S.triangles[s], u, v)};
-      if (cos_angle(oriented[t], ts) < cos_max || !valid(s, ts, e)) continue;
+      if (cos_angle(t, oriented[t], s, ts) < cos_max || !valid(s, ts, e)) continue;
       options.emplace_back(s, ts);
     }
     if (options.empty()) return {};
     std::size_t best = 0;
     if (prm.extraction_rule == ExtractionRule::smallest_angle) {
       for (std::size_t i = 1; i < options.size(); ++i)
-        if (cos_angle(oriented[t], options[i].second) > cos_angle(oriented[t], options[best].second)) best = i;
+        if (cos_angle(t, oriented[t], options[i].first, options[i].second) >
+            cos_angle(t, oriented[t], options[best].first, options[best].second))
+          best = i;
     } else {
       std::optional<FaceId> walked;
       if (prm.extraction_rule == ExtractionRule::first_tetrahedron) walked = walk_first_tetrahedron(t, u, v, e, options);
@@ -218,24 +262,57 @@ class Extractor {
     return false;
   }
 
+  std::uint32_t find_comp(std::uint32_t c) {
+    while (comp_parent[c] != c) c = comp_parent[c] = comp_parent[comp_parent[c]];
+    return c;
+  }
+
   void accept(FaceId s, const Triangle& ts, FaceId from) {
     state[s] = kManifold;
     oriented[s] = ts;
+    std::uint32_t c;
+    if (from == kNone) {
+      c = static_cast<std::uint32_t>(comp_parent.size());
+      comp_parent.push_back(c);
+    } else {
+      c = find_comp(comp[from]);
+    }
+    comp[s] = c;
     for (int j = 0; j < 3; ++j) {
       const std::uint32_t e = adj.tri_edges[s][j];
       if (edge_count[e]++ == 0) edge_first[e] = s;
+      else comp_parent[find_comp(comp[edge_first[e]])] = find_comp(c);  // two regions meet
       used[ts[j]] = 1;
     }
-    out.push_back(ts);
-    queue.emplace(from == kNone ? 0.0 : 1.0 - cos_angle(oriented[from], ts), s);
+    accepted.push_back(s);
+    queue.push(from == kNone ? 0.0 : 1.0 - cos_angle(from, oriented[from], s, ts), s);
   }
 
   void drain() {
     while (!queue.empty()) {
-      const FaceId t = queue.top().second;
-      queue.pop();
+      const FaceId t = queue.pop();
       for (int j = 0; j < 3; ++j) extend(t, j);
     }
+  }
+
+  // Closed components (no edge with a single triangle) with negative signed volume are
+  // turned inside out. Returns how many were.
+  std::size_t orient_closed_components() {
+    std::vector<std::uint8_t> open(comp_parent.size(), 0);
+    std::vector<double> volume(comp_parent.size(), 0.0);
+    for (std::size_t e = 0; e < adj.edge_count(); ++e)
+      if (edge_count[e] == 1) open[find_comp(comp[edge_first[e]])] = 1;
+    for (const FaceId s : accepted) {
+      const Triangle& t = oriented[s];
+      volume[find_comp(comp[s])] += dot(P[t[0]], cross(P[t[1]], P[t[2]]));
+    }
+    std::size_t flipped = 0;
+    for (std::uint32_t c = 0; c < comp_parent.size(); ++c) flipped += find_comp(c) == c && !open[c] && volume[c] < 0;
+    for (const FaceId s : accepted) {
+      const std::uint32_t c = find_comp(comp[s]);
+      if (!open[c] && volume[c] < 0) std::swap(oriented[s][1], oriented[s][2]);
+    }
+    return flipped;
   }
 
   // Tries to continue the manifold over edge j of t. A choice whose apex would pinch a
@@ -270,6 +347,7 @@ class Extractor {
         if (extend(t, j, true)) {
           progress = true;
           ++stats.pinches;
+          pinched.push_back(oriented[accepted.back()][2]);
           drain();
           break;
         }
@@ -307,8 +385,8 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
   Extractor extractor(points, normals, surface, tets, params);
   lap("adjacency");
   std::vector<Triangle> triangles = extractor.run(local);
-  lap("growth");
-  local.pinched_triangles_removed = remove_pinched_fans(triangles, points.size());
+  lap("growth and orientation");
+  local.pinched_triangles_removed = remove_pinched_fans(triangles, points.size(), &extractor.pinch_points());
   lap("pinched fans");
   if (local.pinched_triangles_removed) {
     std::vector<std::uint8_t> used(points.size(), 0);
@@ -316,8 +394,6 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
       for (PointId p : t) used[p] = 1;
     local.unused_points = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
   }
-  if (params.orient_outward) local.flipped_components = orient_closed_components_outward(points, triangles);
-  lap("orientation");
   if (stats) *stats = local;
   return triangles;
 }

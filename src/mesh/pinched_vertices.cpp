@@ -55,11 +55,18 @@ std::size_t drop_small_fans(const std::vector<Triangle>& tris, const VertexTrian
 
 }  // namespace
 
-std::size_t remove_pinched_fans(std::vector<Triangle>& triangles, std::size_t vertex_count) {
+std::size_t remove_pinched_fans(std::vector<Triangle>& triangles, std::size_t vertex_count,
+                                const std::vector<PointId>* only) {
+  if (only && only->empty()) return 0;
   const VertexTriangles vt = vertex_triangles(triangles, vertex_count);
   std::vector<std::uint8_t> removed(triangles.size(), 0);
-  std::vector<PointId> suspects(vertex_count);
-  for (PointId v = 0; v < vertex_count; ++v) suspects[v] = v;
+  std::vector<PointId> suspects;
+  if (only) {
+    suspects = *only;
+  } else {
+    suspects.resize(vertex_count);
+    for (PointId v = 0; v < vertex_count; ++v) suspects[v] = v;
+  }
   std::size_t total = 0;
   Scratch scratch;
   while (!suspects.empty()) {

@@ -45,12 +45,12 @@ TEST_P(RealScan, OneManifoldComponentThroughEveryPoint) {
 }
 
 // Measured 2026-12-12 (defaults, before repair): bunny00, kitten, knot closed; fandisk's
-// sharp edges leave 22 small holes.
+// sharp edges leave 21 small holes.
 INSTANTIATE_TEST_SUITE_P(CgalData, RealScan,
                          ::testing::Values(ScanCase{"data/meshes/bunny00.off", 0, 0},
                                            ScanCase{"data/points_3/kitten.xyz", 0, 0},
                                            ScanCase{"data/meshes/knot.off", 0, 0},
-                                           ScanCase{"data/meshes/fandisk.off", 22, 110}),
+                                           ScanCase{"data/meshes/fandisk.off", 21, 108}),
                          [](const auto& info) {
                            std::string name = std::filesystem::path(info.param.file).stem().string();
                            for (char& ch : name)

@@ -2,6 +2,8 @@
 //   0 success, 1 bad input or failure (one clear error line), 2 wrong usage.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <unistd.h>
 #include <iostream>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -37,9 +39,20 @@ int run_reconstruct(const ReconstructArgs& a) {
   return 0;
 }
 
+// Big arrays (CGAL's cells, ours) are touched once each; with 4 KiB pages the page faults
+// cost a quarter of the run here. glibc backs malloc with transparent huge pages when its
+// tunable is set, which only works from process start: re-execute once with it set.
+void ensure_huge_pages(char** argv) {
+  if (std::getenv("CRUST_NO_HUGEPAGES") || std::getenv("GLIBC_TUNABLES")) return;
+  ::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+  ::execv("/proc/self/exe", argv);  // returns only on failure: then go on without
+  ::unsetenv("GLIBC_TUNABLES");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  ensure_huge_pages(argv);
   auto logger = spdlog::stderr_color_mt("crust");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%H:%M:%S %^%l%$ %v");
