@@ -8,7 +8,7 @@ enum class NormalMethod { pole, average };
 enum class ExtractionRule { shortest_edge, smallest_angle, first_tetrahedron };
 
 struct CrustParams {
-  DelaunayMode delaunay = DelaunayMode::automatic;  // auto: sequential (measured faster here)
+  DelaunayMode delaunay = DelaunayMode::automatic;  // auto: parallel from 4 threads on
   NormalMethod normals = NormalMethod::average;     // 8.4 average normals, or 8.3 pole vectors
   double theta_deg = 22.5;                          // 4.4 Voronoi filtering angle
   bool prefilter = true;                            // 8.7 tetrahedra prefiltering

@@ -93,7 +93,9 @@ Tetrahedra delaunay_tetrahedralize(const std::vector<Vec3>& points, DelaunayMode
                                    DelaunayStats* stats) {
   if (points.size() < 4)
     throw geometry_error("fewer than 4 distinct points (" + std::to_string(points.size()) + ")");
-  bool parallel = mode == DelaunayMode::parallel && threads > 1;
+  // auto: parallel from 4 threads on. On 2 cores the parallel build gains ~10% on an idle
+  // machine and loses ~75% when another process takes a core (docs/BENCHMARKS.md).
+  bool parallel = threads > 1 && (mode == DelaunayMode::parallel || (mode == DelaunayMode::automatic && threads >= 4));
 #ifndef CGAL_LINKED_WITH_TBB
   parallel = false;
 #endif

@@ -157,7 +157,7 @@ const std::vector<KeyDecl>& declarations() {
                [](Config& c) -> DelaunayMode& { return c.crust.delaunay; },
                {{"auto", DelaunayMode::automatic}, {"sequential", DelaunayMode::sequential},
                 {"parallel", DelaunayMode::parallel}},
-               "Delaunay build: auto (sequential, measured faster on 2 cores), sequential, or parallel (TBB, lock grid)"),
+               "Delaunay build: auto (parallel from 4 threads on), sequential, or parallel (TBB, lock grid)"),
       enum_key<NormalMethod>("crust.normals",
                [](Config& c) -> NormalMethod& { return c.crust.normals; },
                {{"average", NormalMethod::average}, {"pole", NormalMethod::pole}},
