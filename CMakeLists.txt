@@ -14,8 +14,15 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+# Warnings for our code. GCC 12 reports a bogus -Wrestrict inside libstdc++ for
+# `"literal" + std::string` (GCC bug 105329); it is switched off for that compiler only.
+set(CRUST_WARNINGS -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND CRUST_WARNINGS -Wno-restrict)
+endif()
+
 option(CRUST_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CRUST_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 # --- dependencies (all Debian packages, see tools/setup) --------------------
 find_package(TBB CONFIG REQUIRED COMPONENTS tbb tbbmalloc)
@@ -36,7 +43,7 @@ file(GLOB_RECURSE CRUST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cp
 add_library(crust_core STATIC ${CRUST_SOURCES})
 target_include_directories(crust_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                       PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(crust_core PRIVATE -Wall -Wextra)
+target_compile_options(crust_core PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust_core
   PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
   PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus)
@@ -46,7 +53,7 @@ endif()
 
 # --- the command line -------------------------------------------------------
 add_executable(crust ${PROJECT_SOURCE_DIR}/tools/crust/main.cpp)
-target_compile_options(crust PRIVATE -Wall -Wextra)
+target_compile_options(crust PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust PRIVATE crust_core)
 if(TARGET CLI11::CLI11)
   target_link_libraries(crust PRIVATE CLI11::CLI11)
@@ -56,8 +63,4 @@ endif()
 if(CRUST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-
-if(CRUST_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
 endif()

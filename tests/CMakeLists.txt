@@ -4,7 +4,7 @@ include(GoogleTest)
 file(GLOB_RECURSE CRUST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(crust_tests ${CRUST_TEST_SOURCES})
 target_include_directories(crust_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(crust_tests PRIVATE -Wall -Wextra)
+target_compile_options(crust_tests PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust_tests PRIVATE crust_core GTest::gtest GTest::gtest_main)
 # Paths the tests need: the CLI binary and the extracted CGAL example data.
 target_compile_definitions(crust_tests PRIVATE

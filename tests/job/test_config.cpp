@@ -24,14 +24,12 @@ std::string error_of(auto&& f) {
 TEST(Config, DefaultsDocumentEveryKeyAndParseBack) {
   const std::string text = defaults_as_toml();
   for (const auto& key : config_keys()) {
-    // (std::string::append rather than operator+: GCC 12 warns falsely on the latter here)
     const auto dot = key.find('.');
     if (dot != std::string::npos) {
-      const std::string section = std::string("[").append(key, 0, dot).append("]");
-      EXPECT_NE(text.find(section), std::string::npos) << key;
+      EXPECT_NE(text.find("[" + key.substr(0, dot) + "]"), std::string::npos) << key;
     }
-    const std::string line = std::string("\n").append(key, dot == std::string::npos ? 0 : dot + 1).append(" = ");
-    EXPECT_NE(text.find(line), std::string::npos) << key;
+    const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
+    EXPECT_NE(text.find("\n" + name + " = "), std::string::npos) << key;
   }
   test::TempDir dir("config");
   std::ofstream(dir / "defaults.toml") << text;

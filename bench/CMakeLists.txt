@@ -1,7 +1,0 @@
-find_package(benchmark CONFIG REQUIRED)
-file(GLOB CRUST_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(CRUST_BENCH_SOURCES)
-  add_executable(crust_bench ${CRUST_BENCH_SOURCES})
-  target_compile_options(crust_bench PRIVATE -Wall -Wextra)
-  target_link_libraries(crust_bench PRIVATE crust_core benchmark::benchmark)
-endif()
