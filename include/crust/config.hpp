@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crust/crust_params.hpp"
+#include "crust/repair_params.hpp"
 
 namespace crust {
 
@@ -27,6 +28,7 @@ struct Config {
   JobParams job;
   RunParams run;
   CrustParams crust;
+  RepairParams repair;
 };
 
 /// Reads a TOML file into `config` (keys not in the file keep their values).

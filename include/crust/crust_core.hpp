@@ -10,9 +10,13 @@
 
 namespace crust {
 
+struct CrustResult {
+  std::vector<Triangle> triangles;  // oriented, over the input point ids
+  std::vector<Vec3> normals;        // unit point normals from the Voronoi cells (sign arbitrary)
+};
+
 /// Reconstructs oriented triangles over `points` (recentred, pairwise distinct); records
 /// one stage per step in `report`. `threads` is the run's worker count.
-std::vector<Triangle> crust_reconstruct(const std::vector<Vec3>& points, const CrustParams& params, int threads,
-                                        Report& report);
+CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams& params, int threads, Report& report);
 
 }  // namespace crust

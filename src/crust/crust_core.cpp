@@ -12,8 +12,7 @@
 
 namespace crust {
 
-std::vector<Triangle> crust_reconstruct(const std::vector<Vec3>& points, const CrustParams& params, int threads,
-                                        Report& report) {
+CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams& params, int threads, Report& report) {
   Tetrahedra tets;
   {
     StageTimer stage(report, "delaunay");
@@ -66,7 +65,7 @@ std::vector<Triangle> crust_reconstruct(const std::vector<Vec3>& points, const C
     extraction.count("pinched_triangles_removed", static_cast<double>(es.pinched_triangles_removed));
     extraction.count("unused_points", static_cast<double>(es.unused_points));
     extraction.count("flipped_components", static_cast<double>(es.flipped_components));
-    return triangles;
+    return {std::move(triangles), std::move(normals)};
   }
 }
 

@@ -28,6 +28,9 @@ std::vector<Vec3> ply_points(const std::string& file, std::string_view data) {
 std::vector<Vec3> off_points(const std::string& file, std::string_view data) {
   return io::read_off(file, data, io::Faces::skip).vertices;
 }
+std::vector<Vec3> obj_points(const std::string& file, std::string_view data) {
+  return io::read_obj(file, data, io::Faces::skip).vertices;
+}
 std::vector<Vec3> text_points(const std::string& file, std::string_view data) {
   return io::read_text_points(file, data, false);
 }
@@ -35,13 +38,14 @@ std::vector<Vec3> pts_points(const std::string& file, std::string_view data) {
   return io::read_text_points(file, data, true);
 }
 
-constexpr std::array<PointFormat, 6> kFormats{{
+constexpr std::array<PointFormat, 7> kFormats{{
     {".ply", ply_points},
     {".xyz", text_points},
     {".pts", pts_points},
     {".txt", text_points},
     {".csv", text_points},
     {".off", off_points},
+    {".obj", obj_points},
 }};
 
 const PointFormat& find_format(const std::filesystem::path& path) {

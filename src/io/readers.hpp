@@ -26,6 +26,10 @@ RawMesh read_ply(const std::string& file, std::string_view data, Faces faces);
 /// OFF and its NOFF/COFF/... variants (ASCII).
 RawMesh read_off(const std::string& file, std::string_view data, Faces faces);
 
+/// Wavefront OBJ (ASCII): the `v x y z` lines and, with Faces::read, the `f` lines (entries
+/// `i`, `i/t`, `i//n`, `i/t/n`; negative indices count back from the last vertex read).
+RawMesh read_obj(const std::string& file, std::string_view data, Faces faces);
+
 /// Text points: the first three numbers of each line. `pts` enables the .pts conventions
 /// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
 std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts);

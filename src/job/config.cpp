@@ -177,6 +177,23 @@ const std::vector<KeyDecl>& declarations() {
                "manifold extraction never joins two triangles whose normals differ by more (degrees)"),
       bool_key("crust.orient_outward", [](Config& c) -> bool& { return c.crust.orient_outward; },
                "orient every closed component so that its normals point outwards"),
+      bool_key("repair.fan_filter", [](Config& c) -> bool& { return c.repair.fan_filter; },
+               "triangle-fan filtering, then filling of the triangle holes it leaves (9.1)"),
+      bool_key("repair.boundary_filter", [](Config& c) -> bool& { return c.repair.boundary_filter; },
+               "adaptive boundary filtering (9.2)"),
+      bool_key("repair.fill_holes", [](Config& c) -> bool& { return c.repair.fill_holes; },
+               "hole tracing and ear-cut filling (9.3)"),
+      real_key("repair.boundary_c_be", [](Config& c) -> double& { return c.repair.boundary_c_be; }, 0.0, 1000.0,
+               "boundary filter: edge factor for triangles across the surface, m = c_be + c_se |n_p . n_t| (9.2)"),
+      real_key("repair.boundary_c_se", [](Config& c) -> double& { return c.repair.boundary_c_se; }, 0.0, 1000.0,
+               "boundary filter: extra edge factor for triangles along the surface (9.2)"),
+      int_key("repair.max_hole_edges", [](Config& c) -> int& { return c.repair.max_hole_edges; }, 3, 100000,
+              "holes with up to this many edges are filled; larger ones are boundaries (9.3)"),
+      enum_key<EarEvaluation>("repair.ear_evaluation",
+               [](Config& c) -> EarEvaluation& { return c.repair.ear_evaluation; },
+               {{"neighbour_angle", EarEvaluation::neighbour_angle}, {"angle", EarEvaluation::angle},
+                {"edge_length", EarEvaluation::edge_length}},
+               "ear choice when filling holes: neighbours' angle product, smallest angle, shortest new edge (9.3)"),
   };
   return keys;
 }

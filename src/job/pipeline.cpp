@@ -11,6 +11,7 @@
 #include "crust/mesh_io.hpp"
 #include "crust/point_io.hpp"
 #include "crust/prepare_points.hpp"
+#include "crust/repair.hpp"
 
 namespace crust {
 namespace {
@@ -52,15 +53,16 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
     if (!prepared.duplicates.empty())
       spdlog::warn("{}: merged {} exact duplicate points", source, prepared.duplicates.size());
   }
-  std::vector<Triangle> triangles;
+  CrustResult crust;
   try {
-    triangles = crust_reconstruct(prepared.positions, config.crust, threads, report);
+    crust = crust_reconstruct(prepared.positions, config.crust, threads, report);
   } catch (const Error& e) {  // the core knows no file names: say which input is degenerate
     if (e.kind() != Error::Kind::geometry) throw;
     throw geometry_error(source + ": " + e.what());
   }
+  repair_mesh(prepared.positions, crust.normals, crust.triangles, config.repair, report);
   StageTimer stage(report, "assemble");
-  Mesh mesh = assemble_mesh(prepared, triangles);
+  Mesh mesh = assemble_mesh(prepared, crust.triangles);
   stage.count("vertices", static_cast<double>(mesh.vertices.size()));
   stage.count("triangles", static_cast<double>(mesh.triangles.size()));
   stage.count("unused_points", static_cast<double>(prepared.positions.size() - mesh.vertices.size()));

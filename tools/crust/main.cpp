@@ -1,7 +1,9 @@
 // The crust command line: parse, load the config, run the pipeline, report, exit status.
 //   0 success, 1 bad input or failure (one clear error line), 2 wrong usage.
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <unistd.h>
 #include <iostream>
@@ -10,8 +12,11 @@
 
 #include "crust/config.hpp"
 #include "crust/error.hpp"
+#include "crust/inspect.hpp"
 #include "crust/job.hpp"
+#include "crust/mesh_io.hpp"
 #include "crust/pipeline.hpp"
+#include "crust/point_io.hpp"
 
 namespace {
 
@@ -36,6 +41,52 @@ int run_reconstruct(const ReconstructArgs& a) {
   if (!a.report.empty()) report.write_json(a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)", a.output, report.count("assemble", "vertices"),
                report.count("assemble", "triangles"));
+  return 0;
+}
+
+struct InspectArgs {
+  std::string mesh, reference, points;
+  bool json = false;
+  std::size_t samples = crust::InspectOptions{}.samples;
+  unsigned seed = 0;
+};
+
+/// What --ref names: a mesh when the file is in a mesh format and has faces, else points.
+struct Reference {
+  crust::Mesh mesh;
+  std::vector<crust::Vec3> points;
+};
+
+bool is_mesh_file(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".ply" || ext == ".off" || ext == ".obj";
+}
+
+void load_reference(const std::string& path, Reference& ref, crust::InspectOptions& options) {
+  if (is_mesh_file(path)) ref.mesh = crust::read_mesh(path);
+  if (!ref.mesh.triangles.empty()) {
+    options.reference_mesh = &ref.mesh;
+    return;
+  }
+  ref.points = crust::read_points(path).positions;
+  options.reference_points = &ref.points;
+}
+
+int run_inspect(const InspectArgs& a) {
+  const crust::Mesh mesh = crust::read_mesh(a.mesh);
+  crust::InspectOptions options;
+  options.samples = a.samples;
+  options.seed = a.seed;
+  std::vector<crust::Vec3> input;
+  if (!a.points.empty()) {
+    input = crust::read_points(a.points).positions;
+    options.input_points = &input;
+  }
+  Reference reference;
+  if (!a.reference.empty()) load_reference(a.reference, reference, options);
+  const crust::Inspection inspection = crust::inspect_mesh(mesh, options);
+  std::cout << (a.json ? crust::inspection_json(inspection) : crust::inspection_text(inspection));
   return 0;
 }
 
@@ -78,6 +129,16 @@ int main(int argc, char** argv) {
   run->add_option("--set", job.overrides, "override one key: key=value (repeatable)");
   run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
 
+  InspectArgs ins;
+  auto* inspect = app.add_subcommand("inspect", "print the topology of a mesh and its distances to a reference");
+  inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj)")->required();
+  inspect->add_option("--ref", ins.reference, "reference surface: a mesh (.ply .off .obj with faces) or a point file");
+  inspect->add_option("--points", ins.points, "the input points: report the fraction that are mesh vertices");
+  inspect->add_flag("--json", ins.json, "print one JSON object instead of text");
+  inspect->add_option("--samples", ins.samples, "samples per surface for the distances")
+      ->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 32));
+  inspect->add_option("--seed", ins.seed, "seed of the surface sampling")->capture_default_str();
+
   auto* config = app.add_subcommand("config", "show configuration keys");
   bool defaults = false;
   config->add_flag("--defaults", defaults, "print every key with its default and description, as TOML");
@@ -98,6 +159,7 @@ int main(int argc, char** argv) {
       std::cout << crust::defaults_as_toml();
       return 0;
     }
+    if (*inspect) return run_inspect(ins);
     if (*run) return crust::run_job(job.config_file, load_config(job)) == 0 ? 0 : 1;
     return run_reconstruct(rec);
   } catch (const crust::Error& e) {

@@ -1,0 +1,18 @@
+// Parameters of the mesh repair steps (thesis chapter 9). Defaults are the thesis's values.
+#pragma once
+
+namespace crust {
+
+enum class EarEvaluation { neighbour_angle, angle, edge_length };
+
+struct RepairParams {
+  bool fan_filter = true;       // 9.1 triangle-fan filtering
+  bool boundary_filter = true;  // 9.2 adaptive boundary filtering
+  bool fill_holes = true;       // 9.3 hole tracing and ear-cut filling
+  double boundary_c_be = 2.0;   // 9.2: m = c_be + c_se * |n_p . n_t|
+  double boundary_c_se = 5.0;
+  int max_hole_edges = 50;      // 9.3: larger holes are boundaries (shape improvement only)
+  EarEvaluation ear_evaluation = EarEvaluation::neighbour_angle;  // 9.3, Fig. 9.19
+};
+
+}  // namespace crust

@@ -1,0 +1,16 @@
+// Internal: how many input points a mesh interpolates (`crust inspect --points`).
+#pragma once
+
+#include <vector>
+
+#include "crust/types.hpp"
+
+namespace crust {
+
+/// Fraction of `points` (absolute coordinates) that coincide with a vertex used by a
+/// triangle of `mesh` (at origin + vertex): exactly, or else within 1e-9 of the bounding-box
+/// diagonal of those vertices (the origin round trip of a mesh read from disk can move a
+/// coordinate by an ulp). 0 when there are no points.
+double used_input_fraction(const Mesh& mesh, const std::vector<Vec3>& points);
+
+}  // namespace crust

@@ -1,0 +1,28 @@
+// Internal: distances between a mesh and a reference surface (a mesh or a point set), from
+// area-uniform samples. CGAL (AABB tree, kd-tree) stays in surface_distance.cpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "crust/inspect.hpp"
+#include "crust/types.hpp"
+
+namespace crust {
+
+/// `n` points uniform by area on the triangles of `mesh`, in absolute coordinates
+/// (origin + vertex). Deterministic for a given seed (raw std::mt19937_64 output only).
+/// Empty when the mesh has no triangle of positive area.
+std::vector<Vec3> sample_surface(const Mesh& mesh, std::size_t n, std::uint64_t seed);
+
+/// Distances from `recon` to the reference (exactly one of `ref_mesh`, `ref_points` is
+/// non-null; points in absolute coordinates), divided by the reference's bounding-box
+/// diagonal (of its referenced vertices for a mesh). `samples` points per surface; a point
+/// reference stands for its own samples (a deterministic subset when it has more).
+/// Throws crust::Error (geometry) when either surface has nothing to sample.
+DistanceSummary surface_distances(const Mesh& recon, const Mesh* ref_mesh,
+                                  const std::vector<Vec3>* ref_points, std::size_t samples,
+                                  std::uint64_t seed);
+
+}  // namespace crust

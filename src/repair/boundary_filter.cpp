@@ -1,0 +1,115 @@
+// Adaptive boundary filtering (thesis 9.2).
+#include "crust/boundary_filter.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <tbb/parallel_for.h>
+
+#include "remove_marked.hpp"
+
+namespace crust {
+namespace {
+
+// Appends the lengths of the live edges at p (each triangle at p gives its two edges at p)
+// and, with `ring`, collects p's neighbours.
+void edges_at(const std::vector<Vec3>& points, const std::vector<Triangle>& tris, const VertexTriangles& vt,
+              const std::vector<std::uint8_t>& removed, PointId p, std::vector<double>& lengths,
+              std::vector<PointId>* ring) {
+  for (const FaceId t : vt.of(p)) {
+    if (removed[t]) continue;
+    for (const PointId q : tris[t]) {
+      if (q == p) continue;
+      lengths.push_back(squared_norm(points[q] - points[p]));
+      if (ring) ring->push_back(q);
+    }
+  }
+}
+
+struct Filter {
+  const std::vector<Vec3>& points;
+  const std::vector<Vec3>& normals;
+  const std::vector<Triangle>& tris;
+  const VertexTriangles& vt;
+  const RepairParams& params;
+
+  // The triangles at p that the boundary test rejects (not yet removed).
+  void rejects(PointId p, const std::vector<std::uint8_t>& removed, std::vector<FaceId>& out) const {
+    const double ref = referential_edge(points, tris, vt, removed, p);
+    if (ref <= 0) return;
+    for (const FaceId t : vt.of(p)) {
+      if (removed[t]) continue;
+      const Triangle& tr = tris[t];
+      const int k = tr[0] == p ? 0 : (tr[1] == p ? 1 : 2);
+      const Vec3& a = points[tr[(k + 1) % 3]];
+      const Vec3& b = points[tr[(k + 2) % 3]];
+      const Vec3 nt = normalized(cross(a - points[p], b - points[p]));
+      const double m = params.boundary_c_be + params.boundary_c_se * std::abs(dot(normals[p], nt));
+      if (norm(a - points[p]) > m * ref && norm(b - points[p]) > m * ref) out.push_back(t);
+    }
+  }
+};
+
+}  // namespace
+
+// Every edge is seen from both of its triangles, and an edge between two neighbours from
+// both ends too: each edge appears the same few times, so the median of the list is the
+// median of the edges, without sorting out the repeats.
+double referential_edge(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                        const VertexTriangles& vt, const std::vector<std::uint8_t>& removed, PointId p) {
+  thread_local std::vector<PointId> ring;
+  thread_local std::vector<double> lengths;
+  ring.clear();
+  lengths.clear();
+  edges_at(points, triangles, vt, removed, p, lengths, &ring);
+  if (lengths.empty()) return 0;
+  std::sort(ring.begin(), ring.end());
+  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  for (const PointId q : ring) edges_at(points, triangles, vt, removed, q, lengths, nullptr);
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  return std::sqrt(*mid);
+}
+
+BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                    std::vector<Triangle>& triangles, const RepairParams& params) {
+  BoundaryFilterStats stats;
+  const VertexTriangles vt = vertex_triangles(triangles, points.size());
+  const Filter filter{points, normals, triangles, vt, params};
+  std::vector<std::uint8_t> removed(triangles.size(), 0);
+
+  // First visit of every point, in parallel against the unfiltered mesh: decisions only.
+  std::vector<std::atomic<std::uint8_t>> reject(triangles.size());
+  tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
+    std::vector<FaceId> out;
+    for (PointId p = r.begin(); p != r.end(); ++p) {
+      out.clear();
+      filter.rejects(p, removed, out);
+      for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
+    }
+  });
+  // Then the stack of Fig. 9.11: the other corners of deleted triangles are filtered again
+  // against the mesh as it is now, until nothing changes.
+  std::vector<PointId> stack;
+  const auto remove = [&](FaceId t, PointId at) {
+    removed[t] = 1;
+    ++stats.triangles_removed;
+    for (const PointId q : triangles[t])
+      if (q != at) stack.push_back(q);
+  };
+  for (FaceId t = 0; t < triangles.size(); ++t)
+    if (reject[t]) remove(t, kNone);
+  std::vector<FaceId> out;
+  while (!stack.empty()) {
+    const PointId p = stack.back();
+    stack.pop_back();
+    ++stats.points_refiltered;
+    out.clear();
+    filter.rejects(p, removed, out);
+    for (const FaceId t : out) remove(t, p);
+  }
+  detail::remove_marked(triangles, removed);
+  return stats;
+}
+
+}  // namespace crust

@@ -1,0 +1,77 @@
+// The repair steps in the thesis's order.
+#include "crust/repair.hpp"
+
+#include "crust/boundary_filter.hpp"
+#include "crust/fan_filter.hpp"
+#include "crust/hole_filling.hpp"
+#include "crust/vertex_triangles.hpp"
+
+#include <functional>
+#include <tbb/parallel_reduce.h>
+
+namespace crust {
+
+std::size_t count_boundary_edges(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
+  const VertexTriangles vt = vertex_triangles(triangles, vertex_count);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<FaceId>(0, static_cast<FaceId>(triangles.size()), 8192), std::size_t{0},
+      [&](const auto& r, std::size_t boundary) {
+        for (FaceId t = r.begin(); t != r.end(); ++t)
+          for (int k = 0; k < 3; ++k) {
+            const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+            bool shared = false;
+            for (const FaceId s : vt.of(a)) {
+              const Triangle& o = triangles[s];
+              shared |= s != t && (o[0] == b || o[1] == b || o[2] == b);
+            }
+            boundary += !shared;
+          }
+        return boundary;
+      },
+      std::plus<>());
+}
+
+namespace {
+
+void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats& h) {
+  const std::string p(prefix);
+  stage.count(p + "holes", static_cast<double>(h.holes));
+  stage.count(p + "filled", static_cast<double>(h.filled));
+  stage.count(p + "partly_filled", static_cast<double>(h.partly_filled));
+  stage.count(p + "left_open", static_cast<double>(h.left_open));
+  stage.count(p + "triangles_added", static_cast<double>(h.triangles_added));
+}
+
+}  // namespace
+
+void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, std::vector<Triangle>& triangles,
+                 const RepairParams& params, Report& report) {
+  const auto boundary = [&](StageTimer& stage) {
+    stage.count("boundary_edges", static_cast<double>(count_boundary_edges(triangles, points.size())));
+  };
+  if (params.fan_filter) {
+    StageTimer stage(report, "fan_filter");
+    const FanFilterStats fs = fan_filter(points, normals, triangles);
+    stage.count("extra_removed", static_cast<double>(fs.extra_triangles_removed));
+    stage.count("overlap_removed", static_cast<double>(fs.overlap_triangles_removed));
+    stage.count("subfans_removed", static_cast<double>(fs.subfan_triangles_removed));
+    RepairParams triangle_holes = params;
+    triangle_holes.max_hole_edges = 3;  // 9.1: the triangle holes are filled at once
+    record_holes(stage, "triangle_", fill_holes(points, normals, triangles, triangle_holes));
+    boundary(stage);
+  }
+  if (params.boundary_filter) {
+    StageTimer stage(report, "boundary_filter");
+    const BoundaryFilterStats bs = boundary_filter(points, normals, triangles, params);
+    stage.count("triangles_removed", static_cast<double>(bs.triangles_removed));
+    stage.count("points_refiltered", static_cast<double>(bs.points_refiltered));
+    boundary(stage);
+  }
+  if (params.fill_holes) {
+    StageTimer stage(report, "hole_filling");
+    record_holes(stage, "", fill_holes(points, normals, triangles, params));
+    boundary(stage);
+  }
+}
+
+}  // namespace crust

@@ -1,0 +1,105 @@
+// End-to-end tests of `crust inspect`: the text and JSON output, references, exit statuses.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crust/mesh_io.hpp"
+#include "support/cli.hpp"
+#include "support/meshes.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+using test::run_cli;
+using test::write_text;
+
+bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+struct Files {
+  test::TempDir dir{"cli-inspect"};
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+};
+
+TEST(CliInspect, TextReportsTopologyAndGenus) {
+  const Files files;
+  write_mesh(files.path("torus.ply"), test::torus_grid(8, 6));
+  const auto r = run_cli({"inspect", files.path("torus.ply")});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* s : {"vertices               48", "faces                  96", "boundary edges         0",
+                        "components             1", "genus 1", "orientation            consistent"})
+    EXPECT_TRUE(has(r.out, s)) << s << "\n" << r.out;
+}
+
+TEST(CliInspect, JsonWithPointsAndAMeshReference) {
+  const Files files;
+  const Mesh mesh = test::torus_grid(12, 8);
+  write_mesh(files.path("torus.off"), mesh);
+  test::write_xyz(files.path("points.xyz"), mesh.vertices);
+  const auto r = run_cli({"inspect", files.path("torus.off"), "--ref", files.path("torus.off"), "--points",
+                          files.path("points.xyz"), "--json", "--samples", "5000", "--seed", "3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.front(), '{');
+  EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
+  for (const char* key : {"\"vertices\": 96", "\"faces\": 192", "\"non_manifold_edges\": 0", "\"boundary_loops\": 0",
+                          "\"components\": 1", "\"euler_characteristic\": 0", "\"genus\": 1",
+                          "\"orientation_consistent\": true", "\"used_input_fraction\": 1", "\"chamfer_l1\": ",
+                          "\"hausdorff\": ", "\"f_score@0.5%\": 1", "\"f_score@1%\": 1", "\"samples\": 5000"})
+    EXPECT_TRUE(has(r.out, key)) << key << "\n" << r.out;
+}
+
+TEST(CliInspect, PointReferenceAndObjMesh) {
+  const Files files;
+  write_text(files.path("tetra.obj"),
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1/1 2/2 4/4\nf -4//1 -1//1 -2//1\nf 2 3 4\n");
+  test::write_xyz(files.path("ref.xyz"), test::sphere_fibonacci(500, 0.5));
+  const auto r = run_cli({"inspect", files.path("tetra.obj"), "--ref", files.path("ref.xyz")});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "faces                  4")) << r.out;
+  EXPECT_TRUE(has(r.out, "genus 0")) << r.out;
+  EXPECT_TRUE(has(r.out, "chamfer-L1")) << r.out;
+  EXPECT_TRUE(has(r.out, "(200000 samples)")) << r.out;
+}
+
+TEST(CliInspect, PlyWithoutFacesIsAPointReference) {
+  const Files files;
+  const Mesh mesh = test::octahedron();
+  Mesh points_only = mesh;
+  points_only.triangles.clear();
+  write_mesh(files.path("mesh.ply"), mesh);
+  write_mesh(files.path("points.ply"), points_only);
+  const auto r = run_cli({"inspect", files.path("mesh.ply"), "--ref", files.path("points.ply"), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "\"samples\": 200000")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"ref_bbox_diag\": ")) << r.out;
+}
+
+TEST(CliInspect, BadFilesExitOne) {
+  const Files files;
+  write_text(files.path("broken.off"), "OFF\n4 1 0\n0 0 0\n1 0 0\n");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"inspect", files.path("missing.ply")},
+        std::vector<std::string>{"inspect", files.path("broken.off")},
+        std::vector<std::string>{"inspect", files.path("broken.off") + ".xyz"}}) {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.status, 1) << args[1] << "\n" << r.err;
+    EXPECT_TRUE(has(r.err, " error ")) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  write_mesh(files.path("tetra.off"), test::tetrahedron());
+  const auto bad_ref = run_cli({"inspect", files.path("tetra.off"), "--ref", files.path("broken.off")});
+  EXPECT_EQ(bad_ref.status, 1) << bad_ref.err;
+  EXPECT_TRUE(has(bad_ref.err, "broken.off")) << bad_ref.err;
+}
+
+TEST(CliInspect, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_cli({"inspect"}).status, 2);
+  EXPECT_EQ(run_cli({"inspect", "mesh.ply", "--samples", "0"}).status, 2);
+  EXPECT_EQ(run_cli({"inspect", "mesh.ply", "--bogus"}).status, 2);
+}
+
+}  // namespace
+}  // namespace crust

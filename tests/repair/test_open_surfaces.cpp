@@ -1,0 +1,116 @@
+// Reconstruction and repair of open surfaces with known boundaries, and of closed surfaces
+// with holes punched in the sampling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "crust/mesh_topology.hpp"
+#include "support/open_surfaces.hpp"
+#include "support/reconstruction_checks.hpp"
+#include "support/surfaces.hpp"
+
+namespace crust::test {
+namespace {
+
+struct OpenCase {
+  const char* name;
+  std::function<std::vector<Vec3>()> points;
+  std::size_t boundary_loops;
+  std::function<double(const Vec3&)> distance;  // to the true surface
+  double area;
+  std::function<bool(const Vec3&)> inside = [](const Vec3&) { return true; };  // over the true domain
+};
+
+double worst_centroid_distance(const Mesh& mesh, const std::function<double(const Vec3&)>& distance) {
+  double worst = 0;
+  for (const Triangle& t : mesh.triangles)
+    worst = std::max(worst, distance((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0 + mesh.origin));
+  return worst;
+}
+
+double longest_edge(const Mesh& mesh) {
+  double worst = 0;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, norm(mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]));
+  return worst;
+}
+
+class OpenSurface : public ::testing::TestWithParam<OpenCase> {};
+
+TEST_P(OpenSurface, BoundaryLoopsMatchTheTruthAndNothingBridgesThem) {
+  const OpenCase& c = GetParam();
+  const std::vector<Vec3> points = c.points();
+  Report report;
+  const Mesh mesh = reconstruct(points, &report);
+  const Topology t = analyze_topology(mesh);
+  EXPECT_EQ(t.nonmanifold_edges, 0u);
+  EXPECT_EQ(t.inconsistent_edges, 0u);
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_EQ(t.boundary_loops, c.boundary_loops);
+  // A triangle bridging a boundary (across the hemisphere's equator, a cylinder's end, the
+  // annulus's hole, between the terrain's arms) lies off the surface or off its domain.
+  const double spacing = std::sqrt(c.area / static_cast<double>(points.size()));
+  EXPECT_LT(worst_centroid_distance(mesh, c.distance), 2 * spacing);
+  EXPECT_LT(longest_edge(mesh), 20 * spacing);
+  std::size_t outside = 0;
+  for (const Triangle& tr : mesh.triangles)
+    outside += !c.inside((mesh.vertices[tr[0]] + mesh.vertices[tr[1]] + mesh.vertices[tr[2]]) / 3.0 + mesh.origin);
+  // (Slivers along a concave outline survive the thesis's criterion, whose factor m is 7
+  // along the surface; they stay within ~3 spacings of the outline.)
+  EXPECT_EQ(outside, 0u) << "triangles more than ~3 spacings off the true domain";
+  EXPECT_GE(static_cast<double>(mesh.vertices.size()), 0.995 * static_cast<double>(points.size()));
+  std::cout << c.name << ": " << t.boundary_loops << " loops, " << t.boundary_edges << " boundary edges, "
+            << points.size() - mesh.vertices.size() << " points unused; boundary filter removed "
+            << report.count("boundary_filter", "triangles_removed") << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Synthetic, OpenSurface,
+    ::testing::Values(
+        OpenCase{"hemisphere", [] { return hemisphere(12000, 3); }, 1,
+                 [](const Vec3& p) { return std::abs(norm(p) - 1.0); }, 2 * 3.14159265},
+        OpenCase{"terrain", [] { return terrain(12000, 5); }, 1,
+                 [](const Vec3& p) { return std::abs(p.z - 0.15 * std::sin(2 * p.x) * std::cos(3 * p.y)); }, 3.4,
+                 [](const Vec3& p) { return std::hypot(p.x, p.y) < 1 + 0.25 * std::sin(5 * std::atan2(p.y, p.x)) + 0.05; }},
+        OpenCase{"cylinder", [] { return open_cylinder(15000, 7); }, 2,
+                 [](const Vec3& p) { return std::abs(std::hypot(p.x, p.y) - 1.0); }, 2 * 3.14159265 * 3},
+        OpenCase{"annulus", [] { return wavy_annulus(12000, 9); }, 2,
+                 [](const Vec3& p) { return std::abs(p.z - 0.1 * std::sin(3 * std::atan2(p.y, p.x)) * std::hypot(p.x, p.y)); },
+                 3.14159265 * (1.44 - 0.25),
+                 [](const Vec3& p) { return std::hypot(p.x, p.y) > 0.47 && std::hypot(p.x, p.y) < 1.23; }}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(PunchedSphere, SmallHolesAreFilledTheLargeOneStaysOpen) {
+  const auto full = sphere_uniform(20000, 1.0, {}, 13);
+  const std::vector<std::pair<Vec3, double>> discs{{normalized(Vec3{1, 0.2, 0.1}), 0.07},
+                                                   {normalized(Vec3{-0.3, 1, 0.2}), 0.07},
+                                                   {normalized(Vec3{0.1, -0.4, -1}), 0.07},
+                                                   {normalized(Vec3{-1, -1, 1}), 0.45}};
+  const auto points = punch_holes(full, discs);
+  Report report;
+  const Mesh mesh = reconstruct(points, &report);
+  const Topology t = analyze_topology(mesh);
+  EXPECT_EQ(t.nonmanifold_edges, 0u);
+  EXPECT_EQ(t.nonmanifold_vertices, 0u);
+  EXPECT_EQ(t.inconsistent_edges, 0u);
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
+  EXPECT_EQ(t.euler_characteristic, 1) << "a disc";
+  // The open loop is the large hole's: every boundary vertex lies at its rim.
+  const Vec3 large = discs.back().first;
+  std::map<std::pair<PointId, PointId>, int> edges;
+  for (const Triangle& tr : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(tr[k], tr[(k + 1) % 3])];
+  for (const auto& [e, n] : edges) {
+    if (n == 1) {
+      EXPECT_LT(norm(mesh.vertices[e.first] + mesh.origin - large), discs.back().second + 0.1);
+    }
+  }
+  std::cout << "punched sphere: " << t.boundary_edges << " boundary edges, holes filled "
+            << report.count("hole_filling", "filled") << "\n";
+}
+
+}  // namespace
+}  // namespace crust::test
