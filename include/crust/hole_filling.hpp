@@ -27,15 +27,21 @@ std::vector<BoundaryLoop> trace_boundary_loops(const std::vector<Vec3>& points, 
 struct HoleFillingStats {
   std::size_t holes = 0;             // boundary loops found
   std::size_t filled = 0;            // closed completely
-  std::size_t partly_filled = 0;     // ears added, then no valid ear remained
-  std::size_t left_open = 0;         // larger than max_hole_edges (boundaries)
+  std::size_t partly_filled = 0;     // not closed: no valid ear remained (maybe none was added)
+  std::size_t left_open = 0;         // larger than max_hole_edges (boundaries: shape improvement only)
   std::size_t triangles_added = 0;
 };
 
-/// Fills holes of up to params.max_hole_edges edges in place; the result has no
+/// Fills holes of up to params.max_hole_edges edges in place (counted both as edges and as
+/// perimeter over the local edge length, so that a rim of a few long edges stays open); the result has no
 /// non-manifold edge and keeps a consistent orientation. Larger loops are boundaries and
 /// only get the shape improvement of 9.3 (ears with the stricter angle limit).
 HoleFillingStats fill_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                             std::vector<Triangle>& triangles, const RepairParams& params);
+
+/// Fills only the holes of up to `max_edges` edges and leaves every other loop as it is
+/// (the triangle holes after fan filtering, 9.1).
+HoleFillingStats fill_small_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                  std::vector<Triangle>& triangles, std::size_t max_edges);
 
 }  // namespace crust

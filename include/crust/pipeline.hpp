@@ -16,9 +16,10 @@ namespace crust {
 /// are dropped (counted in the report); vertex_input_index maps vertices to file indices.
 Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source);
 
-/// Reads INPUT, reconstructs and writes OUTPUT (atomically). Fills `report`.
+/// Reads INPUT, reconstructs and writes OUTPUT (atomically). Fills `report`; with
+/// `inspect`, also its inspection of the result (crust inspect's figures, with the input).
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
-                      const Config& config, Report& report);
+                      const Config& config, Report& report, bool inspect = false);
 
 /// The worker count a config asks for (0 = all hardware threads).
 int effective_threads(const Config& config);

@@ -23,6 +23,7 @@ struct Report {
   std::uint64_t peak_rss_bytes = 0;
   std::uint64_t peak_private_bytes = 0;
   std::vector<std::pair<std::string, double>> summary;  // totals: points, triangles, ...
+  std::string inspection_json;  // one JSON object (crust inspect), empty when not inspected
 
   const StageRecord* stage(const std::string& name) const;
   double count(const std::string& stage, const std::string& key, double fallback = -1) const;

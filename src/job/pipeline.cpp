@@ -7,6 +7,7 @@
 
 #include "crust/crust_core.hpp"
 #include "crust/error.hpp"
+#include "crust/inspect.hpp"
 #include "crust/memory.hpp"
 #include "crust/mesh_io.hpp"
 #include "crust/point_io.hpp"
@@ -74,7 +75,7 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 }
 
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
-                      const Config& config, Report& report) {
+                      const Config& config, Report& report, bool inspect) {
   PrivateMemorySampler sampler;
   report.input = input.string();
   report.output = output.string();
@@ -90,13 +91,22 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     stage.count("points", static_cast<double>(cloud.positions.size()));
   }
   const Mesh mesh = reconstruct_points(cloud, config, report, input.string());
-  std::vector<Vec3>().swap(cloud.positions);
   {
     StageTimer stage(report, "write");
     write_mesh(output, mesh);
   }
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();
+  if (inspect) {  // after the peaks: the figures describe the result, not the run
+    StageTimer stage(report, "inspect");
+    InspectOptions options;
+    options.input_points = &cloud.positions;
+    const Inspection result = inspect_mesh(mesh, options);
+    report.inspection_json = inspection_json(result);
+    stage.count("boundary_loops", static_cast<double>(result.topology.boundary_loops));
+    stage.count("nonmanifold_edges", static_cast<double>(result.topology.nonmanifold_edges));
+    stage.count("components", static_cast<double>(result.topology.components));
+  }
 }
 
 }  // namespace crust

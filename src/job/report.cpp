@@ -59,6 +59,7 @@ std::string Report::to_json() const {
   out << "{\n  \"input\": " << json_string(input) << ",\n  \"output\": " << json_string(output)
       << ",\n  \"peak_rss_bytes\": " << peak_rss_bytes << ",\n  \"peak_private_bytes\": " << peak_private_bytes;
   for (const auto& [k, v] : summary) out << ",\n  " << json_string(k) << ": " << json_number(v);
+  if (!inspection_json.empty()) out << ",\n  \"inspection\": " << inspection_json;
   out << ",\n  \"stages\": [";
   for (std::size_t i = 0; i < stages.size(); ++i) {
     out << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(stages[i].name)

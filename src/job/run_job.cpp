@@ -51,7 +51,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config) {
     try {
       std::filesystem::create_directories(item.output.parent_path());
       Report report;
-      reconstruct_file(item.input, item.output, config, report);
+      reconstruct_file(item.input, item.output, config, report, !item.report.empty());
       if (!item.report.empty()) report.write_json(item.report.string());
       spdlog::info("{} -> {} ({} vertices, {} triangles)", item.input.string(), item.output.string(),
                    report.count("assemble", "vertices"), report.count("assemble", "triangles"));

@@ -2,6 +2,7 @@
 #include "crust/boundary_filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <tbb/parallel_for.h>
@@ -34,8 +35,7 @@ struct Filter {
   const RepairParams& params;
 
   // The triangles at p that the boundary test rejects (not yet removed).
-  void rejects(PointId p, const std::vector<std::uint8_t>& removed, std::vector<FaceId>& out) const {
-    const double ref = referential_edge(points, tris, vt, removed, p);
+  void rejects(PointId p, double ref, const std::vector<std::uint8_t>& removed, std::vector<FaceId>& out) const {
     if (ref <= 0) return;
     for (const FaceId t : vt.of(p)) {
       if (removed[t]) continue;
@@ -50,11 +50,49 @@ struct Filter {
   }
 };
 
+// Squared lengths of the two edges at v of each triangle slot of v (vt.tris order).
+std::vector<std::array<float, 2>> slot_lengths(const std::vector<Vec3>& points, const std::vector<Triangle>& tris,
+                                               const VertexTriangles& vt) {
+  std::vector<std::array<float, 2>> len(vt.tris.size());
+  tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
+    for (PointId v = r.begin(); v != r.end(); ++v)
+      for (std::size_t k = vt.offsets[v]; k < vt.offsets[v + 1]; ++k) {
+        int j = 0;
+        for (const PointId q : tris[vt.tris[k]])
+          if (q != v) len[k][j++] = static_cast<float>(squared_norm(points[q] - points[v]));
+      }
+  });
+  return len;
+}
+
+// referential_edge on the unfiltered mesh, from the precomputed slot lengths.
+double referential_edge_unfiltered(const std::vector<Triangle>& tris, const VertexTriangles& vt,
+                                   const std::vector<std::array<float, 2>>& len, PointId p) {
+  thread_local std::vector<PointId> ring;
+  thread_local std::vector<float> lengths;
+  ring.clear();
+  lengths.clear();
+  const auto gather = [&](PointId v) {
+    for (std::size_t k = vt.offsets[v]; k < vt.offsets[v + 1]; ++k) lengths.insert(lengths.end(), len[k].begin(), len[k].end());
+  };
+  gather(p);
+  if (lengths.empty()) return 0;
+  for (const FaceId t : vt.of(p))
+    for (const PointId q : tris[t])
+      if (q != p) ring.push_back(q);
+  std::sort(ring.begin(), ring.end());
+  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  for (const PointId q : ring) gather(q);
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  return std::sqrt(static_cast<double>(*mid));
+}
+
 }  // namespace
 
-// Every edge is seen from both of its triangles, and an edge between two neighbours from
-// both ends too: each edge appears the same few times, so the median of the list is the
-// median of the edges, without sorting out the repeats.
+// The edges are listed once per triangle corner that holds them, without removing the
+// repeats (an edge near p appears up to four times, an outer one twice): the median leans a
+// little towards p's own edges and needs no sort, only nth_element.
 double referential_edge(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                         const VertexTriangles& vt, const std::vector<std::uint8_t>& removed, PointId p) {
   thread_local std::vector<PointId> ring;
@@ -80,14 +118,17 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
 
   // First visit of every point, in parallel against the unfiltered mesh: decisions only.
   std::vector<std::atomic<std::uint8_t>> reject(triangles.size());
-  tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
-    std::vector<FaceId> out;
-    for (PointId p = r.begin(); p != r.end(); ++p) {
-      out.clear();
-      filter.rejects(p, removed, out);
-      for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
-    }
-  });
+  {
+    const auto len = slot_lengths(points, triangles, vt);
+    tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
+      std::vector<FaceId> out;
+      for (PointId p = r.begin(); p != r.end(); ++p) {
+        out.clear();
+        filter.rejects(p, referential_edge_unfiltered(triangles, vt, len, p), removed, out);
+        for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
+      }
+    });
+  }
   // Then the stack of Fig. 9.11: the other corners of deleted triangles are filtered again
   // against the mesh as it is now, until nothing changes.
   std::vector<PointId> stack;
@@ -105,7 +146,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
     stack.pop_back();
     ++stats.points_refiltered;
     out.clear();
-    filter.rejects(p, removed, out);
+    filter.rejects(p, referential_edge(points, triangles, vt, removed, p), removed, out);
     for (const FaceId t : out) remove(t, p);
   }
   detail::remove_marked(triangles, removed);

@@ -89,12 +89,7 @@ class FanFilter {
   const std::vector<Triangle>& tris_;
   VertexTriangles vt_;
   std::vector<std::uint8_t> removed_;
-
-  static int count_components(const FanGraph& g) {
-    int count = 0;
-    g.components(count);
-    return count;
-  }
+  std::vector<FaceId> scratch_;
 
   void drop(FanGraph& g, int i, std::size_t& counter) {
     g.alive[i] = 0;
@@ -102,12 +97,44 @@ class FanFilter {
     ++counter;
   }
 
+  // The common case, checked without building the graph: every edge at p has exactly two
+  // live triangles and walking across them from one triangle comes back after all of them.
+  bool is_full_fan(PointId p) {
+    auto& around = scratch_;
+    around.clear();
+    for (const FaceId t : vt_.of(p))
+      if (!removed_[t]) around.push_back(t);
+    const std::size_t k = around.size();
+    if (k < 3) return false;
+    const auto next_across = [&](FaceId from, PointId w) {
+      FaceId found = kNone;
+      int seen = 0;
+      for (const FaceId t : around) {
+        if (t == from) continue;
+        const Triangle& o = tris_[t];
+        if (o[0] == w || o[1] == w || o[2] == w) found = t, ++seen;
+      }
+      return seen == 1 ? found : kNone;
+    };
+    FaceId cur = around[0];
+    PointId w = kNone;
+    for (PointId q : tris_[cur]) if (q != p) { w = q; break; }
+    for (std::size_t steps = 1;; ++steps) {
+      const FaceId nxt = next_across(cur, w);
+      if (nxt == kNone) return false;
+      if (nxt == around[0]) return steps == k;
+      if (steps > k) return false;
+      PointId other = kNone;
+      for (PointId q : tris_[nxt]) if (q != p && q != w) other = q;
+      cur = nxt;
+      w = other;
+    }
+  }
+
   void filter_point(PointId p, FanFilterStats& stats) {
+    if (is_full_fan(p)) return;
     FanGraph g = fan_graph(tris_, vt_, removed_, p);
     if (g.around.size() <= 1) return;  // nothing, or a single triangle
-    bool full = g.around.size() >= 3;
-    for (std::size_t i = 0; i < g.around.size() && full; ++i) full = g.links[i].size() == 2;
-    if (full && count_components(g) == 1) return;  // one cycle through every triangle
     // The 2-core: what remains after peeling nodes of degree <= 1 holds the cycles.
     std::vector<std::uint8_t> core(g.alive);
     for (bool peeled = true; peeled;) {

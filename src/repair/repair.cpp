@@ -7,6 +7,7 @@
 #include "crust/vertex_triangles.hpp"
 
 #include <functional>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
 namespace crust {
@@ -55,9 +56,8 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
     stage.count("extra_removed", static_cast<double>(fs.extra_triangles_removed));
     stage.count("overlap_removed", static_cast<double>(fs.overlap_triangles_removed));
     stage.count("subfans_removed", static_cast<double>(fs.subfan_triangles_removed));
-    RepairParams triangle_holes = params;
-    triangle_holes.max_hole_edges = 3;  // 9.1: the triangle holes are filled at once
-    record_holes(stage, "triangle_", fill_holes(points, normals, triangles, triangle_holes));
+    // 9.1: the triangle holes left are filled at once
+    record_holes(stage, "triangle_", fill_small_holes(points, normals, triangles, 3));
     boundary(stage);
   }
   if (params.boundary_filter) {

@@ -1,5 +1,5 @@
-// CRUST on CGAL's example scans (Debian package libcgal-demo). Before mesh repair (next
-// issue) some scans keep small holes: the recorded counts may only go down.
+// CRUST and mesh repair on CGAL's example scans (Debian package libcgal-demo): the recorded
+// counts of holes may only go down.
 #include <gtest/gtest.h>
 
 #include "crust/mesh_topology.hpp"
@@ -44,13 +44,14 @@ TEST_P(RealScan, OneManifoldComponentThroughEveryPoint) {
             << t.boundary_edges << " boundary edges), genus-like chi " << t.euler_characteristic << "\n";
 }
 
-// Measured 2026-12-12 (defaults, before repair): bunny00, kitten, knot closed; fandisk's
-// sharp edges leave 21 small holes.
+// Measured 2026-12-12 with the defaults: bunny00, kitten, knot closed. fandisk's sharp edges
+// leave 21 holes (108 boundary edges) after the CRUST core; after repair one triangle hole
+// stays (its ear folds more than the overlap limit allows).
 INSTANTIATE_TEST_SUITE_P(CgalData, RealScan,
                          ::testing::Values(ScanCase{"data/meshes/bunny00.off", 0, 0},
                                            ScanCase{"data/points_3/kitten.xyz", 0, 0},
                                            ScanCase{"data/meshes/knot.off", 0, 0},
-                                           ScanCase{"data/meshes/fandisk.off", 21, 108}),
+                                           ScanCase{"data/meshes/fandisk.off", 1, 3}),
                          [](const auto& info) {
                            std::string name = std::filesystem::path(info.param.file).stem().string();
                            for (char& ch : name)

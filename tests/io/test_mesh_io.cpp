@@ -193,8 +193,8 @@ TEST(MeshReader, Errors) {
   write_file(dir / "short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "short.off"); }),
                                  "truncated: expected 2 faces, file ends in face 1"));
-  write_file(dir / "m.obj", "v 0 0 0\n");
-  EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "m.obj"); }), "'.obj'"));
+  write_file(dir / "m.stl", "solid m\n");
+  EXPECT_TRUE(test::io::contains(error_message([&] { read_mesh(dir / "m.stl"); }), "'.stl'"));
 }
 
 TEST(MeshReader, CgalDemoMesh) {

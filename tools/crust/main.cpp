@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cstdio>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <unistd.h>
 #include <iostream>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -37,7 +37,7 @@ crust::Config load_config(const ReconstructArgs& a) {
 int run_reconstruct(const ReconstructArgs& a) {
   const crust::Config config = load_config(a);
   crust::Report report;
-  crust::reconstruct_file(a.input, a.output, config, report);
+  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty());
   if (!a.report.empty()) report.write_json(a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)", a.output, report.count("assemble", "vertices"),
                report.count("assemble", "triangles"));

@@ -1,0 +1,235 @@
+// Hole filling (thesis 9.3, Figs. 9.18-9.20): every traced loop of up to max_hole_edges edges
+// is closed by 3D ear cutting, larger loops (boundaries) only get the shape improvement.
+//
+// The mesh stays edge-manifold and consistently oriented: an ear runs along its two loop
+// edges opposite to the triangles there, and its new edge (v_{i-1}, v_{i+1}) must not exist
+// yet (checked against the input's vertex-triangle rows and the set of added edges), so
+// every edge ends with at most two triangles.
+#include <algorithm>
+#include <functional>
+#include <string>
+
+#include "crust/hole_filling.hpp"
+#include "repair/boundary_loops.hpp"
+#include "repair/ear_cutting.hpp"
+
+namespace crust {
+namespace detail {
+namespace {
+
+std::uint64_t edge_key(PointId a, PointId b) {
+  return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+}
+
+}  // namespace
+
+EarRules hole_rules(EarEvaluation evaluation) { return {evaluation, kHoleFoldLimit, std::numbers::pi, 3, true}; }
+
+EarRules boundary_rules(EarEvaluation evaluation, std::size_t max_hole_edges) {
+  return {evaluation, kBoundaryFoldLimit, kShapeMaxInnerAngle, std::max<std::size_t>(max_hole_edges + 1, 4), false};
+}
+
+bool EdgeIndex::contains(PointId a, PointId b) const {
+  for (const FaceId f : rows_.of(a)) {
+    const Triangle& t = triangles_[f];
+    if (t[0] == b || t[1] == b || t[2] == b) return true;
+  }
+  return added_.contains(edge_key(a, b));
+}
+
+void EdgeIndex::add_triangle(const Triangle& t) {
+  for (int k = 0; k < 3; ++k) added_.insert(edge_key(t[k], t[(k + 1) % 3]));
+}
+
+EarCutter::EarCutter(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, EdgeIndex& edges,
+                     const TracedLoop& loop, const EarRules& rules)
+    : points_(points), triangles_(triangles), edges_(edges), rules_(rules), vertex_(loop.vertices),
+      face_out_(loop.faces), alive_(loop.vertices.size(), 1), blocked_(loop.vertices.size()),
+      alive_count_(loop.vertices.size()) {
+  const auto n = static_cast<std::uint32_t>(vertex_.size());
+  next_.resize(n), prev_.resize(n), stamp_.assign(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) next_[i] = (i + 1) % n, prev_[i] = (i + n - 1) % n;
+}
+
+Vec3 EarCutter::face_normal(FaceId f) const {
+  const Triangle& t = triangles_[f];
+  return triangle_normal(points_[t[0]], points_[t[1]], points_[t[2]]);
+}
+
+EarCutter::Evaluation EarCutter::evaluate(std::uint32_t s) const {
+  const std::uint32_t p = prev_[s], n = next_[s];
+  const PointId a = vertex_[p], b = vertex_[s], c = vertex_[n];
+  if (a == b || b == c || a == c) return rejected(EarRejection::degenerate);
+  const EarGeometry g = ear_geometry(points_[a], points_[b], points_[c], face_normal(face_out_[p]),
+                                     face_normal(face_out_[s]));
+  if (g.degenerate) return rejected(EarRejection::degenerate);
+  if (!(g.inner_angle < rules_.max_inner_angle)) return rejected(EarRejection::blunt);
+  if (edges_.contains(a, c)) return rejected(EarRejection::existing_edge);
+  if (std::max(g.fold_in, g.fold_out) > rules_.fold_limit) return rejected(EarRejection::overlap);
+  if (const std::uint32_t q = enclosed_vertex(s, g); q != kNone) return {EarRejection::encloses_vertex, EarScore{}, q};
+  return {EarRejection::none, ear_score(g, rules_.evaluation), kNone};
+}
+
+/// The first loop vertex near the ear at s that the ear encloses, kNone when there is none.
+std::uint32_t EarCutter::enclosed_vertex(std::uint32_t s, const EarGeometry& g) const {
+  const std::uint32_t p = prev_[s], n = next_[s];
+  const bool whole_loop = alive_count_ <= 2 * kEnclosureWindow + 3;
+  std::size_t steps = 0;
+  for (std::uint32_t q = next_[n]; q != p && (whole_loop || steps < kEnclosureWindow); q = next_[q], ++steps)
+    if (encloses(points_[vertex_[q]], s, g)) return q;
+  if (whole_loop) return kNone;
+  steps = 0;
+  for (std::uint32_t q = prev_[p]; q != n && steps < kEnclosureWindow; q = prev_[q], ++steps)
+    if (encloses(points_[vertex_[q]], s, g)) return q;
+  return kNone;
+}
+
+/// Whether x lies in the ear's prism (height: its longest edge) over the closed triangle.
+bool EarCutter::encloses(const Vec3& x, std::uint32_t s, const EarGeometry& g) const {
+  const Vec3& a = points_[vertex_[prev_[s]]];
+  const Vec3& b = points_[vertex_[s]];
+  const Vec3& c = points_[vertex_[next_[s]]];
+  if (x == a || x == b || x == c) return false;
+  const double height = dot(x - a, g.normal);
+  if (std::abs(height) > g.longest_edge) return false;
+  const Vec3 y = x - g.normal * height;
+  return dot(cross(b - a, y - a), g.normal) >= 0 && dot(cross(c - b, y - b), g.normal) >= 0 &&
+         dot(cross(a - c, y - c), g.normal) >= 0;
+}
+
+/// Re-evaluates the ear at s: queued when valid, remembered by its enclosed vertex otherwise.
+void EarCutter::refresh(std::uint32_t s) {
+  ++stamp_[s];
+  const Evaluation e = evaluate(s);
+  if (e.why == EarRejection::none) heap_.push({e.score, s, stamp_[s]});
+  if (e.why == EarRejection::encloses_vertex) blocked_[e.blocker].push_back(s);
+}
+
+bool EarCutter::pop_best(std::uint32_t& s) {
+  while (!heap_.empty()) {
+    const Entry top = heap_.top();
+    heap_.pop();
+    if (!alive_[top.slot] || top.stamp != stamp_[top.slot]) continue;
+    // Edges added elsewhere in this loop (a loop through a vertex twice) may have made it invalid.
+    if (evaluate(top.slot).why != EarRejection::none) {
+      refresh(top.slot);
+      continue;
+    }
+    s = top.slot;
+    return true;
+  }
+  return false;
+}
+
+void EarCutter::cut(std::uint32_t s) {
+  const std::uint32_t p = prev_[s], n = next_[s];
+  const Triangle t{vertex_[p], vertex_[s], vertex_[n]};
+  face_out_[p] = static_cast<FaceId>(triangles_.size());
+  triangles_.push_back(t);
+  edges_.add_triangle(t);
+  alive_[s] = 0;
+  --alive_count_;
+  next_[p] = n, prev_[n] = p, some_alive_ = p;
+  refresh(p);
+  refresh(n);
+  std::vector<std::uint32_t> freed;
+  freed.swap(blocked_[s]);
+  for (const std::uint32_t q : freed)
+    if (alive_[q] && q != p && q != n) refresh(q);
+}
+
+/// The last triangle of a loop of three: its three neighbours must differ (else it would
+/// duplicate one) and none may be folded onto.
+bool EarCutter::close_last_triangle() {
+  const std::uint32_t s = some_alive_, p = prev_[s], n = next_[s];
+  const PointId a = vertex_[p], b = vertex_[s], c = vertex_[n];
+  if (a == b || b == c || a == c) return false;
+  if (face_out_[p] == face_out_[s] || face_out_[s] == face_out_[n] || face_out_[n] == face_out_[p]) return false;
+  const EarGeometry g = ear_geometry(points_[a], points_[b], points_[c], face_normal(face_out_[p]),
+                                     face_normal(face_out_[s]));
+  if (g.degenerate) return false;
+  const double fold_back = accurate_angle(g.normal, face_normal(face_out_[n]));
+  if (std::max({g.fold_in, g.fold_out, fold_back}) > rules_.fold_limit) return false;
+  triangles_.push_back({a, b, c});
+  edges_.add_triangle({a, b, c});
+  return true;
+}
+
+CutResult EarCutter::run() {
+  CutResult result;
+  if (alive_count_ < 3) return result;
+  if (alive_count_ > std::max<std::size_t>(rules_.min_vertices, 3))
+    for (std::uint32_t s = 0; s < vertex_.size(); ++s) refresh(s);
+  std::uint32_t s = 0;
+  while (alive_count_ > std::max<std::size_t>(rules_.min_vertices, 3) && pop_best(s)) {
+    cut(s);
+    ++result.triangles_added;
+  }
+  if (rules_.close && alive_count_ == 3 && close_last_triangle()) {
+    ++result.triangles_added;
+    result.closed = true;
+  }
+  return result;
+}
+
+}  // namespace detail
+
+namespace {
+
+// A loop's length in local edge lengths: its perimeter over the median length of the
+// mesh's edges at its points. A few long edges (the rim of an open surface where the
+// boundary filter left long triangles) make a boundary, not a small hole.
+double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                             const VertexTriangles& vt, const std::vector<PointId>& loop) {
+  double perimeter = 0;
+  std::vector<double> lengths;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    perimeter += norm(points[loop[(i + 1) % loop.size()]] - points[loop[i]]);
+    for (const FaceId t : vt.of(loop[i]))
+      for (const PointId q : triangles[t])
+        if (q != loop[i]) lengths.push_back(norm(points[q] - points[loop[i]]));
+  }
+  if (lengths.empty()) return 0;
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  return *mid > 0 ? perimeter / *mid : 0;
+}
+
+HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                      std::vector<Triangle>& triangles, std::size_t max_edges, EarEvaluation evaluation,
+                      bool improve_boundaries) {
+  detail::check_triangle_indices(points, triangles, "hole filling");
+  const VertexTriangles vt = vertex_triangles(triangles, points.size());
+  const std::vector<detail::TracedLoop> loops = detail::trace_loops(points, normals, triangles, vt);
+  detail::EdgeIndex edges(triangles, vt);
+  HoleFillingStats stats;
+  stats.holes = loops.size();
+  for (const detail::TracedLoop& loop : loops) {
+    const bool hole = loop.vertices.size() <= max_edges &&
+                      length_in_local_edges(points, triangles, vt, loop.vertices) <= static_cast<double>(max_edges);
+    if (!hole) {
+      ++stats.left_open;
+      if (!improve_boundaries) continue;
+    }
+    const detail::EarRules rules = hole ? detail::hole_rules(evaluation) : detail::boundary_rules(evaluation, max_edges);
+    const detail::CutResult cut = detail::EarCutter(points, triangles, edges, loop, rules).run();
+    stats.triangles_added += cut.triangles_added;
+    if (hole) ++(cut.closed ? stats.filled : stats.partly_filled);
+  }
+  return stats;
+}
+
+}  // namespace
+
+HoleFillingStats fill_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                            std::vector<Triangle>& triangles, const RepairParams& params) {
+  return fill(points, normals, triangles, static_cast<std::size_t>(std::max(params.max_hole_edges, 0)),
+              params.ear_evaluation, true);
+}
+
+HoleFillingStats fill_small_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                  std::vector<Triangle>& triangles, std::size_t max_edges) {
+  return fill(points, normals, triangles, max_edges, EarEvaluation::neighbour_angle, false);
+}
+
+}  // namespace crust
