@@ -52,6 +52,7 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
   };
   if (params.fan_filter) {
     StageTimer stage(report, "fan_filter");
+    stage.count("boundary_edges_before", static_cast<double>(count_boundary_edges(triangles, points.size())));
     const FanFilterStats fs = fan_filter(points, normals, triangles);
     stage.count("extra_removed", static_cast<double>(fs.extra_triangles_removed));
     stage.count("overlap_removed", static_cast<double>(fs.overlap_triangles_removed));
