@@ -12,7 +12,7 @@ namespace crust {
 
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh);
 
-/// Reads a .ply or .off mesh (vertices and triangles; polygons are fan-triangulated).
+/// Reads a .ply, .off or .obj mesh (vertices and triangles; polygons are fan-triangulated).
 /// The origin is the bounding-box centre of the vertices, positions are relative to it.
 Mesh read_mesh(const std::filesystem::path& path);
 

@@ -4,6 +4,7 @@
 //   .xyz .pts .txt .csv  text, whitespace or comma separated, extra columns ignored,
 //                    lines starting with '#' and empty lines skipped.
 //   .off             the vertices of an OFF mesh (faces ignored).
+//   .obj             the `v` lines of an OBJ file.
 // Non-finite points are dropped and counted. A truncated or malformed file throws
 // crust::Error (kind input) whose message names the file and what is wrong.
 #pragma once

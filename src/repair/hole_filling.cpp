@@ -176,9 +176,10 @@ CutResult EarCutter::run() {
 
 namespace {
 
-// A loop's length in local edge lengths: its perimeter over the median length of the
-// mesh's edges at its points. A few long edges (the rim of an open surface where the
-// boundary filter left long triangles) make a boundary, not a small hole.
+// A loop's length in local edge lengths: its perimeter over the lower-quartile length of
+// the mesh's edges at its points (a quartile, not the median: long triangles that still
+// hang over a large hole must not inflate it). A few long edges (the rim of an open surface
+// where the boundary filter left long triangles) make a boundary, not a small hole.
 double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                              const VertexTriangles& vt, const std::vector<PointId>& loop) {
   double perimeter = 0;
@@ -190,9 +191,9 @@ double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<
         if (q != loop[i]) lengths.push_back(norm(points[q] - points[loop[i]]));
   }
   if (lengths.empty()) return 0;
-  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
-  std::nth_element(lengths.begin(), mid, lengths.end());
-  return *mid > 0 ? perimeter / *mid : 0;
+  const auto quartile = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 4);
+  std::nth_element(lengths.begin(), quartile, lengths.end());
+  return *quartile > 0 ? perimeter / *quartile : 0;
 }
 
 HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,

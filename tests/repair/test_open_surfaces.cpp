@@ -114,3 +114,39 @@ TEST(PunchedSphere, SmallHolesAreFilledTheLargeOneStaysOpen) {
 
 }  // namespace
 }  // namespace crust::test
+
+namespace crust::test {
+namespace {
+
+TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
+  const auto full = torus(40000, 2.0, 0.6, 17);
+  // All on the inner equator, which is not on the convex hull (CRUST covers holes in the
+  // hull with hull faces, as on a sphere): three small discs and a large one.
+  const std::vector<std::pair<Vec3, double>> discs{{{1.4, 0, 0}, 0.1}, {{0, 1.4, 0}, 0.1},
+                                                   {{-1.4, 0, 0}, 0.1}, {{0, -1.4, 0}, 0.45}};
+  const auto points = punch_holes(full, discs);
+  Report report;
+  const Mesh mesh = reconstruct(points, &report);
+  const Topology t = analyze_topology(mesh);
+  EXPECT_EQ(t.nonmanifold_edges, 0u);
+  EXPECT_EQ(t.nonmanifold_vertices, 0u);
+  EXPECT_EQ(t.inconsistent_edges, 0u);
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
+  EXPECT_EQ(t.euler_characteristic, -1) << "a torus with one hole";
+  // The open loop is the large hole's (the small ones are closed by CRUST or the filling).
+  std::map<std::pair<PointId, PointId>, int> edges;
+  for (const Triangle& tr : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(tr[k], tr[(k + 1) % 3])];
+  for (const auto& [e, n] : edges) {
+    if (n == 1) {
+      EXPECT_LT(norm(mesh.vertices[e.first] + mesh.origin - discs.back().first), discs.back().second + 0.1);
+    }
+  }
+  std::cout << "punched torus: " << t.boundary_edges << " boundary edges; holes filled "
+            << report.count("hole_filling", "filled") << ", left open " << report.count("hole_filling", "left_open")
+            << "\n";
+}
+
+}  // namespace
+}  // namespace crust::test
