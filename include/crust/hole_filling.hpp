@@ -39,8 +39,8 @@ struct HoleFillingStats {
 HoleFillingStats fill_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                             std::vector<Triangle>& triangles, const RepairParams& params);
 
-/// Fills only the holes of up to `max_edges` edges and leaves every other loop as it is
-/// (the triangle holes after fan filtering, 9.1).
+/// Fills only the holes of up to `max_edges` edges (by edge count alone) and leaves every
+/// other loop as it is (the triangle holes after fan filtering, 9.1).
 HoleFillingStats fill_small_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                                   std::vector<Triangle>& triangles, std::size_t max_edges);
 

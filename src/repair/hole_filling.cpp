@@ -196,6 +196,10 @@ double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<
   return *quartile > 0 ? perimeter / *quartile : 0;
 }
 
+// With `improve_boundaries` (9.3 proper), loops are holes when both their edge count and
+// their length in local edges are at most max_edges, and the other loops get the shape
+// improvement; without (9.1's triangle holes), only the edge count decides and other loops
+// are left alone.
 HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                       std::vector<Triangle>& triangles, std::size_t max_edges, EarEvaluation evaluation,
                       bool improve_boundaries) {
@@ -207,7 +211,8 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   stats.holes = loops.size();
   for (const detail::TracedLoop& loop : loops) {
     const bool hole = loop.vertices.size() <= max_edges &&
-                      length_in_local_edges(points, triangles, vt, loop.vertices) <= static_cast<double>(max_edges);
+                      (!improve_boundaries ||  // the triangle holes of 9.1 are filled whatever their size
+                       length_in_local_edges(points, triangles, vt, loop.vertices) <= static_cast<double>(max_edges));
     if (!hole) {
       ++stats.left_open;
       if (!improve_boundaries) continue;
