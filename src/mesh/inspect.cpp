@@ -18,38 +18,20 @@
 
 #include "mesh/input_coverage.hpp"
 #include "mesh/surface_distance.hpp"
+#include "mesh/half_edges.hpp"
 #include "mesh/union_find.hpp"
 
 namespace crust {
 namespace {
 
+using detail::HalfEdge;
+using detail::is_degenerate;
+using detail::sorted_half_edges;
+
 constexpr std::size_t kLoopsKept = 10;
 
-/// One directed edge of a non-degenerate triangle, keyed by its undirected vertex pair.
-struct HalfEdge {
-  std::uint64_t key;  // (min << 32) | max of the two vertex ids
-  FaceId face;
-  std::uint8_t slot;  // runs from corner `slot` to corner `slot + 1` of `face`
-  bool forward;       // from the smaller to the larger vertex id
-  std::uint32_t corner(bool low) const { return 3 * face + ((forward == low) ? slot : (slot + 1) % 3); }
-};
 
-bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
-std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) {
-  std::vector<HalfEdge> h;
-  h.reserve(3 * mesh.triangles.size());
-  for (FaceId f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    if (is_degenerate(t)) continue;
-    for (std::uint8_t s = 0; s < 3; ++s) {
-      const std::uint64_t a = t[s], b = t[(s + 1) % 3];
-      h.push_back({(std::min(a, b) << 32) | std::max(a, b), f, s, a < b});
-    }
-  }
-  std::sort(h.begin(), h.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-  return h;
-}
 
 /// Calls visit(group) with the half-edges of each undirected edge.
 template <class Visit>

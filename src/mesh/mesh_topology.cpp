@@ -23,22 +23,19 @@
 #include <utility>
 
 #include "crust/error.hpp"
+#include "mesh/half_edges.hpp"
 #include "mesh/union_find.hpp"
 
 namespace crust {
 namespace {
 
-/// One directed edge of a triangle, keyed by its undirected vertex pair.
-struct HalfEdge {
-  std::uint64_t key;  // (min << 32) | max of the two vertex ids
-  FaceId face;
-  std::uint8_t slot;  // runs from corner `slot` to corner `slot + 1` of `face`
-  bool forward;       // runs from the smaller to the larger vertex id
-};
+using detail::HalfEdge;
+using detail::is_degenerate;
+using detail::sorted_half_edges;
+
 
 using BoundaryEdges = std::vector<std::pair<PointId, PointId>>;
 
-bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
 void check_mesh(const Mesh& mesh, const char* caller) {
   if (mesh.triangles.size() > kNone / 3)
@@ -51,30 +48,8 @@ void check_mesh(const Mesh& mesh, const char* caller) {
                              std::to_string(mesh.vertices.size()) + " vertices");
 }
 
-std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) {
-  std::vector<HalfEdge> h;
-  h.reserve(3 * mesh.triangles.size());
-  for (FaceId f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    if (is_degenerate(t)) continue;
-    for (std::uint8_t s = 0; s < 3; ++s) {
-      const PointId a = t[s], b = t[(s + 1) % 3];
-      const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
-      h.push_back({(lo << 32) | hi, f, s, a < b});
-    }
-  }
-  std::sort(h.begin(), h.end(),
-            [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-  return h;
-}
 
 /// Corner ids (3 * face + slot) of the smaller and the larger vertex of a half-edge.
-std::uint32_t low_corner(const HalfEdge& h) {
-  return 3 * h.face + (h.forward ? h.slot : (h.slot + 1) % 3);
-}
-std::uint32_t high_corner(const HalfEdge& h) {
-  return 3 * h.face + (h.forward ? (h.slot + 1) % 3 : h.slot);
-}
 
 struct EdgeScan {
   Topology& topo;
@@ -97,8 +72,8 @@ void classify_edge(std::span<const HalfEdge> group, EdgeScan& scan) {
   }
   for (std::size_t k = 1; k < group.size(); ++k) {
     scan.faces.unite(group[0].face, group[k].face);
-    scan.corners.unite(low_corner(group[0]), low_corner(group[k]));
-    scan.corners.unite(high_corner(group[0]), high_corner(group[k]));
+    scan.corners.unite(group[0].corner(true), group[k].corner(true));
+    scan.corners.unite(group[0].corner(false), group[k].corner(false));
   }
 }
 

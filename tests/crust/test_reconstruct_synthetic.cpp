@@ -8,23 +8,6 @@
 namespace crust::test {
 namespace {
 
-double max_distance(const Mesh& mesh, auto&& distance) {
-  // Triangle centroids: the mesh surface itself must stay near the true surface.
-  double worst = 0;
-  for (const Triangle& t : mesh.triangles) {
-    const Vec3 c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0 + mesh.origin;
-    worst = std::max(worst, distance(c));
-  }
-  return worst;
-}
-
-double longest_edge(const Mesh& mesh) {
-  double worst = 0;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, norm(mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]));
-  return worst;
-}
-
 // Mean spacing of n samples on a surface of the given area.
 double spacing(double area, std::size_t n) { return std::sqrt(area / static_cast<double>(n)); }
 
@@ -37,7 +20,7 @@ void check_sphere(const std::vector<Vec3>& points, double radius, const Vec3& ce
   expect_closed_oriented_manifold(t, 2);
   EXPECT_EQ(t.genus(), 0);
   EXPECT_GT(signed_volume(mesh), 0.0) << "closed surfaces face outwards";
-  EXPECT_LT(max_distance(mesh, [&](const Vec3& p) { return distance_to_sphere(p, centre, radius); }),
+  EXPECT_LT(worst_centroid_distance(mesh, [&](const Vec3& p) { return distance_to_sphere(p, centre, radius); }),
             max_rel_distance * radius);
   EXPECT_LT(longest_edge(mesh), max_edge_in_spacings * spacing(4 * 3.14159265 * radius * radius, points.size()))
       << "no chords across the sphere";
@@ -77,7 +60,7 @@ TEST(ReconstructSynthetic, TorusHasGenusOne) {
   EXPECT_EQ(t.genus(), 1);
   const double exact = 2 * 3.14159265358979 * 3.14159265358979 * R * r * r;
   EXPECT_NEAR(signed_volume(mesh), exact, 0.01 * exact);
-  EXPECT_LT(max_distance(mesh, [&](const Vec3& p) { return distance_to_torus(p, R, r); }), 0.01 * r);
+  EXPECT_LT(worst_centroid_distance(mesh, [&](const Vec3& p) { return distance_to_torus(p, R, r); }), 0.01 * r);
 }
 
 TEST(ReconstructSynthetic, ReportHasTheThesisTable) {

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <functional>
-#include <map>
 
 #include "crust/mesh_topology.hpp"
 #include "support/open_surfaces.hpp"
@@ -22,20 +21,6 @@ struct OpenCase {
   double area;
   std::function<bool(const Vec3&)> inside = [](const Vec3&) { return true; };  // over the true domain
 };
-
-double worst_centroid_distance(const Mesh& mesh, const std::function<double(const Vec3&)>& distance) {
-  double worst = 0;
-  for (const Triangle& t : mesh.triangles)
-    worst = std::max(worst, distance((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0 + mesh.origin));
-  return worst;
-}
-
-double longest_edge(const Mesh& mesh) {
-  double worst = 0;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, norm(mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]));
-  return worst;
-}
 
 class OpenSurface : public ::testing::TestWithParam<OpenCase> {};
 
@@ -99,15 +84,7 @@ TEST(PunchedSphere, SmallHolesAreFilledTheLargeOneStaysOpen) {
   EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
   EXPECT_EQ(t.euler_characteristic, 1) << "a disc";
   // The open loop is the large hole's: every boundary vertex lies at its rim.
-  const Vec3 large = discs.back().first;
-  std::map<std::pair<PointId, PointId>, int> edges;
-  for (const Triangle& tr : mesh.triangles)
-    for (int k = 0; k < 3; ++k) ++edges[std::minmax(tr[k], tr[(k + 1) % 3])];
-  for (const auto& [e, n] : edges) {
-    if (n == 1) {
-      EXPECT_LT(norm(mesh.vertices[e.first] + mesh.origin - large), discs.back().second + 0.1);
-    }
-  }
+  expect_boundary_within(mesh, discs.back().first, discs.back().second + 0.1);
   std::cout << "punched sphere: " << t.boundary_edges << " boundary edges, holes filled "
             << report.count("hole_filling", "filled") << "\n";
 }
@@ -135,14 +112,7 @@ TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
   EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
   EXPECT_EQ(t.euler_characteristic, -1) << "a torus with one hole";
   // The open loop is the large hole's (the small ones are closed by CRUST or the filling).
-  std::map<std::pair<PointId, PointId>, int> edges;
-  for (const Triangle& tr : mesh.triangles)
-    for (int k = 0; k < 3; ++k) ++edges[std::minmax(tr[k], tr[(k + 1) % 3])];
-  for (const auto& [e, n] : edges) {
-    if (n == 1) {
-      EXPECT_LT(norm(mesh.vertices[e.first] + mesh.origin - discs.back().first), discs.back().second + 0.1);
-    }
-  }
+  expect_boundary_within(mesh, discs.back().first, discs.back().second + 0.1);
   std::cout << "punched torus: " << t.boundary_edges << " boundary edges; holes filled "
             << report.count("hole_filling", "filled") << ", left open " << report.count("hole_filling", "left_open")
             << "\n";

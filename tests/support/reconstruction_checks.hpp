@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <utility>
+
 #include "crust/config.hpp"
 #include "crust/mesh_topology.hpp"
 #include "crust/pipeline.hpp"
@@ -40,6 +44,34 @@ inline void expect_closed_oriented_manifold(const Topology& t, std::int64_t eule
   EXPECT_EQ(t.inconsistent_edges, 0u);
   EXPECT_EQ(t.components, 1u);
   EXPECT_EQ(t.euler_characteristic, euler);
+}
+
+/// Largest distance of a triangle centroid (absolute coordinates) to the true surface.
+template <class Distance>
+double worst_centroid_distance(const Mesh& mesh, const Distance& distance) {
+  double worst = 0;
+  for (const Triangle& t : mesh.triangles)
+    worst = std::max(worst, distance((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0 + mesh.origin));
+  return worst;
+}
+
+inline double longest_edge(const Mesh& mesh) {
+  double worst = 0;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, norm(mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]));
+  return worst;
+}
+
+/// Every boundary edge's first vertex lies within `radius` of `centre` (absolute coordinates).
+inline void expect_boundary_within(const Mesh& mesh, const Vec3& centre, double radius) {
+  std::map<std::pair<PointId, PointId>, int> edges;
+  for (const Triangle& tr : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(tr[k], tr[(k + 1) % 3])];
+  for (const auto& [e, n] : edges) {
+    if (n == 1) {
+      EXPECT_LT(norm(mesh.vertices[e.first] + mesh.origin - centre), radius);
+    }
+  }
 }
 
 }  // namespace crust::test
