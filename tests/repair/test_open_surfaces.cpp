@@ -67,55 +67,37 @@ INSTANTIATE_TEST_SUITE_P(
                  [](const Vec3& p) { return std::hypot(p.x, p.y) > 0.47 && std::hypot(p.x, p.y) < 1.23; }}),
     [](const auto& info) { return std::string(info.param.name); });
 
-TEST(PunchedSphere, SmallHolesAreFilledTheLargeOneStaysOpen) {
-  const auto full = sphere_uniform(20000, 1.0, {}, 13);
-  const std::vector<std::pair<Vec3, double>> discs{{normalized(Vec3{1, 0.2, 0.1}), 0.07},
-                                                   {normalized(Vec3{-0.3, 1, 0.2}), 0.07},
-                                                   {normalized(Vec3{0.1, -0.4, -1}), 0.07},
-                                                   {normalized(Vec3{-1, -1, 1}), 0.45}};
-  const auto points = punch_holes(full, discs);
+// Reconstructs `full` minus the discs; the last disc is the large one. Only it stays open:
+// the small ones are closed (by CRUST's own faces or by the hole filling).
+void check_punched(const std::vector<Vec3>& full, const std::vector<std::pair<Vec3, double>>& discs,
+                   std::int64_t euler, const char* name) {
   Report report;
-  const Mesh mesh = reconstruct(points, &report);
+  const Mesh mesh = reconstruct(punch_holes(full, discs), &report);
   const Topology t = analyze_topology(mesh);
   EXPECT_EQ(t.nonmanifold_edges, 0u);
   EXPECT_EQ(t.nonmanifold_vertices, 0u);
   EXPECT_EQ(t.inconsistent_edges, 0u);
   EXPECT_EQ(t.components, 1u);
   EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
-  EXPECT_EQ(t.euler_characteristic, 1) << "a disc";
-  // The open loop is the large hole's: every boundary vertex lies at its rim.
+  EXPECT_EQ(t.euler_characteristic, euler);
   expect_boundary_within(mesh, discs.back().first, discs.back().second + 0.1);
-  std::cout << "punched sphere: " << t.boundary_edges << " boundary edges, holes filled "
-            << report.count("hole_filling", "filled") << "\n";
-}
-
-}  // namespace
-}  // namespace crust::test
-
-namespace crust::test {
-namespace {
-
-TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
-  const auto full = torus(40000, 2.0, 0.6, 17);
-  // All on the inner equator, which is not on the convex hull (CRUST covers holes in the
-  // hull with hull faces, as on a sphere): three small discs and a large one.
-  const std::vector<std::pair<Vec3, double>> discs{{{1.4, 0, 0}, 0.1}, {{0, 1.4, 0}, 0.1},
-                                                   {{-1.4, 0, 0}, 0.1}, {{0, -1.4, 0}, 0.45}};
-  const auto points = punch_holes(full, discs);
-  Report report;
-  const Mesh mesh = reconstruct(points, &report);
-  const Topology t = analyze_topology(mesh);
-  EXPECT_EQ(t.nonmanifold_edges, 0u);
-  EXPECT_EQ(t.nonmanifold_vertices, 0u);
-  EXPECT_EQ(t.inconsistent_edges, 0u);
-  EXPECT_EQ(t.components, 1u);
-  EXPECT_EQ(t.boundary_loops, 1u) << "only the large hole stays open";
-  EXPECT_EQ(t.euler_characteristic, -1) << "a torus with one hole";
-  // The open loop is the large hole's (the small ones are closed by CRUST or the filling).
-  expect_boundary_within(mesh, discs.back().first, discs.back().second + 0.1);
-  std::cout << "punched torus: " << t.boundary_edges << " boundary edges; holes filled "
+  std::cout << name << ": " << t.boundary_edges << " boundary edges; holes filled "
             << report.count("hole_filling", "filled") << ", left open " << report.count("hole_filling", "left_open")
             << "\n";
+}
+
+TEST(PunchedSphere, SmallHolesAreFilledTheLargeOneStaysOpen) {
+  check_punched(sphere_uniform(20000, 1.0, {}, 13),
+                {{normalized(Vec3{1, 0.2, 0.1}), 0.07}, {normalized(Vec3{-0.3, 1, 0.2}), 0.07},
+                 {normalized(Vec3{0.1, -0.4, -1}), 0.07}, {normalized(Vec3{-1, -1, 1}), 0.45}},
+                1, "punched sphere");  // a disc
+}
+
+TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
+  // All on the inner equator, which is not on the convex hull (CRUST covers holes in the
+  // hull with hull faces, as on the sphere): three small discs and a large one.
+  check_punched(torus(40000, 2.0, 0.6, 17), {{{1.4, 0, 0}, 0.1}, {{0, 1.4, 0}, 0.1}, {{-1.4, 0, 0}, 0.1}, {{0, -1.4, 0}, 0.45}},
+                -1, "punched torus");  // a torus with one hole
 }
 
 }  // namespace
