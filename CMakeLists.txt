@@ -46,7 +46,7 @@ target_include_directories(crust_core PUBLIC ${PROJECT_SOURCE_DIR}/include
 target_compile_options(crust_core PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust_core
   PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
-  PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus)
+  PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus draco::draco)
 if(TARGET CGAL::TBB_support)
   target_link_libraries(crust_core PRIVATE CGAL::TBB_support)
 endif()

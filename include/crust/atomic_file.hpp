@@ -1,4 +1,5 @@
-// Output through a temporary file and an atomic rename: nothing half-written is ever left.
+// Output through a temporary file and an atomic rename: nothing half-written is ever left,
+// also when the process is interrupted (the temporary is registered with interrupt.hpp).
 #pragma once
 
 #include <filesystem>
@@ -22,6 +23,7 @@ class AtomicOutput {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  int slot_ = -1;  // registration for removal on Ctrl-C (crust/interrupt.hpp)
 };
 
 }  // namespace crust

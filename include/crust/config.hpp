@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crust/crust_params.hpp"
+#include "crust/output_params.hpp"
 #include "crust/repair_params.hpp"
 
 namespace crust {
@@ -29,6 +30,7 @@ struct Config {
   RunParams run;
   CrustParams crust;
   RepairParams repair;
+  OutputParams output;
 };
 
 /// Reads a TOML file into `config` (keys not in the file keep their values).

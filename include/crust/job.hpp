@@ -16,13 +16,16 @@ struct JobItem {
   std::filesystem::path report;  // empty for none
 };
 
-/// Resolves the job's inputs and output pattern: relative paths against `base_dir`,
-/// `{stem}` replaced by the input's file name without extension; an output that is a
-/// directory (existing, or written with a trailing '/') receives `{stem}.ply`.
+/// Resolves the job's inputs and output pattern: relative paths against `base_dir`, input
+/// file names with * ? [ are glob patterns (sorted matches), `{stem}` is replaced by the
+/// input's file name without extension; an output that is a directory (existing, or
+/// written with a trailing '/') receives `{stem}.ply`.
 std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir);
 
-/// Runs every item one after another; a failed item is logged and the others go on.
+/// Runs every item one after another; a failed item is logged and the others go on; an
+/// item whose output is newer than its input is skipped unless `force`. Logs a summary
+/// table (input, status, points, triangles, seconds, peak memory, output size).
 /// Returns the number of failed items.
-int run_job(const std::filesystem::path& job_file, const Config& config);
+int run_job(const std::filesystem::path& job_file, const Config& config, bool force = false);
 
 }  // namespace crust

@@ -1,19 +1,23 @@
 // Mesh writers and readers. The format follows the extension: .ply (binary little endian,
-// double coordinates, the origin added back), .off (ASCII, full double precision).
+// double coordinates, the origin added back), .off (ASCII, full double precision), .drc
+// (Draco: float32 positions with the origin added, quantized; see OutputParams).
 // Writing goes to a temporary file beside the target that is renamed on success; on any
 // failure the temporary is removed and no output file is left.
 #pragma once
 
 #include <filesystem>
 
+#include "crust/output_params.hpp"
 #include "crust/types.hpp"
 
 namespace crust {
 
-void write_mesh(const std::filesystem::path& path, const Mesh& mesh);
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh,
+                const OutputParams& params = {});
 
-/// Reads a .ply, .off or .obj mesh (vertices and triangles; polygons are fan-triangulated).
-/// The origin is the bounding-box centre of the vertices, positions are relative to it.
+/// Reads a .ply, .off, .obj or .drc mesh (vertices and triangles; polygons are
+/// fan-triangulated). The origin is the bounding-box centre of the vertices, positions are
+/// relative to it.
 Mesh read_mesh(const std::filesystem::path& path);
 
 /// True when the writers know the extension of `path`.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "crust/error.hpp"
+#include "crust/interrupt.hpp"
 
 namespace crust {
 
@@ -21,12 +22,15 @@ AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(tar
                            std::to_string(::getpid()) + "-" +
                            std::to_string(temp_counter.fetch_add(1));
   temp_ = target_.parent_path() / name;
+  slot_ = register_temporary(temp_.c_str());
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (committed_) return;
-  std::error_code ec;
-  std::filesystem::remove(temp_, ec);  // nothing to do when it was never created
+  if (!committed_) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);  // nothing to do when it was never created
+  }
+  release_temporary(slot_);
 }
 
 void AtomicOutput::commit() {
@@ -38,6 +42,8 @@ void AtomicOutput::commit() {
                          ec.message() + ")");
   }
   committed_ = true;
+  release_temporary(slot_);
+  slot_ = -1;
 }
 
 }  // namespace crust

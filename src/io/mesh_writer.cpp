@@ -1,4 +1,5 @@
-// write_mesh: binary PLY or ASCII OFF, written to a temporary file and renamed into place.
+// write_mesh: binary PLY, ASCII OFF or Draco, written to a temporary file and renamed into
+// place.
 #include "crust/mesh_io.hpp"
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "crust/atomic_file.hpp"
 #include "crust/error.hpp"
 #include "io/file_buffer.hpp"
+#include "io/readers.hpp"
 
 namespace crust {
 
@@ -26,6 +28,11 @@ class BlockWriter {
   explicit BlockWriter(std::ofstream& out) : out_(out) { buffer_.reserve(kBlock + 64); }
 
   void text(std::string_view s) {
+    if (s.size() >= kBlock) {  // large blocks go straight to the stream
+      flush();
+      if (out_) out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+      return;
+    }
     buffer_.append(s);
     maybe_flush();
   }
@@ -61,7 +68,7 @@ class BlockWriter {
   std::string buffer_;
 };
 
-void write_ply(BlockWriter& w, const Mesh& mesh) {
+void write_ply(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
   w.text("ply\nformat binary_little_endian 1.0\ncomment written by crust\nelement vertex ");
   w.number(std::uint64_t{mesh.vertices.size()});
   w.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
@@ -79,7 +86,7 @@ void write_ply(BlockWriter& w, const Mesh& mesh) {
   }
 }
 
-void write_off(BlockWriter& w, const Mesh& mesh) {
+void write_off(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
   w.text("OFF\n");
   w.number(std::uint64_t{mesh.vertices.size()});
   w.text(" ");
@@ -104,14 +111,21 @@ void write_off(BlockWriter& w, const Mesh& mesh) {
   }
 }
 
-using MeshWriter = void (*)(BlockWriter&, const Mesh&);
+void write_draco(BlockWriter& w, const std::string& file, const Mesh& mesh,
+                 const OutputParams& params) {
+  w.text(io::encode_draco(file, mesh, params));
+}
+
+using MeshWriter = void (*)(BlockWriter&, const std::string& file, const Mesh&,
+                            const OutputParams&);
 
 struct MeshFormat {
   std::string_view extension;
   MeshWriter write;
 };
 
-constexpr std::array<MeshFormat, 2> kFormats{{{".ply", write_ply}, {".off", write_off}}};
+constexpr std::array<MeshFormat, 3> kFormats{
+    {{".ply", write_ply}, {".off", write_off}, {".drc", write_draco}}};
 
 const MeshFormat* find_format(const std::filesystem::path& path) {
   const std::string ext = io::lowercase_extension(path);
@@ -142,11 +156,11 @@ bool is_supported_mesh_format(const std::filesystem::path& path) {
   return find_format(path) != nullptr;
 }
 
-void write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const OutputParams& params) {
   const MeshFormat* format = find_format(path);
   if (!format) {
     throw input_error(path.string(), "unsupported output format '" + io::lowercase_extension(path) +
-                                         "' (supported: .ply, .off)");
+                                         "' (supported: .ply, .off, .drc)");
   }
   check_indices(path, mesh);
   AtomicOutput output(path);
@@ -156,7 +170,7 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
                          std::strerror(errno) + ")");
   }
   BlockWriter writer(out);
-  format->write(writer, mesh);
+  format->write(writer, path.string(), mesh, params);
   writer.flush();
   out.close();
   if (out.fail()) {

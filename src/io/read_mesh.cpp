@@ -1,4 +1,4 @@
-// read_mesh: a .ply, .off or .obj mesh, recentred on the bounding-box centre of its vertices.
+// read_mesh: a .ply, .off, .obj or .drc mesh, recentred on the bounding-box centre of its vertices.
 #include "crust/mesh_io.hpp"
 
 #include <string>
@@ -14,11 +14,13 @@ namespace {
 io::RawMesh read_raw(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string ext = io::lowercase_extension(path);
-  if (ext != ".ply" && ext != ".off" && ext != ".obj") {
-    throw input_error(file, "cannot read a mesh from '" + ext + "' (supported: .ply, .off, .obj)");
+  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".drc") {
+    throw input_error(file,
+                      "cannot read a mesh from '" + ext + "' (supported: .ply, .off, .obj, .drc)");
   }
   const io::FileBuffer buffer = io::load_file(path);
   if (ext == ".obj") return io::read_obj(file, buffer.view(), io::Faces::read);
+  if (ext == ".drc") return io::read_draco(file, buffer.view(), io::Faces::read);
   return ext == ".ply" ? io::read_ply(file, buffer.view(), io::Faces::read)
                        : io::read_off(file, buffer.view(), io::Faces::read);
 }

@@ -31,6 +31,9 @@ std::vector<Vec3> off_points(const std::string& file, std::string_view data) {
 std::vector<Vec3> obj_points(const std::string& file, std::string_view data) {
   return io::read_obj(file, data, io::Faces::skip).vertices;
 }
+std::vector<Vec3> draco_points(const std::string& file, std::string_view data) {
+  return io::read_draco(file, data, io::Faces::skip).vertices;
+}
 std::vector<Vec3> text_points(const std::string& file, std::string_view data) {
   return io::read_text_points(file, data, false);
 }
@@ -38,7 +41,7 @@ std::vector<Vec3> pts_points(const std::string& file, std::string_view data) {
   return io::read_text_points(file, data, true);
 }
 
-constexpr std::array<PointFormat, 7> kFormats{{
+constexpr std::array<PointFormat, 8> kFormats{{
     {".ply", ply_points},
     {".xyz", text_points},
     {".pts", pts_points},
@@ -46,6 +49,7 @@ constexpr std::array<PointFormat, 7> kFormats{{
     {".csv", text_points},
     {".off", off_points},
     {".obj", obj_points},
+    {".drc", draco_points},
 }};
 
 const PointFormat& find_format(const std::filesystem::path& path) {

@@ -1,6 +1,7 @@
-// Internal: the format readers behind read_points and read_mesh. Each parses a whole file
-// held in memory and returns every vertex record (finite or not) in file order; the
-// callers drop non-finite points (read_points) or recentre (read_mesh).
+// Internal: the format readers behind read_points and read_mesh, and the Draco encoder.
+// Each reader parses a whole file held in memory and returns every vertex record (finite
+// or not) in file order; the callers drop non-finite points (read_points) or recentre
+// (read_mesh).
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "crust/output_params.hpp"
 #include "crust/types.hpp"
 
 namespace crust::io {
@@ -33,6 +35,22 @@ RawMesh read_obj(const std::string& file, std::string_view data, Faces faces);
 /// Text points: the first three numbers of each line. `pts` enables the .pts conventions
 /// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
 std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts);
+
+/// Draco (.drc, draco_io.cpp): the position of every point and, with Faces::read, the
+/// triangles (none for a Draco point cloud). Throws crust::Error (input) "not a Draco mesh:
+/// <Draco's message>" for a file Draco cannot decode.
+RawMesh read_draco(const std::string& file, std::string_view data, Faces faces);
+
+/// The normal attribute of a Draco file, one per point in read_draco's order; empty when the
+/// file has none.
+std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view data);
+
+/// Encodes `mesh` (origin added, as float32) for a .drc file: positions quantized with
+/// params.draco_position_bits, encoder speed 10 - params.draco_compression_level, and with
+/// params.draco_normals area-weighted vertex normals (10 bits). A mesh without triangles
+/// becomes a Draco point cloud. Throws crust::Error
+/// (config) for parameters out of range, (resource) when Draco fails; both name `file`.
+std::string encode_draco(const std::string& file, const Mesh& mesh, const OutputParams& params);
 
 /// Appends the fan triangulation (p0, pi, pi+1) of a polygon.
 inline void fan_triangulate(const std::vector<PointId>& polygon, std::vector<Triangle>& out) {

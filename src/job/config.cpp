@@ -147,8 +147,9 @@ const std::vector<KeyDecl>& declarations() {
   static const std::vector<KeyDecl> keys = {
       string_list_key("inputs", [](Config& c) -> std::vector<std::string>& { return c.job.inputs; },
                       "job: point files to reconstruct, relative to the job file"),
-      string_key("output", [](Config& c) -> std::string& { return c.job.output; },
-                 "job: output file pattern ({stem} = input file name without extension) or a directory"),
+      string_key("output.path", [](Config& c) -> std::string& { return c.job.output; },
+                 "job: output file pattern ({stem} = input file name without extension) or a directory; "
+                 "a top-level `output = \"...\"` means the same"),
       string_key("report", [](Config& c) -> std::string& { return c.job.report; },
                  "job: JSON report file pattern ({stem} as in output); empty for none"),
       int_key("run.threads", [](Config& c) -> int& { return c.run.threads; }, 0, 1024,
@@ -194,6 +195,12 @@ const std::vector<KeyDecl>& declarations() {
                {{"neighbour_angle", EarEvaluation::neighbour_angle}, {"angle", EarEvaluation::angle},
                 {"edge_length", EarEvaluation::edge_length}},
                "ear choice when filling holes: neighbours' angle product, smallest angle, shortest new edge (9.3)"),
+      int_key("output.draco_position_bits", [](Config& c) -> int& { return c.output.draco_position_bits; }, 1, 30,
+              "Draco (.drc) output: position quantization bits per coordinate"),
+      int_key("output.draco_compression_level", [](Config& c) -> int& { return c.output.draco_compression_level; },
+              0, 10, "Draco (.drc) output: compression level, 0 fastest to 10 smallest"),
+      bool_key("output.draco_normals", [](Config& c) -> bool& { return c.output.draco_normals; },
+               "Draco (.drc) output: also store vertex normals"),
   };
   return keys;
 }
@@ -213,7 +220,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-const KeyDecl& find_key(const std::string& name, const std::string& where) {
+// `output = "pattern"` at the top level is short for `[output] path = "pattern"` (TOML
+// cannot have both a key and a table called output).
+std::string canonical(const std::string& name) { return name == "output" ? "output.path" : name; }
+
+const KeyDecl& find_key(const std::string& raw_name, const std::string& where) {
+  const std::string name = canonical(raw_name);
   const auto& keys = declarations();
   for (const auto& k : keys)
     if (k.name == name) return k;
@@ -242,20 +254,27 @@ void apply_table(const toml::table& table, const std::string& prefix, Config& co
   }
 }
 
+std::string group_of(const std::string& name) {
+  const auto dot = name.find('.');
+  return dot == std::string::npos ? std::string() : name.substr(0, dot);
+}
+
+// Top-level keys first (TOML puts them before any table), then one table per group in the
+// order the groups are first declared.
 std::string render(const Config& config, bool with_descriptions) {
   std::ostringstream out;
   out << "# crust configuration. Every key is listed with its "
       << (with_descriptions ? "default" : "value") << ".\n";
-  std::string section;
-  for (const auto& k : declarations()) {
-    const auto dot = k.name.find('.');
-    const std::string group = dot == std::string::npos ? std::string() : k.name.substr(0, dot);
-    if (group != section) {
-      section = group;
-      out << "\n[" << section << "]\n";
+  std::vector<std::string> groups{""};
+  for (const auto& k : declarations())
+    if (std::find(groups.begin(), groups.end(), group_of(k.name)) == groups.end()) groups.push_back(group_of(k.name));
+  for (const auto& group : groups) {
+    if (!group.empty()) out << "\n[" << group << "]\n";
+    for (const auto& k : declarations()) {
+      if (group_of(k.name) != group) continue;
+      if (with_descriptions) out << "# " << k.description << " (" << k.range << ")\n";
+      out << (group.empty() ? k.name : k.name.substr(group.size() + 1)) << " = " << k.show(config) << "\n";
     }
-    if (with_descriptions) out << "# " << k.description << " (" << k.range << ")\n";
-    out << (dot == std::string::npos ? k.name : k.name.substr(dot + 1)) << " = " << k.show(config) << "\n";
   }
   return out.str();
 }

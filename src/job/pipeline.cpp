@@ -80,7 +80,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   report.input = input.string();
   report.output = output.string();
   if (!is_supported_mesh_format(output))
-    throw Error(Error::Kind::usage, output.string() + ": unsupported output format (use .ply or .off)");
+    throw Error(Error::Kind::usage, output.string() + ": unsupported output format (use .ply, .off or .drc)");
   const std::filesystem::path output_dir = output.parent_path();
   if (!output_dir.empty() && !std::filesystem::is_directory(output_dir))  // fail before the work, not after
     throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
@@ -93,7 +93,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   const Mesh mesh = reconstruct_points(cloud, config, report, input.string());
   {
     StageTimer stage(report, "write");
-    write_mesh(output, mesh);
+    write_mesh(output, mesh, config.output);
   }
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();

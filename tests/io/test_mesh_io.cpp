@@ -98,13 +98,14 @@ TEST(MeshWriter, UnknownExtensionThrowsAndWritesNothing) {
   TempDir dir("io");
   const std::string message = error_message([&] { write_mesh(dir / "m.stl", far_tetrahedron()); });
   EXPECT_TRUE(
-      test::io::contains(message, "unsupported output format '.stl' (supported: .ply, .off)"));
+      test::io::contains(message, "unsupported output format '.stl' (supported: .ply, .off, .drc)"));
   EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
 TEST(MeshWriter, KnowsItsFormats) {
   EXPECT_TRUE(is_supported_mesh_format("a.ply"));
   EXPECT_TRUE(is_supported_mesh_format("dir/b.OFF"));
+  EXPECT_TRUE(is_supported_mesh_format("c.drc"));
   EXPECT_FALSE(is_supported_mesh_format("c.obj"));
   EXPECT_FALSE(is_supported_mesh_format("ply"));
 }

@@ -12,6 +12,7 @@
 
 #include "crust/config.hpp"
 #include "crust/error.hpp"
+#include "crust/interrupt.hpp"
 #include "crust/inspect.hpp"
 #include "crust/job.hpp"
 #include "crust/mesh_io.hpp"
@@ -104,6 +105,7 @@ void ensure_huge_pages(char** argv) {
 
 int main(int argc, char** argv) {
   ensure_huge_pages(argv);
+  crust::install_interrupt_handlers();
   auto logger = spdlog::stderr_color_mt("crust");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%H:%M:%S %^%l%$ %v");
@@ -127,6 +129,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a job file: its inputs, output pattern and parameters");
   run->add_option("JOB", job.config_file, "job file (TOML)")->required();
   run->add_option("--set", job.overrides, "override one key: key=value (repeatable)");
+  bool force = false;
+  run->add_flag("--force", force, "redo inputs whose output is already newer than the input");
   run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
 
   InspectArgs ins;
@@ -160,7 +164,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*inspect) return run_inspect(ins);
-    if (*run) return crust::run_job(job.config_file, load_config(job)) == 0 ? 0 : 1;
+    if (*run) return crust::run_job(job.config_file, load_config(job), force) == 0 ? 0 : 1;
     return run_reconstruct(rec);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());

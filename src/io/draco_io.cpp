@@ -1,0 +1,188 @@
+// Draco (.drc) meshes through libdraco: encoding for write_mesh, decoding for read_mesh and
+// read_points. Draco stores float32 positions; the origin is added back before encoding.
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "crust/error.hpp"
+#include "io/readers.hpp"
+
+namespace crust::io {
+
+namespace {
+
+using Float3 = std::array<float, 3>;
+
+constexpr int kNormalBits = 10;
+
+Float3 to_float(const Vec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+/// Area-weighted vertex normals (the sum of the unnormalised face normals), unit length;
+/// (0, 0, 1) for a vertex without any triangle of non-zero area.
+std::vector<Float3> vertex_normals(const Mesh& mesh) {
+  std::vector<Vec3> sums(mesh.vertices.size());
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices[t[0]];
+    const Vec3 n = cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);
+    for (const PointId i : t) sums[i] += n;
+  }
+  std::vector<Float3> normals;
+  normals.reserve(sums.size());
+  for (const Vec3& s : sums) {
+    const double length = norm(s);
+    normals.push_back(length > 0 ? to_float(s / length) : Float3{0, 0, 1});
+  }
+  return normals;
+}
+
+/// Adds a float32 x 3 attribute with one value per point.
+void add_attribute(draco::Mesh& out, draco::GeometryAttribute::Type type,
+                   const std::vector<Float3>& values) {
+  draco::GeometryAttribute attribute;
+  attribute.Init(type, nullptr, 3, draco::DT_FLOAT32, false, sizeof(Float3), 0);
+  const int id = out.AddAttribute(attribute, true, static_cast<std::uint32_t>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out.attribute(id)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)),
+                                         values[i].data());
+  }
+}
+
+/// Warns about what Draco's Edgebreaker encoder (every compression level but 0) leaves out:
+/// triangles with a repeated vertex and vertices used by no triangle.
+void warn_about_edgebreaker_losses(const std::string& file, const Mesh& mesh) {
+  std::size_t degenerate = 0;
+  std::vector<bool> used(mesh.vertices.size(), false);
+  for (const Triangle& t : mesh.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) ++degenerate;
+    for (const PointId i : t) used[i] = true;
+  }
+  const auto unused = static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  if (degenerate > 0) {
+    spdlog::warn("{}: Draco's Edgebreaker encoder drops {} degenerate triangles (a vertex "
+                 "repeated); compression level 0 keeps them",
+                 file, degenerate);
+  }
+  if (unused > 0) {
+    spdlog::warn("{}: Draco's Edgebreaker encoder drops {} vertices used by no triangle; "
+                 "compression level 0 keeps them",
+                 file, unused);
+  }
+}
+
+/// The Draco form of `mesh`: absolute float32 positions, optional normals, the triangles.
+std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals) {
+  std::vector<Float3> positions;
+  positions.reserve(mesh.vertices.size());
+  for (const Vec3& v : mesh.vertices) positions.push_back(to_float(mesh.origin + v));
+  auto out = std::make_unique<draco::Mesh>();
+  out->set_num_points(static_cast<std::uint32_t>(positions.size()));
+  add_attribute(*out, draco::GeometryAttribute::POSITION, positions);
+  if (normals) add_attribute(*out, draco::GeometryAttribute::NORMAL, vertex_normals(mesh));
+  out->SetNumFaces(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    out->SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
+                 {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  }
+  return out;
+}
+
+void check_params(const std::string& file, const OutputParams& params) {
+  if (params.draco_position_bits < 1 || params.draco_position_bits > 30) {
+    throw config_error(file + ": Draco position quantization bits must be in 1..30 (got " +
+                       std::to_string(params.draco_position_bits) + ")");
+  }
+  if (params.draco_compression_level < 0 || params.draco_compression_level > 10) {
+    throw config_error(file + ": Draco compression level must be in 0..10 (got " +
+                       std::to_string(params.draco_compression_level) + ")");
+  }
+}
+
+std::unique_ptr<draco::PointCloud> decode(const std::string& file, std::string_view data) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(data.data(), data.size());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
+  if (!decoded.ok()) {
+    throw input_error(file, "not a Draco mesh: " + decoded.status().error_msg_string());
+  }
+  return std::move(decoded).value();
+}
+
+/// The values of a float attribute, one per point; empty when `attribute` is null.
+std::vector<Vec3> point_values(const draco::PointCloud& cloud,
+                               const draco::PointAttribute* attribute) {
+  std::vector<Vec3> values;
+  if (!attribute) return values;
+  values.reserve(cloud.num_points());
+  for (draco::PointIndex p(0); p < cloud.num_points(); ++p) {
+    std::array<double, 3> v{};
+    attribute->ConvertValue<double, 3>(attribute->mapped_index(p), v.data());
+    values.push_back({v[0], v[1], v[2]});
+  }
+  return values;
+}
+
+}  // namespace
+
+std::string encode_draco(const std::string& file, const Mesh& mesh, const OutputParams& params) {
+  check_params(file, params);
+  const bool normals = params.draco_normals && !mesh.triangles.empty();
+  const std::unique_ptr<draco::Mesh> out = to_draco(mesh, normals);
+  draco::Encoder encoder;
+  const int speed = 10 - params.draco_compression_level;
+  encoder.SetSpeedOptions(speed, speed);
+  if (!mesh.vertices.empty()) {  // Draco 1.5.5 crashes quantizing an empty attribute
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION,
+                                     params.draco_position_bits);
+  }
+  if (normals) encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, kNormalBits);
+
+  // Draco cannot encode a mesh without triangles; vertices alone become a point cloud.
+  draco::EncoderBuffer buffer;
+  const draco::Status status = mesh.triangles.empty()
+                                   ? encoder.EncodePointCloudToBuffer(*out, &buffer)
+                                   : encoder.EncodeMeshToBuffer(*out, &buffer);
+  if (!status.ok()) {
+    throw resource_error(file + ": Draco encoding failed: " + status.error_msg_string());
+  }
+  if (speed < 10 && !mesh.triangles.empty()) warn_about_edgebreaker_losses(file, mesh);
+  return {buffer.data(), buffer.size()};
+}
+
+RawMesh read_draco(const std::string& file, std::string_view data, Faces faces) {
+  const std::unique_ptr<draco::PointCloud> cloud = decode(file, data);
+  const draco::PointAttribute* position =
+      cloud->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (!position || position->num_components() != 3) {
+    throw input_error(file, "the Draco file has no 3D position attribute");
+  }
+  RawMesh raw;
+  raw.vertices = point_values(*cloud, position);
+  const auto* mesh = dynamic_cast<const draco::Mesh*>(cloud.get());
+  if (faces == Faces::read && mesh) {
+    raw.triangles.reserve(mesh->num_faces());
+    for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
+      const draco::Mesh::Face& face = mesh->face(f);
+      raw.triangles.push_back({face[0].value(), face[1].value(), face[2].value()});
+    }
+  }
+  return raw;
+}
+
+std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view data) {
+  const std::unique_ptr<draco::PointCloud> cloud = decode(file, data);
+  return point_values(*cloud, cloud->GetNamedAttribute(draco::GeometryAttribute::NORMAL));
+}
+
+}  // namespace crust::io

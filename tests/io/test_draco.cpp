@@ -1,0 +1,263 @@
+// Draco (.drc) output and input: round trips within the quantization error, connectivity up
+// to the encoder's vertex reordering, compression options, normals and corrupt files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "crust/mesh_io.hpp"
+#include "crust/point_io.hpp"
+#include "io/file_buffer.hpp"
+#include "io/readers.hpp"
+#include "io_test_support.hpp"
+#include "support/meshes.hpp"
+
+namespace crust {
+namespace {
+
+using test::TempDir;
+using test::io::error_message;
+using Triangles = std::vector<Triangle>;
+
+std::vector<Vec3> absolute(const Mesh& mesh) {
+  std::vector<Vec3> points;
+  for (const Vec3& v : mesh.vertices) points.push_back(mesh.origin + v);
+  return points;
+}
+
+/// The 2000-vertex torus (50 x 40 grid, tube radius 5), far from the coordinate origin.
+Mesh far_torus(Vec3 origin = {500000, -20000, 300}) {
+  Mesh mesh = test::torus_grid(50, 40, 20.0, 5.0);
+  mesh.origin = origin;
+  return mesh;
+}
+
+/// Worst per-coordinate error Draco may make: the quantization step over the largest extent
+/// of the bounding box, plus two float32 ulps at the largest coordinate magnitude (rounding
+/// to float before encoding and after dequantization).
+double error_bound(const Mesh& mesh, int bits) {
+  Bounds bounds;
+  for (const Vec3& p : absolute(mesh)) bounds.extend(p);
+  const Vec3 size = bounds.max - bounds.min;
+  const double extent = std::max({size.x, size.y, size.z});
+  double magnitude = 0;
+  for (int i = 0; i < 3; ++i) {
+    magnitude = std::max({magnitude, std::abs(bounds.min[i]), std::abs(bounds.max[i])});
+  }
+  const float f = static_cast<float>(magnitude);
+  const double ulp = std::nextafter(f, std::numeric_limits<float>::infinity()) - f;
+  return extent / std::ldexp(1.0, bits) + 2 * ulp;
+}
+
+double max_coordinate_difference(const Vec3& a, const Vec3& b) {
+  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
+}
+
+/// For each decoded vertex the original within `tolerance` (there must be exactly one);
+/// fails the test when a vertex has none or several, or two share one.
+std::vector<PointId> match_vertices(const Mesh& original, const Mesh& decoded, double tolerance) {
+  const std::vector<Vec3> from = absolute(original);
+  std::vector<PointId> match;
+  std::vector<bool> used(from.size(), false);
+  for (const Vec3& p : absolute(decoded)) {
+    std::size_t found = from.size(), candidates = 0;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      if (max_coordinate_difference(p, from[i]) <= tolerance) {
+        found = i;
+        ++candidates;
+      }
+    }
+    EXPECT_EQ(candidates, 1u) << "decoded vertex " << match.size() << " at " << p.x << " " << p.y
+                              << " " << p.z;
+    if (found == from.size()) return {};
+    EXPECT_FALSE(used[found]) << "original vertex " << found << " matched twice";
+    used[found] = true;
+    match.push_back(static_cast<PointId>(found));
+  }
+  return match;
+}
+
+/// Each face rotated so that its smallest index comes first (orientation kept), sorted.
+Triangles canonical_faces(Triangles faces) {
+  for (Triangle& t : faces) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  }
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+/// Checks that `decoded` is `original` up to vertex order and quantization; returns the
+/// largest coordinate error.
+double expect_same_mesh(const Mesh& original, const Mesh& decoded, int bits) {
+  const double tolerance = error_bound(original, bits);
+  EXPECT_EQ(decoded.vertices.size(), original.vertices.size());
+  EXPECT_EQ(decoded.triangles.size(), original.triangles.size());
+  const std::vector<PointId> match = match_vertices(original, decoded, tolerance);
+  if (match.size() != decoded.vertices.size()) {
+    ADD_FAILURE() << "vertices could not be matched within " << tolerance;
+    return std::numeric_limits<double>::infinity();
+  }
+  double worst = 0;
+  const std::vector<Vec3> from = absolute(original), to = absolute(decoded);
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    worst = std::max(worst, max_coordinate_difference(to[i], from[match[i]]));
+  }
+  Triangles mapped = decoded.triangles;
+  for (Triangle& t : mapped) {
+    for (PointId& v : t) v = match[v];
+  }
+  EXPECT_EQ(canonical_faces(mapped), canonical_faces(original.triangles));
+  return worst;
+}
+
+Mesh round_trip(const std::filesystem::path& path, const Mesh& mesh,
+                const OutputParams& params = {}) {
+  write_mesh(path, mesh, params);
+  return read_mesh(path);
+}
+
+class DracoTest : public ::testing::Test {
+ protected:
+  TempDir dir_{"draco"};
+};
+
+TEST_F(DracoTest, TetrahedronRoundTrip) {
+  Mesh mesh = test::tetrahedron();
+  mesh.origin = {-1000.5, 250, 12};
+  const Mesh back = round_trip(dir_ / "tet.drc", mesh);
+  expect_same_mesh(mesh, back, OutputParams{}.draco_position_bits);
+  Bounds bounds;
+  for (const Vec3& p : absolute(back)) bounds.extend(p);
+  EXPECT_EQ(back.origin, bounds.centre());
+  EXPECT_EQ(test::io::entries(dir_.path()), std::vector<std::string>{"tet.drc"});
+}
+
+TEST_F(DracoTest, FarTorusRoundTrip) {
+  const Mesh mesh = far_torus();
+  ASSERT_EQ(mesh.vertices.size(), 2000u);
+  const Mesh back = round_trip(dir_ / "torus.drc", mesh);
+  const double worst = expect_same_mesh(mesh, back, OutputParams{}.draco_position_bits);
+  EXPECT_LE(worst, error_bound(mesh, OutputParams{}.draco_position_bits));
+}
+
+TEST_F(DracoTest, MoreBitsGiveSmallerErrors) {
+  const Mesh mesh = far_torus({0, 0, 0});  // no float rounding at a large magnitude
+  OutputParams coarse, fine;
+  coarse.draco_position_bits = 14;
+  fine.draco_position_bits = 20;
+  const double coarse_error = expect_same_mesh(mesh, round_trip(dir_ / "14.drc", mesh, coarse), 14);
+  const double fine_error = expect_same_mesh(mesh, round_trip(dir_ / "20.drc", mesh, fine), 20);
+  EXPECT_LT(fine_error * 16, coarse_error);
+  EXPECT_LE(fine_error, error_bound(mesh, 20));
+}
+
+TEST_F(DracoTest, CompressionLevels) {
+  const Mesh mesh = far_torus();
+  OutputParams fastest, smallest;
+  fastest.draco_compression_level = 0;
+  smallest.draco_compression_level = 10;
+  expect_same_mesh(mesh, round_trip(dir_ / "0.drc", mesh, fastest), 14);
+  expect_same_mesh(mesh, round_trip(dir_ / "10.drc", mesh, smallest), 14);
+  EXPECT_LE(std::filesystem::file_size(dir_ / "10.drc"),
+            std::filesystem::file_size(dir_ / "0.drc"));
+}
+
+TEST_F(DracoTest, NormalsAreStoredOnRequest) {
+  const Mesh mesh = far_torus({0, 0, 0});
+  OutputParams params;
+  params.draco_normals = true;
+  write_mesh(dir_ / "n.drc", mesh, params);
+  write_mesh(dir_ / "plain.drc", mesh);
+  const Mesh back = read_mesh(dir_ / "n.drc");
+  expect_same_mesh(mesh, back, params.draco_position_bits);
+
+  const io::FileBuffer file = io::load_file(dir_ / "n.drc");
+  const std::vector<Vec3> normals = io::read_draco_normals("n.drc", file.view());
+  ASSERT_EQ(normals.size(), back.vertices.size());
+  const std::vector<Vec3> points = absolute(back);
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Vec3& p = points[i];
+    const double ring = std::hypot(p.x, p.y);
+    const Vec3 tube_centre{20 * p.x / ring, 20 * p.y / ring, 0};
+    EXPECT_NEAR(norm(normals[i]), 1.0, 1e-2);
+    EXPECT_GT(dot(normals[i], normalized(p - tube_centre)), 0.99) << "vertex " << i;
+  }
+  const io::FileBuffer plain = io::load_file(dir_ / "plain.drc");
+  EXPECT_TRUE(io::read_draco_normals("plain.drc", plain.view()).empty());
+}
+
+TEST_F(DracoTest, ReadPointsTakesTheVertices) {
+  const Mesh mesh = far_torus();
+  write_mesh(dir_ / "torus.drc", mesh);
+  const PointCloud cloud = read_points(dir_ / "torus.drc");
+  ASSERT_EQ(cloud.positions.size(), mesh.vertices.size());
+  Mesh as_mesh;
+  as_mesh.vertices = cloud.positions;
+  const double tolerance = error_bound(mesh, OutputParams{}.draco_position_bits);
+  EXPECT_EQ(match_vertices(mesh, as_mesh, tolerance).size(), mesh.vertices.size());
+}
+
+TEST_F(DracoTest, EdgebreakerDropsDegenerateTrianglesLevelZeroKeepsThem) {
+  Mesh mesh = far_torus();
+  mesh.triangles.push_back({7, 7, 8});
+  OutputParams sequential;
+  sequential.draco_compression_level = 0;
+  EXPECT_EQ(round_trip(dir_ / "7.drc", mesh).triangles.size(), mesh.triangles.size() - 1);
+  EXPECT_EQ(round_trip(dir_ / "0.drc", mesh, sequential).triangles.size(), mesh.triangles.size());
+}
+
+TEST_F(DracoTest, VerticesWithoutTrianglesAreAPointCloud) {
+  Mesh mesh = far_torus();
+  mesh.triangles.clear();
+  const Mesh back = round_trip(dir_ / "points.drc", mesh);
+  EXPECT_TRUE(back.triangles.empty());
+  EXPECT_EQ(match_vertices(mesh, back, error_bound(mesh, 14)).size(), mesh.vertices.size());
+
+  const Mesh empty = round_trip(dir_ / "empty.drc", Mesh{});
+  EXPECT_TRUE(empty.vertices.empty());
+  EXPECT_TRUE(empty.triangles.empty());
+}
+
+TEST_F(DracoTest, CorruptFilesAreInputErrors) {
+  std::mt19937 random(7);
+  std::string noise(4096, '\0');
+  for (char& c : noise) c = static_cast<char>(random());
+  test::io::write_file(dir_ / "noise.drc", noise);
+  std::string message = error_message([&] { read_mesh(dir_ / "noise.drc"); });
+  EXPECT_TRUE(test::io::contains(message, "noise.drc"));
+  EXPECT_TRUE(test::io::contains(message, "not a Draco mesh"));
+
+  write_mesh(dir_ / "whole.drc", far_torus());
+  const std::string bytes = test::io::read_file(dir_ / "whole.drc");
+  test::io::write_file(dir_ / "truncated.drc", bytes.substr(0, bytes.size() / 2));
+  message = error_message([&] { read_mesh(dir_ / "truncated.drc"); });
+  EXPECT_TRUE(test::io::contains(message, "truncated.drc"));
+  message = error_message([&] { read_points(dir_ / "truncated.drc"); });
+  EXPECT_TRUE(test::io::contains(message, "truncated.drc"));
+}
+
+TEST_F(DracoTest, MissingDirectoryThrowsAndLeavesNothing) {
+  const auto target = dir_ / "no_such_dir" / "m.drc";
+  const std::string message =
+      error_message([&] { write_mesh(target, far_torus()); }, Error::Kind::resource);
+  EXPECT_TRUE(test::io::contains(message, target.string()));
+  EXPECT_TRUE(test::io::entries(dir_.path()).empty());
+}
+
+TEST_F(DracoTest, ParametersOutOfRangeAreConfigErrors) {
+  OutputParams params;
+  params.draco_position_bits = 31;
+  error_message([&] { write_mesh(dir_ / "m.drc", far_torus(), params); }, Error::Kind::config);
+  params = {};
+  params.draco_compression_level = 11;
+  error_message([&] { write_mesh(dir_ / "m.drc", far_torus(), params); }, Error::Kind::config);
+  EXPECT_TRUE(test::io::entries(dir_.path()).empty());
+}
+
+}  // namespace
+}  // namespace crust
