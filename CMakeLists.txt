@@ -52,7 +52,8 @@ if(TARGET CGAL::TBB_support)
 endif()
 
 # --- the command line -------------------------------------------------------
-add_executable(crust ${PROJECT_SOURCE_DIR}/tools/crust/main.cpp)
+file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/*.cpp)
+add_executable(crust ${CRUST_CLI_SOURCES})
 target_compile_options(crust PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust PRIVATE crust_core)
 if(TARGET CLI11::CLI11)

@@ -10,6 +10,7 @@ target_link_libraries(crust_tests PRIVATE crust_core GTest::gtest GTest::gtest_m
 target_compile_definitions(crust_tests PRIVATE
   CRUST_CLI_PATH="$<TARGET_FILE:crust>"
   CRUST_TEST_DATA_DIR="${PROJECT_BINARY_DIR}/testdata"
-  CRUST_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  CRUST_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  CRUST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(crust_tests crust)
 gtest_discover_tests(crust_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -23,6 +23,7 @@ struct JobParams {
   std::vector<std::string> inputs;  // point files
   std::string output;               // file pattern ({stem} = input name without extension) or directory
   std::string report;               // JSON report pattern, empty for none
+  std::string log;                  // log file (appended), empty for none
 };
 
 struct Config {

@@ -28,6 +28,8 @@ struct Report {
   const StageRecord* stage(const std::string& name) const;
   double count(const std::string& stage, const std::string& key, double fallback = -1) const;
   std::string to_json() const;
+  /// The stage table as text (stage, seconds, share of the total), like the thesis's Table 11.1.
+  std::string stage_table() const;
   void write_json(const std::string& path) const;  // atomic
 };
 

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "crust/pinched_vertices.hpp"
+#include "crust/progress.hpp"
 #include "crust/voronoi.hpp"
 #include "bucket_queue.hpp"
 #include "edge_adjacency.hpp"
@@ -57,6 +58,7 @@ class Extractor {
   }
 
   std::vector<Triangle> run(ExtractionStats& stats) {
+    Progress::global().set_total(2 * P.size());  // about two triangles per point
     for (int pass = 0; pass < 2; ++pass)  // pass 0: strict start triangles, pass 1: relaxed
       for (PointId p = 0; p < P.size(); ++p) {
         if (used[p]) continue;
@@ -252,6 +254,7 @@ class Extractor {
       used[ts[j]] = 1;
     }
     accepted.push_back(s);
+    Progress::global().advance();
     queue.push(from == kNone ? 0.0 : 1.0 - cos_angle(from, oriented[from], s, ts), s);
   }
 

@@ -1,6 +1,8 @@
 // Poles and average normals of every point.
 #include "crust/poles.hpp"
 
+#include "crust/progress.hpp"
+
 #include <tbb/parallel_for.h>
 
 namespace crust {
@@ -50,6 +52,7 @@ std::vector<Vec3> estimate_normals(const std::vector<Vec3>& points, const Tetrah
                                    const std::vector<Vec3>& centres, const PointCells& incidence,
                                    NormalMethod method) {
   std::vector<Vec3> normals(points.size());
+  Progress::global().set_total(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& range) {
     std::vector<Vec3> cell_centres;
     for (std::size_t p = range.begin(); p != range.end(); ++p) {
@@ -66,6 +69,7 @@ std::vector<Vec3> estimate_normals(const std::vector<Vec3>& points, const Tetrah
       normals[p] = method == NormalMethod::average ? average_normal(points[p], cell_centres, poles)
                                                    : normalized(poles.positive);
     }
+    Progress::global().advance(range.size());
   });
   return normals;
 }

@@ -147,6 +147,8 @@ const std::vector<KeyDecl>& declarations() {
   static const std::vector<KeyDecl> keys = {
       string_list_key("inputs", [](Config& c) -> std::vector<std::string>& { return c.job.inputs; },
                       "job: point files to reconstruct, relative to the job file"),
+      string_key("log", [](Config& c) -> std::string& { return c.job.log; },
+                 "job: also append the log to this file (relative to the job file); empty for none"),
       string_key("output.path", [](Config& c) -> std::string& { return c.job.output; },
                  "job: output file pattern ({stem} = input file name without extension) or a directory; "
                  "a top-level `output = \"...\"` means the same"),

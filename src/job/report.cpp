@@ -9,6 +9,7 @@
 
 #include "crust/atomic_file.hpp"
 #include "crust/error.hpp"
+#include "crust/progress.hpp"
 
 namespace crust {
 namespace {
@@ -71,6 +72,23 @@ std::string Report::to_json() const {
   return out.str();
 }
 
+std::string Report::stage_table() const {
+  double total = 0;
+  for (const auto& st : stages) total += st.seconds;
+  std::string out;
+  char line[128];
+  std::snprintf(line, sizeof line, "%-22s %10s %7s\n", "stage", "seconds", "share");
+  out += line;
+  for (const auto& st : stages) {
+    std::snprintf(line, sizeof line, "%-22s %10.3f %6.1f%%\n", st.name.c_str(), st.seconds,
+                  total > 0 ? 100 * st.seconds / total : 0.0);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "%-22s %10.3f   peak RSS %.0f MiB\n", "total", total,
+                static_cast<double>(peak_rss_bytes) / (1 << 20));
+  return out + line;
+}
+
 void Report::write_json(const std::string& path) const {
   AtomicOutput file(path);
   {
@@ -85,10 +103,12 @@ void Report::write_json(const std::string& path) const {
 StageTimer::StageTimer(Report& report, std::string name)
     : report_(report), start_(std::chrono::steady_clock::now()) {
   record_.name = std::move(name);
+  Progress::global().begin(record_.name);
 }
 
 StageTimer::~StageTimer() {
   if (!done_ && std::uncaught_exceptions() == 0) finish();
+  if (!done_) Progress::global().end();
 }
 
 void StageTimer::count(const std::string& key, double value) { record_.counts.emplace_back(key, value); }
@@ -96,6 +116,7 @@ void StageTimer::count(const std::string& key, double value) { record_.counts.em
 void StageTimer::finish() {
   if (done_) return;
   done_ = true;
+  Progress::global().end();
   record_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string counts;
   for (const auto& [k, v] : record_.counts) counts += " " + k + "=" + json_number(v);

@@ -101,8 +101,8 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       Report report;
       reconstruct_file(item.input, item.output, config, report, !item.report.empty());
       if (!item.report.empty()) report.write_json(item.report.string());
-      spdlog::info("{} -> {} ({} vertices, {} triangles)", item.input.string(), item.output.string(),
-                   report.count("assemble", "vertices"), report.count("assemble", "triangles"));
+      spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), item.output.string(),
+                   report.count("assemble", "vertices"), report.count("assemble", "triangles"), report.stage_table());
       row.points = report.count("prepare", "points", 0);
       row.triangles = report.count("assemble", "triangles", 0);
       row.peak = static_cast<double>(report.peak_rss_bytes);

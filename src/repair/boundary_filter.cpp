@@ -7,6 +7,7 @@
 #include <cmath>
 #include <tbb/parallel_for.h>
 
+#include "crust/progress.hpp"
 #include "remove_marked.hpp"
 
 namespace crust {
@@ -120,6 +121,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
   std::vector<std::atomic<std::uint8_t>> reject(triangles.size());
   {
     const auto len = slot_lengths(points, triangles, vt);
+    Progress::global().set_total(points.size());
     tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
       std::vector<FaceId> out;
       for (PointId p = r.begin(); p != r.end(); ++p) {
@@ -127,6 +129,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
         filter.rejects(p, referential_edge_unfiltered(triangles, vt, len, p), removed, out);
         for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
       }
+      Progress::global().advance(r.size());
     });
   }
   // Then the stack of Fig. 9.11: the other corners of deleted triangles are filtered again

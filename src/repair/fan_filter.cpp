@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "crust/progress.hpp"
 #include "crust/vertex_triangles.hpp"
 #include "remove_marked.hpp"
 
@@ -79,7 +80,11 @@ class FanFilter {
         removed_(tris.size(), 0) {}
 
   const std::vector<std::uint8_t>& run(FanFilterStats& stats) {
-    for (PointId p = 0; p < points_.size(); ++p) filter_point(p, stats);
+    Progress::global().set_total(points_.size());
+    for (PointId p = 0; p < points_.size(); ++p) {
+      filter_point(p, stats);
+      if ((p & 4095) == 4095) Progress::global().advance(4096);
+    }
     return removed_;
   }
 

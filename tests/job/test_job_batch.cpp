@@ -90,3 +90,25 @@ TEST(CliInterrupt, CtrlCStopsCleanlyWithoutOutput) {
 
 }  // namespace
 }  // namespace crust
+
+namespace crust {
+namespace {
+
+TEST(CliDemo, TheDemoJobWritesADracoMeshThatInspectReadsBack) {
+  const auto bunny = test::cgal_data_file("data/meshes/bunny00.off");
+  if (!bunny) GTEST_SKIP() << "libcgal-demo data not installed";
+  test::TempDir dir("demo");
+  const auto r = test::run_cli({"run", std::string(CRUST_SOURCE_DIR) + "/configs/demo.toml", "--set",
+                                "inputs=" + bunny->string(), "--set", "output=" + (dir / "{stem}.drc").string(),
+                                "--set", "report=" + (dir / "{stem}.json").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "manifold_extraction")) << "the stage table closes each input";
+  const auto inspected = test::run_cli({"inspect", (dir / "bunny00.drc").string(), "--json"});
+  ASSERT_EQ(inspected.status, 0) << inspected.err;
+  EXPECT_TRUE(has(inspected.out, "\"faces\": 75408")) << inspected.out;
+  EXPECT_TRUE(has(inspected.out, "\"boundary_loops\": 0")) << inspected.out;
+  EXPECT_TRUE(has(test::read_text(dir / "bunny00.json"), "\"inspection\"")) << "the report carries the inspection";
+}
+
+}  // namespace
+}  // namespace crust

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <unistd.h>
 #include <iostream>
-#include <spdlog/sinks/stdout_color_sinks.h>
+#include <unistd.h>
+#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
 #include "crust/config.hpp"
@@ -18,6 +18,7 @@
 #include "crust/mesh_io.hpp"
 #include "crust/pipeline.hpp"
 #include "crust/point_io.hpp"
+#include "progress_display.hpp"
 
 namespace {
 
@@ -40,8 +41,8 @@ int run_reconstruct(const ReconstructArgs& a) {
   crust::Report report;
   crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty());
   if (!a.report.empty()) report.write_json(a.report);
-  spdlog::info("wrote {} ({} vertices, {} triangles)", a.output, report.count("assemble", "vertices"),
-               report.count("assemble", "triangles"));
+  spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("assemble", "vertices"),
+               report.count("assemble", "triangles"), report.stage_table());
   return 0;
 }
 
@@ -106,20 +107,24 @@ void ensure_huge_pages(char** argv) {
 int main(int argc, char** argv) {
   ensure_huge_pages(argv);
   crust::install_interrupt_handlers();
-  auto logger = spdlog::stderr_color_mt("crust");
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  auto logger = std::make_shared<spdlog::logger>("crust", crust::cli::make_stderr_sink(terminal));
   spdlog::set_default_logger(logger);
-  spdlog::set_pattern("%H:%M:%S %^%l%$ %v");
+  spdlog::set_pattern("%H:%M:%S %l %v");
 
   CLI::App app{"crust: surface reconstruction from scattered points (CRUST with Varnuska's improvements)"};
   app.require_subcommand(1);
+  app.fallthrough();  // -q, -v and --log may also follow the subcommand
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "more log output");
-  app.add_flag("-q,--quiet", quiet, "only warnings and errors");
+  app.add_flag("-q,--quiet", quiet, "only warnings and errors, no progress display");
+  std::string log_file;
+  app.add_option("--log", log_file, "also append the log to this file (a job's `log` key does the same)");
 
   ReconstructArgs rec;
   auto* reconstruct = app.add_subcommand("reconstruct", "reconstruct a mesh from a point file");
-  reconstruct->add_option("INPUT", rec.input, "point file (.ply .xyz .pts .txt .csv .off)")->required();
-  reconstruct->add_option("OUTPUT", rec.output, "mesh file; format from the extension (.ply .off)")->required();
+  reconstruct->add_option("INPUT", rec.input, "point file (.ply .xyz .pts .txt .csv .off .obj .drc)")->required();
+  reconstruct->add_option("OUTPUT", rec.output, "mesh file; format from the extension (.ply .off .drc)")->required();
   reconstruct->add_option("-c,--config", rec.config_file, "TOML configuration file");
   reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
   reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
@@ -135,7 +140,7 @@ int main(int argc, char** argv) {
 
   InspectArgs ins;
   auto* inspect = app.add_subcommand("inspect", "print the topology of a mesh and its distances to a reference");
-  inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj)")->required();
+  inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj .drc)")->required();
   inspect->add_option("--ref", ins.reference, "reference surface: a mesh (.ply .off .obj with faces) or a point file");
   inspect->add_option("--points", ins.points, "the input points: report the fraction that are mesh vertices");
   inspect->add_flag("--json", ins.json, "print one JSON object instead of text");
@@ -155,6 +160,18 @@ int main(int argc, char** argv) {
   spdlog::set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
 
   try {
+    crust::Config job_config;
+    if (*run) {
+      job_config = load_config(job);
+      if (log_file.empty() && !job_config.job.log.empty())
+        log_file = (std::filesystem::path(job.config_file).parent_path() / job_config.job.log).string();
+    }
+    if (!log_file.empty()) {
+      auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file);
+      file->set_pattern("%Y-%m-%d %H:%M:%S %l %v");
+      logger->sinks().push_back(file);
+    }
+    const crust::cli::ProgressDisplay progress(terminal, !quiet && (*run || *reconstruct));
     if (*config) {
       if (!defaults) {
         std::cerr << "crust config: nothing to do (try --defaults)\n";
@@ -164,7 +181,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*inspect) return run_inspect(ins);
-    if (*run) return crust::run_job(job.config_file, load_config(job), force) == 0 ? 0 : 1;
+    if (*run) return crust::run_job(job.config_file, job_config, force) == 0 ? 0 : 1;
     return run_reconstruct(rec);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());
