@@ -1,5 +1,5 @@
 // Mesh writers and readers. The format follows the extension: .ply (binary little endian,
-// double coordinates, the origin added back), .off (ASCII, full double precision), .drc
+// double coordinates, the origin added back), .off and .obj (ASCII, full double precision), .drc
 // (Draco: float32 positions with the origin added, quantized; see OutputParams).
 // Writing goes to a temporary file beside the target that is renamed on success; on any
 // failure the temporary is removed and no output file is left.

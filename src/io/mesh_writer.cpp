@@ -86,14 +86,12 @@ void write_ply(BlockWriter& w, const std::string&, const Mesh& mesh, const Outpu
   }
 }
 
-void write_off(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
-  w.text("OFF\n");
-  w.number(std::uint64_t{mesh.vertices.size()});
-  w.text(" ");
-  w.number(std::uint64_t{mesh.triangles.size()});
-  w.text(" 0\n");
+// Vertex lines ("<prefix>x y z") and face lines ("<prefix>i j k", indices + base) of the
+// text formats.
+void text_vertices(BlockWriter& w, const Mesh& mesh, const char* prefix) {
   for (const Vec3& v : mesh.vertices) {
     const Vec3 p = mesh.origin + v;
+    w.text(prefix);
     w.number(p.x);
     w.text(" ");
     w.number(p.y);
@@ -101,14 +99,33 @@ void write_off(BlockWriter& w, const std::string&, const Mesh& mesh, const Outpu
     w.number(p.z);
     w.text("\n");
   }
+}
+
+void text_faces(BlockWriter& w, const Mesh& mesh, const char* prefix, std::uint64_t base) {
   for (const Triangle& t : mesh.triangles) {
-    w.text("3");
-    for (const PointId i : t) {
-      w.text(" ");
-      w.number(std::uint64_t{i});
+    w.text(prefix);
+    for (int k = 0; k < 3; ++k) {
+      if (k) w.text(" ");
+      w.number(std::uint64_t{t[k]} + base);
     }
     w.text("\n");
   }
+}
+
+void write_off(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
+  w.text("OFF\n");
+  w.number(std::uint64_t{mesh.vertices.size()});
+  w.text(" ");
+  w.number(std::uint64_t{mesh.triangles.size()});
+  w.text(" 0\n");
+  text_vertices(w, mesh, "");
+  text_faces(w, mesh, "3 ", 0);
+}
+
+void write_obj(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
+  w.text("# crust\n");
+  text_vertices(w, mesh, "v ");
+  text_faces(w, mesh, "f ", 1);
 }
 
 void write_draco(BlockWriter& w, const std::string& file, const Mesh& mesh,
@@ -124,8 +141,8 @@ struct MeshFormat {
   MeshWriter write;
 };
 
-constexpr std::array<MeshFormat, 3> kFormats{
-    {{".ply", write_ply}, {".off", write_off}, {".drc", write_draco}}};
+constexpr std::array<MeshFormat, 4> kFormats{
+    {{".ply", write_ply}, {".off", write_off}, {".obj", write_obj}, {".drc", write_draco}}};
 
 const MeshFormat* find_format(const std::filesystem::path& path) {
   const std::string ext = io::lowercase_extension(path);
@@ -160,7 +177,7 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const Outpu
   const MeshFormat* format = find_format(path);
   if (!format) {
     throw input_error(path.string(), "unsupported output format '" + io::lowercase_extension(path) +
-                                         "' (supported: .ply, .off, .drc)");
+                                         "' (supported: .ply, .off, .obj, .drc)");
   }
   check_indices(path, mesh);
   AtomicOutput output(path);

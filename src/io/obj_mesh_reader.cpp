@@ -46,7 +46,6 @@ RawMesh ObjParser::run(Faces faces) {
       face(fields, mesh.triangles);
     }
   }
-  if (mesh.vertices.empty()) throw input_error(file_, "no vertices ('v' lines) in the OBJ file");
   check_indices(mesh);
   return mesh;
 }

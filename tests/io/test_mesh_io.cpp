@@ -42,7 +42,7 @@ class MeshRoundTrip : public ::testing::TestWithParam<std::string> {
   TempDir dir_{"io"};
 };
 
-INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip, ::testing::Values(".ply", ".off", ".PLY"));
+INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip, ::testing::Values(".ply", ".off", ".obj", ".PLY"));
 
 TEST_P(MeshRoundTrip, CoordinatesAndTrianglesAreIdentical) {
   const Mesh mesh = far_tetrahedron();
@@ -98,7 +98,7 @@ TEST(MeshWriter, UnknownExtensionThrowsAndWritesNothing) {
   TempDir dir("io");
   const std::string message = error_message([&] { write_mesh(dir / "m.stl", far_tetrahedron()); });
   EXPECT_TRUE(
-      test::io::contains(message, "unsupported output format '.stl' (supported: .ply, .off, .drc)"));
+      test::io::contains(message, "unsupported output format '.stl' (supported: .ply, .off, .obj, .drc)"));
   EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
 
@@ -106,7 +106,8 @@ TEST(MeshWriter, KnowsItsFormats) {
   EXPECT_TRUE(is_supported_mesh_format("a.ply"));
   EXPECT_TRUE(is_supported_mesh_format("dir/b.OFF"));
   EXPECT_TRUE(is_supported_mesh_format("c.drc"));
-  EXPECT_FALSE(is_supported_mesh_format("c.obj"));
+  EXPECT_TRUE(is_supported_mesh_format("c.obj"));
+  EXPECT_FALSE(is_supported_mesh_format("c.stl"));
   EXPECT_FALSE(is_supported_mesh_format("ply"));
 }
 

@@ -7,6 +7,7 @@
 #include "crust/mesh_io.hpp"
 #include "crust/point_io.hpp"
 #include "io_test_support.hpp"
+#include "support/cli.hpp"
 
 namespace crust {
 namespace {
@@ -54,7 +55,12 @@ TEST(ObjReader, BadFilesNameTheProblem) {
   EXPECT_NE(message("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n").find("at least 3"), std::string::npos);
   EXPECT_NE(message("v 0 zero 0\n").find("'zero' is not a number"), std::string::npos);
   EXPECT_NE(message("v 0 0 0\nf 0 1 1\n").find("bad vertex index '0'"), std::string::npos);
-  EXPECT_NE(message("# nothing\n").find("no vertices"), std::string::npos);
+}
+
+TEST(ObjReader, AFileWithoutVerticesIsAnEmptyMesh) {
+  test::TempDir dir("obj");
+  test::write_text(dir / "empty.obj", "# nothing\n");
+  EXPECT_TRUE(read_mesh(dir / "empty.obj").vertices.empty());
 }
 
 }  // namespace
