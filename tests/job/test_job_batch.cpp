@@ -70,7 +70,7 @@ TEST(CliBatch, APatternMatchingNothingIsAnError) {
 
 TEST(CliInterrupt, CtrlCStopsCleanlyWithoutOutput) {
   test::TempDir dir("interrupt");
-  test::write_xyz(dir / "big.xyz", test::sphere_uniform(400000, 1.0, {}, 8));
+  test::write_xyz(dir / "big.xyz", test::sphere_uniform(800000, 1.0, {}, 8));  // runs ~6 s here
   const std::string out = (dir / "big.ply").string();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
