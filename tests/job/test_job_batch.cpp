@@ -60,6 +60,20 @@ TEST(CliBatch, UpToDateOutputsAreSkippedUnlessForced) {
   EXPECT_GT(fs::last_write_time(b.dir / "out/scan_b.off"), forced_before);
 }
 
+TEST(CliBatch, ACorruptInputFailsAloneAndTheRestFinish) {
+  Batch b;
+  test::write_text(b.dir / "scan_c.xyz", "1 2 3\n4 5 six\n");  // matches the pattern, corrupt
+  const auto r = test::run_cli({"run", (b.dir / "job.toml").string()});
+  EXPECT_EQ(r.status, 1) << "a failure makes the batch exit non-zero";
+  EXPECT_TRUE(has(r.err, "scan_c.xyz")) << r.err;
+  EXPECT_TRUE(has(r.err, "FAILED")) << "the summary table lists it";
+  EXPECT_EQ(test::dir_entries(b.dir / "out"), (std::vector<std::string>{"scan_a.off", "scan_b.off"}));
+  // A re-run skips the finished ones and fails the corrupt one again.
+  const auto again = test::run_cli({"run", (b.dir / "job.toml").string()});
+  EXPECT_EQ(again.status, 1);
+  EXPECT_TRUE(has(again.err, "skipped")) << again.err;
+}
+
 TEST(CliBatch, APatternMatchingNothingIsAnError) {
   Batch b;
   test::write_text(b.dir / "none.toml", "inputs = \"missing_*.ply\"\noutput = \"out/{stem}.ply\"\n");
