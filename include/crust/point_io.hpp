@@ -5,6 +5,8 @@
 //                    lines starting with '#' and empty lines skipped.
 //   .off             the vertices of an OFF mesh (faces ignored).
 //   .obj             the `v` lines of an OBJ file.
+//   .las             ASPRS LAS 1.0-1.4, uncompressed, point data record formats 0-10
+//                    (.laz is rejected with a hint to decompress it first).
 // Non-finite points are dropped and counted. A truncated or malformed file throws
 // crust::Error (kind input) whose message names the file and what is wrong.
 #pragma once

@@ -61,6 +61,7 @@ const PointFormat& find_format(const std::filesystem::path& path) {
   for (const PointFormat& f : kFormats) {
     supported += (supported.empty() ? "" : ", ") + std::string(f.extension);
   }
+  supported += ", .las";
   const std::string what =
       ext.empty() ? "no file extension" : "unsupported extension '" + ext + "'";
   throw input_error(path.string(),
@@ -87,6 +88,13 @@ PointCloud keep_finite(std::vector<Vec3> records) {
 }  // namespace
 
 PointCloud read_points(const std::filesystem::path& path) {
+  const std::string ext = io::lowercase_extension(path);
+  if (ext == ".las") return io::read_las(path);
+  if (ext == ".laz") {
+    throw input_error(path.string(),
+                      "LAZ (compressed LAS) is not supported: decompress it to .las first, "
+                      "e.g. with `laszip` or PDAL");
+  }
   const PointFormat& format = find_format(path);
   const io::FileBuffer buffer = io::load_file(path);
   PointCloud cloud = keep_finite(format.read(path.string(), buffer.view()));

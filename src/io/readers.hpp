@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,12 @@ RawMesh read_obj(const std::string& file, std::string_view data, Faces faces);
 /// Text points: the first three numbers of each line. `pts` enables the .pts conventions
 /// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
 std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts);
+
+/// ASPRS LAS 1.0-1.4, uncompressed, point data record formats 0-10 (las_reader.cpp): the
+/// scaled and offset X, Y, Z of every record; input_index is the record index. Throws
+/// crust::Error (input) for a non-LAS file, an unsupported format, a record length below the
+/// format's minimum and truncated point data.
+PointCloud read_las(const std::filesystem::path& path);
 
 /// Draco (.drc, draco_io.cpp): the position of every point and, with Faces::read, the
 /// triangles (none for a Draco point cloud). Throws crust::Error (input) "not a Draco mesh:
