@@ -50,6 +50,9 @@ target_link_libraries(crust_core
 if(TARGET CGAL::TBB_support)
   target_link_libraries(crust_core PRIVATE CGAL::TBB_support)
 endif()
+if(TARGET OpenVDB::openvdb)
+  target_link_libraries(crust_core PRIVATE OpenVDB::openvdb)
+endif()
 
 # --- the command line -------------------------------------------------------
 file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/*.cpp)

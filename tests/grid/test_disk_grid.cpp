@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "crust/disk_grid.hpp"
+#include "crust/error.hpp"
+#include "crust/morton.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+const Vec3 kOffset{6e6, -3e5, 100};
+
+PointCloud random_cloud(std::size_t n, unsigned seed, double flat_z = -1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-50, 50);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double z = flat_z >= 0 ? flat_z : u(rng) * 0.5;
+    c.positions.push_back(kOffset + Vec3{u(rng), u(rng) * 0.7, z});
+    c.input_index.push_back(i);
+  }
+  return c;
+}
+
+std::vector<std::size_t> brute_knn(const DiskGrid& g, const Vec3& q, std::size_t k) {
+  std::vector<std::pair<double, std::size_t>> d;
+  const Vec3 p = q - g.origin();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const GridRecord& r = g.record(i);
+    d.emplace_back(squared_norm(Vec3{r.x, r.y, r.z} - p), i);
+  }
+  std::sort(d.begin(), d.end());
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < std::min(k, d.size()); ++i) out.push_back(d[i].second);
+  return out;
+}
+
+TEST(DiskGrid, RecordsMatchInputAndCells) {
+  test::TempDir dir("disk_grid");
+  const PointCloud cloud = random_cloud(20000, 1);
+  const DiskGrid g = DiskGrid::build(cloud, dir.path(), {});
+  ASSERT_EQ(g.size(), cloud.positions.size());
+  EXPECT_TRUE(std::filesystem::exists(dir / "points.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cells.vdb"));
+  EXPECT_EQ(std::filesystem::file_size(dir / "points.bin"), g.size() * sizeof(GridRecord));
+  // thesis 7.1: longest side / (cbrt(N) / 2)
+  EXPECT_NEAR(g.cell_size(), 100.0 / (std::cbrt(20000.0) / 2), 0.5);
+  std::vector<int> seen(g.size(), 0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const GridRecord& r = g.record(i);
+    ASSERT_LT(r.index, g.size());
+    ++seen[r.index];
+    EXPECT_LT(norm(g.position(r) - cloud.positions[r.index]), 1e-6 * 100);
+  }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int s) { return s == 1; }));
+  // Cells: bounds, file order along the Morton curve, and they cover all records.
+  const auto d = g.dims();
+  std::vector<std::pair<std::uint64_t, std::size_t>> order;  // code, first record
+  std::size_t total = 0, cells = 0;
+  const Vec3 lo = g.min_corner() - g.origin();
+  const double tol = 1e-6 * 100;  // float rounding of the edge points (clamped to the grid)
+  for (int i = 0; i < d[0]; ++i)
+    for (int j = 0; j < d[1]; ++j)
+      for (int k = 0; k < d[2]; ++k) {
+        const auto cell = g.cell(i, j, k);
+        if (cell.empty()) continue;
+        ++cells;
+        total += cell.size();
+        order.emplace_back(morton_code(i, j, k),
+                           static_cast<std::size_t>(cell.data() - g.records().data()));
+        for (const GridRecord& r : cell) {
+          const Vec3 p{r.x, r.y, r.z};
+          const int c[3] = {i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(p[a], lo[a] + c[a] * g.cell_size() - tol);
+            EXPECT_LE(p[a], lo[a] + (c[a] + 1) * g.cell_size() + tol);
+          }
+        }
+      }
+  EXPECT_EQ(total, g.size());
+  EXPECT_EQ(cells, g.cell_count());
+  std::sort(order.begin(), order.end());
+  for (std::size_t c = 1; c < order.size(); ++c) EXPECT_LT(order[c - 1].second, order[c].second);
+  EXPECT_TRUE(g.cell(-1, 0, 0).empty());
+  EXPECT_TRUE(g.cell(d[0], 0, 0).empty());
+}
+
+TEST(DiskGrid, KnnMatchesBruteForce) {
+  test::TempDir dir("disk_grid_knn");
+  const DiskGrid g = DiskGrid::build(random_cloud(20000, 2), dir.path(), {});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-80, 80);  // also outside the bounding box
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 q = kOffset + Vec3{u(rng), u(rng), u(rng) * 0.5};
+    for (std::size_t k : {1, 8, 30}) ASSERT_EQ(g.knn(q, k), brute_knn(g, q, k)) << t << " " << k;
+  }
+  EXPECT_EQ(g.knn(kOffset + Vec3{1e4, -1e4, 1e4}, 5), brute_knn(g, kOffset + Vec3{1e4, -1e4, 1e4}, 5));
+  EXPECT_TRUE(g.knn(kOffset, 0).empty());
+}
+
+TEST(DiskGrid, RadiusSearchMatchesBruteForce) {
+  test::TempDir dir("disk_grid_radius");
+  const DiskGrid g = DiskGrid::build(random_cloud(20000, 3), dir.path(), {});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-60, 60);
+  for (int t = 0; t < 50; ++t) {
+    const Vec3 q = kOffset + Vec3{u(rng), u(rng), u(rng) * 0.5};
+    const double r = 1.0 + t * 0.1;
+    std::vector<std::pair<double, std::size_t>> d;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double d2 = squared_norm(g.position(g.record(i)) - q);
+      if (d2 <= r * r) d.emplace_back(d2, i);
+    }
+    std::sort(d.begin(), d.end());
+    const auto got = g.radius_search(q, r);
+    ASSERT_EQ(got.size(), d.size()) << t;
+    std::vector<std::size_t> a(got), b;
+    for (const auto& e : d) b.push_back(e.second);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b);
+  }
+}
+
+TEST(DiskGrid, PointsPerCellMode) {
+  test::TempDir dir("disk_grid_ppc");
+  GridParams params;
+  params.points_per_cell = 16;
+  const DiskGrid g = DiskGrid::build(random_cloud(20000, 4), dir.path(), params);
+  const double mean = double(g.size()) / double(g.cell_count());
+  EXPECT_GT(mean, 16 * 0.7);
+  EXPECT_LT(mean, 16 * 1.3);
+}
+
+TEST(DiskGrid, IdenticalAndFlatClouds) {
+  test::TempDir dir("disk_grid_degenerate");
+  PointCloud same;
+  for (int i = 0; i < 100; ++i) same.positions.push_back(kOffset);
+  const DiskGrid g = DiskGrid::build(same, dir.path(), {});
+  EXPECT_EQ(g.size(), 100u);
+  EXPECT_EQ(g.cell_count(), 1u);
+  EXPECT_EQ(g.knn(kOffset, 10).size(), 10u);
+  EXPECT_EQ(g.radius_search(kOffset + Vec3{1, 0, 0}, 0.5).size(), 0u);
+  EXPECT_EQ(g.radius_search(kOffset, 0.0).size(), 100u);
+
+  test::TempDir dir2("disk_grid_flat");
+  DiskGrid flat = DiskGrid::build(random_cloud(5000, 5, 3.0), dir2.path(), {});
+  EXPECT_EQ(flat.dims()[2], 1);
+  const DiskGrid moved = std::move(flat);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-60, 60);
+  for (int t = 0; t < 50; ++t) {
+    const Vec3 q = kOffset + Vec3{u(rng), u(rng), u(rng)};
+    ASSERT_EQ(moved.knn(q, 8), brute_knn(moved, q, 8));
+  }
+}
+
+TEST(DiskGrid, BadWorkdirThrowsNamingIt) {
+  test::TempDir dir("disk_grid_bad");
+  const auto missing = dir / "missing";
+  try {
+    (void)DiskGrid::build(random_cloud(10, 6), missing, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos);
+  }
+  const auto file = dir / "a_file";
+  std::ofstream(file) << "x";
+  EXPECT_THROW((void)DiskGrid::build(random_cloud(10, 6), file, {}), Error);
+}
+
+}  // namespace
+}  // namespace crust
