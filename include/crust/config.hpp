@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crust/crust_params.hpp"
+#include "crust/grid_params.hpp"
 #include "crust/output_params.hpp"
 #include "crust/repair_params.hpp"
 
@@ -29,6 +30,7 @@ struct JobParams {
 struct Config {
   JobParams job;
   RunParams run;
+  GridParams grid;
   CrustParams crust;
   RepairParams repair;
   OutputParams output;

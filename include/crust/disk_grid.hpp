@@ -10,17 +10,11 @@
 #include <span>
 #include <vector>
 
+#include "crust/grid_params.hpp"
 #include "crust/types.hpp"
 
 namespace crust {
 
-struct GridParams {
-  /// Thesis 7.1: cell size = longest bbox side / (cbrt(N) / density); d = 2 is its compromise.
-  double density = 2.0;
-  /// When > 0: the cell size is chosen so that non-empty cells hold about this many points
-  /// (a few counting passes over the cloud), and `density` is ignored.
-  std::size_t points_per_cell = 0;
-};
 
 /// One point in the grid file: its position relative to the grid origin (the bbox centre)
 /// and its index in the cloud the grid was built from.

@@ -21,6 +21,11 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect = false);
 
+/// Reads INPUT and builds its disk-backed grid in `workdir` (`crust grid`): the points file
+/// and the cell directory. Fills `report` (stages read and grid, memory peaks).
+void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
+                     Report& report);
+
 /// The worker count a config asks for (0 = all hardware threads).
 int effective_threads(const Config& config);
 

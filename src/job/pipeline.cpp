@@ -6,6 +6,7 @@
 #include <tbb/info.h>
 
 #include "crust/crust_core.hpp"
+#include "crust/disk_grid.hpp"
 #include "crust/error.hpp"
 #include "crust/inspect.hpp"
 #include "crust/memory.hpp"
@@ -107,6 +108,29 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     stage.count("nonmanifold_edges", static_cast<double>(result.topology.nonmanifold_edges));
     stage.count("components", static_cast<double>(result.topology.components));
   }
+}
+
+void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
+                     Report& report) {
+  PrivateMemorySampler sampler;
+  report.input = input.string();
+  report.output = workdir.string();
+  PointCloud cloud;
+  {
+    StageTimer stage(report, "read");
+    cloud = read_points(input);
+    stage.count("points", static_cast<double>(cloud.positions.size()));
+  }
+  {
+    StageTimer stage(report, "grid");
+    const DiskGrid grid = DiskGrid::build(cloud, workdir, config.grid);
+    stage.count("points", static_cast<double>(grid.size()));
+    stage.count("cells", static_cast<double>(grid.cell_count()));
+    stage.count("cell_size", grid.cell_size());
+    stage.count("points_per_cell", grid.cell_count() ? static_cast<double>(grid.size()) / grid.cell_count() : 0.0);
+  }
+  report.peak_rss_bytes = peak_rss_bytes();
+  report.peak_private_bytes = sampler.peak();
 }
 
 }  // namespace crust

@@ -179,3 +179,30 @@ TEST(DiskGrid, BadWorkdirThrowsNamingIt) {
 
 }  // namespace
 }  // namespace crust
+
+#include "support/cli.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+TEST(CliGrid, BuildsTheGridFilesAndReportsTheCells) {
+  test::TempDir dir("cligrid");
+  test::write_xyz(dir / "s.xyz", test::sphere_uniform(5000, 1.0, {}, 2));
+  const auto r = test::run_cli({"grid", (dir / "s.xyz").string(), "--workdir", (dir / "work").string(), "--report",
+                                (dir / "g.json").string(), "--set", "grid.points_per_cell=8"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(test::dir_entries(dir / "work"), (std::vector<std::string>{"cells.vdb", "points.bin"}));
+  EXPECT_EQ(std::filesystem::file_size(dir / "work/points.bin"), 5000u * sizeof(GridRecord));
+  const std::string report = test::read_text(dir / "g.json");
+  EXPECT_NE(report.find("\"name\": \"grid\""), std::string::npos) << report;
+  EXPECT_NE(report.find("\"cells\": "), std::string::npos) << report;
+  const auto bad = test::run_cli({"grid", (dir / "s.xyz").string(), "--workdir", (dir / "w2").string(), "--set",
+                                  "grid.density=0"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("grid.density"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace crust

@@ -138,6 +138,15 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "redo inputs whose output is already newer than the input");
   run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
 
+  ReconstructArgs grid_args;
+  std::string workdir;
+  auto* grid = app.add_subcommand("grid", "build the disk-backed 3D grid of a point file (to prepare a job, for benchmarks)");
+  grid->add_option("INPUT", grid_args.input, "point file")->required();
+  grid->add_option("--workdir", workdir, "directory for the grid's files (created if missing)")->required();
+  grid->add_option("-c,--config", grid_args.config_file, "TOML configuration file");
+  grid->add_option("--set", grid_args.overrides, "override one key: key=value (repeatable)");
+  grid->add_option("--report", grid_args.report, "write a JSON report of the run");
+
   InspectArgs ins;
   auto* inspect = app.add_subcommand("inspect", "print the topology of a mesh and its distances to a reference");
   inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj .drc)")->required();
@@ -171,7 +180,7 @@ int main(int argc, char** argv) {
       file->set_pattern("%Y-%m-%d %H:%M:%S %l %v");
       logger->sinks().push_back(file);
     }
-    const crust::cli::ProgressDisplay progress(terminal, !quiet && (*run || *reconstruct));
+    const crust::cli::ProgressDisplay progress(terminal, !quiet && (*run || *reconstruct || *grid));
     if (*config) {
       if (!defaults) {
         std::cerr << "crust config: nothing to do (try --defaults)\n";
@@ -181,6 +190,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*inspect) return run_inspect(ins);
+    if (*grid) {
+      std::filesystem::create_directories(workdir);
+      crust::Report report;
+      crust::build_grid_file(grid_args.input, workdir, load_config(grid_args), report);
+      if (!grid_args.report.empty()) report.write_json(grid_args.report);
+      spdlog::info("grid of {} points in {}\n{}", report.count("grid", "points"), workdir, report.stage_table());
+      return 0;
+    }
     if (*run) return crust::run_job(job.config_file, job_config, force) == 0 ? 0 : 1;
     return run_reconstruct(rec);
   } catch (const crust::Error& e) {
