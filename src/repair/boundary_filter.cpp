@@ -13,19 +13,29 @@
 namespace crust {
 namespace {
 
-// Appends the lengths of the live edges at p (each triangle at p gives its two edges at p)
-// and, with `ring`, collects p's neighbours.
-void edges_at(const std::vector<Vec3>& points, const std::vector<Triangle>& tris, const VertexTriangles& vt,
-              const std::vector<std::uint8_t>& removed, PointId p, std::vector<double>& lengths,
-              std::vector<PointId>* ring) {
-  for (const FaceId t : vt.of(p)) {
-    if (removed[t]) continue;
-    for (const PointId q : tris[t]) {
-      if (q == p) continue;
-      lengths.push_back(squared_norm(points[q] - points[p]));
-      if (ring) ring->push_back(q);
-    }
-  }
+// The edges are listed once per triangle corner that holds them, without removing the
+// repeats (an edge near p appears up to four times, an outer one twice): the median leans a
+// little towards p's own edges and needs no sort, only nth_element. `squared(v, out)`
+// appends the squared lengths of the live edges at v.
+template <class T, class Squared>
+double ring_median(const std::vector<Triangle>& tris, const VertexTriangles& vt,
+                   const std::vector<std::uint8_t>& removed, PointId p, const Squared& squared) {
+  thread_local std::vector<PointId> ring;
+  thread_local std::vector<T> lengths;
+  ring.clear();
+  lengths.clear();
+  squared(p, lengths);
+  if (lengths.empty()) return 0;
+  for (const FaceId t : vt.of(p))
+    if (!removed[t])
+      for (const PointId q : tris[t])
+        if (q != p) ring.push_back(q);
+  std::sort(ring.begin(), ring.end());
+  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  for (const PointId q : ring) squared(q, lengths);
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  return std::sqrt(static_cast<double>(*mid));
 }
 
 struct Filter {
@@ -51,7 +61,6 @@ struct Filter {
   }
 };
 
-// Squared lengths of the two edges at v of each triangle slot of v (vt.tris order).
 std::vector<std::array<float, 2>> slot_lengths(const std::vector<Vec3>& points, const std::vector<Triangle>& tris,
                                                const VertexTriangles& vt) {
   std::vector<std::array<float, 2>> len(vt.tris.size());
@@ -68,46 +77,24 @@ std::vector<std::array<float, 2>> slot_lengths(const std::vector<Vec3>& points, 
 
 // referential_edge on the unfiltered mesh, from the precomputed slot lengths.
 double referential_edge_unfiltered(const std::vector<Triangle>& tris, const VertexTriangles& vt,
+                                   const std::vector<std::uint8_t>& removed,
                                    const std::vector<std::array<float, 2>>& len, PointId p) {
-  thread_local std::vector<PointId> ring;
-  thread_local std::vector<float> lengths;
-  ring.clear();
-  lengths.clear();
-  const auto gather = [&](PointId v) {
-    for (std::size_t k = vt.offsets[v]; k < vt.offsets[v + 1]; ++k) lengths.insert(lengths.end(), len[k].begin(), len[k].end());
-  };
-  gather(p);
-  if (lengths.empty()) return 0;
-  for (const FaceId t : vt.of(p))
-    for (const PointId q : tris[t])
-      if (q != p) ring.push_back(q);
-  std::sort(ring.begin(), ring.end());
-  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-  for (const PointId q : ring) gather(q);
-  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
-  std::nth_element(lengths.begin(), mid, lengths.end());
-  return std::sqrt(static_cast<double>(*mid));
+  return ring_median<float>(tris, vt, removed, p, [&](PointId v, std::vector<float>& out) {
+    for (std::size_t k = vt.offsets[v]; k < vt.offsets[v + 1]; ++k) out.insert(out.end(), len[k].begin(), len[k].end());
+  });
 }
 
 }  // namespace
 
-// The edges are listed once per triangle corner that holds them, without removing the
-// repeats (an edge near p appears up to four times, an outer one twice): the median leans a
-// little towards p's own edges and needs no sort, only nth_element.
 double referential_edge(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                         const VertexTriangles& vt, const std::vector<std::uint8_t>& removed, PointId p) {
-  thread_local std::vector<PointId> ring;
-  thread_local std::vector<double> lengths;
-  ring.clear();
-  lengths.clear();
-  edges_at(points, triangles, vt, removed, p, lengths, &ring);
-  if (lengths.empty()) return 0;
-  std::sort(ring.begin(), ring.end());
-  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-  for (const PointId q : ring) edges_at(points, triangles, vt, removed, q, lengths, nullptr);
-  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
-  std::nth_element(lengths.begin(), mid, lengths.end());
-  return std::sqrt(*mid);
+  return ring_median<double>(triangles, vt, removed, p, [&](PointId v, std::vector<double>& out) {
+    for (const FaceId t : vt.of(v)) {
+      if (removed[t]) continue;
+      for (const PointId q : triangles[t])
+        if (q != v) out.push_back(squared_norm(points[q] - points[v]));
+    }
+  });
 }
 
 BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
@@ -126,7 +113,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
       std::vector<FaceId> out;
       for (PointId p = r.begin(); p != r.end(); ++p) {
         out.clear();
-        filter.rejects(p, referential_edge_unfiltered(triangles, vt, len, p), removed, out);
+        filter.rejects(p, referential_edge_unfiltered(triangles, vt, removed, len, p), removed, out);
         for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
       }
       Progress::global().advance(r.size());
