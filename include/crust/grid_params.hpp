@@ -1,7 +1,8 @@
-// Parameters of the disk-backed 3D grid (thesis 7.1).
+// Parameters of the disk-backed 3D grid (thesis 7.1) and of the memory budget.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace crust {
 
@@ -9,8 +10,12 @@ struct GridParams {
   /// Thesis 7.1: cell size = longest bbox side / (cbrt(N) / density); d = 2 is its compromise.
   double density = 2.0;
   /// When > 0: the cell size is chosen so that non-empty cells hold about this many points
-  /// (a few counting passes over the cloud), and `density` is ignored.
+  /// (a few counting passes over the input), and `density` is ignored.
   std::size_t points_per_cell = 0;
+  /// Bound on the process's private (anonymous) memory in bytes: buffers, the cell
+  /// directory, per-brick working sets. 0 = half of the physical memory (see
+  /// resolve_memory_budget in memory.hpp). Pages of mapped files are not counted.
+  std::uint64_t memory_budget = 0;
 };
 
 }  // namespace crust

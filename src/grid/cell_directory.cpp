@@ -50,9 +50,15 @@ CellRange CellDirectory::find(int i, int j, int k) const {
           static_cast<std::uint64_t>(count)};
 }
 
-void CellDirectory::save(const std::filesystem::path& path) const {
+void CellDirectory::save(const std::filesystem::path& path, const GridMeta& meta) const {
   AtomicOutput output(path);
   try {
+    openvdb::Int64Grid& first = *trees_->first;
+    first.insertMeta("crust_origin", openvdb::Vec3DMetadata({meta.origin.x, meta.origin.y, meta.origin.z}));
+    first.insertMeta("crust_lo", openvdb::Vec3DMetadata({meta.lo.x, meta.lo.y, meta.lo.z}));
+    first.insertMeta("crust_cell", openvdb::DoubleMetadata(meta.cell));
+    first.insertMeta("crust_dims", openvdb::Vec3IMetadata({meta.dims[0], meta.dims[1], meta.dims[2]}));
+    first.insertMeta("crust_records", openvdb::Int64Metadata(static_cast<std::int64_t>(meta.records)));
     openvdb::io::File file(output.temp_path().string());
     file.write({trees_->first, trees_->count});
     file.close();
@@ -60,6 +66,36 @@ void CellDirectory::save(const std::filesystem::path& path) const {
     throw resource_error(path.string() + ": cannot write the cell directory (" + e.what() + ")");
   }
   output.commit();
+}
+
+CellDirectory CellDirectory::load(const std::filesystem::path& path, GridMeta& meta) {
+  CellDirectory d;
+  try {
+    openvdb::io::File file(path.string());
+    file.open(false);  // no delayed loading: the file may be replaced later
+    auto first = openvdb::gridPtrCast<openvdb::Int64Grid>(file.readGrid("first"));
+    auto count = openvdb::gridPtrCast<openvdb::Int64Grid>(file.readGrid("count"));
+    file.close();
+    if (!first || !count) throw openvdb::IoError("the 'first' or 'count' tree is missing");
+    const auto o = first->metaValue<openvdb::Vec3d>("crust_origin");
+    const auto lo = first->metaValue<openvdb::Vec3d>("crust_lo");
+    const auto dims = first->metaValue<openvdb::Vec3i>("crust_dims");
+    meta.origin = {o[0], o[1], o[2]};
+    meta.lo = {lo[0], lo[1], lo[2]};
+    meta.cell = first->metaValue<double>("crust_cell");
+    meta.dims = {dims[0], dims[1], dims[2]};
+    meta.records = static_cast<std::uint64_t>(first->metaValue<std::int64_t>("crust_records"));
+    d.trees_->first = first;
+    d.trees_->count = count;
+    d.cells_ = static_cast<std::size_t>(count->tree().activeVoxelCount());
+  } catch (const openvdb::Exception& e) {
+    throw input_error(path.string(), std::string("not a crust cell directory: ") + e.what());
+  }
+  return d;
+}
+
+std::uint64_t CellDirectory::memory_bytes() const {
+  return trees_->first->memUsage() + trees_->count->memUsage();
 }
 
 }  // namespace crust::grid

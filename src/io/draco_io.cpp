@@ -160,24 +160,23 @@ std::string encode_draco(const std::string& file, const Mesh& mesh, const Output
   return {buffer.data(), buffer.size()};
 }
 
-RawMesh read_draco(const std::string& file, std::string_view data, Faces faces) {
+void read_draco(const std::string& file, std::string_view data, PointSink& vertices,
+                Faces faces) {
   const std::unique_ptr<draco::PointCloud> cloud = decode(file, data);
   const draco::PointAttribute* position =
       cloud->GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!position || position->num_components() != 3) {
     throw input_error(file, "the Draco file has no 3D position attribute");
   }
-  RawMesh raw;
-  raw.vertices = point_values(*cloud, position);
+  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p);
   const auto* mesh = dynamic_cast<const draco::Mesh*>(cloud.get());
-  if (faces == Faces::read && mesh) {
-    raw.triangles.reserve(mesh->num_faces());
+  if (faces && mesh) {
+    faces->reserve(mesh->num_faces());
     for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
       const draco::Mesh::Face& face = mesh->face(f);
-      raw.triangles.push_back({face[0].value(), face[1].value(), face[2].value()});
+      faces->push_back({face[0].value(), face[1].value(), face[2].value()});
     }
   }
-  return raw;
 }
 
 std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view data) {

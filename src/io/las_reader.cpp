@@ -9,7 +9,6 @@
 #include <utility>
 
 #include "crust/error.hpp"
-#include "io/file_buffer.hpp"
 #include "io/readers.hpp"
 
 namespace crust::io {
@@ -50,7 +49,9 @@ Vec3 get_vec3(std::string_view data, std::size_t pos) {
   return {get<double>(data, pos), get<double>(data, pos + 8), get<double>(data, pos + 16)};
 }
 
-PointCloud parse_las(const std::string& file, std::string_view data) {
+}  // namespace
+
+void read_las(const std::string& file, std::string_view data, PointSink& points) {
   if (data.size() < 4 || data.substr(0, 4) != "LASF") {
     throw input_error(file, "not a LAS file (signature is not 'LASF')");
   }
@@ -92,25 +93,13 @@ PointCloud parse_las(const std::string& file, std::string_view data) {
   }
   const Vec3 scale = get_vec3(data, kScale);
   const Vec3 offset = get_vec3(data, kOffset);
-  PointCloud cloud;
-  cloud.points_in_file = count;
-  cloud.positions.reserve(count);
-  cloud.input_index.reserve(count);
+  points.expect(count);
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::size_t pos = point_offset + i * record_length;
-    cloud.positions.push_back({get<std::int32_t>(data, pos) * scale.x + offset.x,
-                               get<std::int32_t>(data, pos + 4) * scale.y + offset.y,
-                               get<std::int32_t>(data, pos + 8) * scale.z + offset.z});
-    cloud.input_index.push_back(i);
+    points.add({get<std::int32_t>(data, pos) * scale.x + offset.x,
+                get<std::int32_t>(data, pos + 4) * scale.y + offset.y,
+                get<std::int32_t>(data, pos + 8) * scale.z + offset.z});
   }
-  return cloud;
-}
-
-}  // namespace
-
-PointCloud read_las(const std::filesystem::path& path) {
-  const FileBuffer buffer = load_file(path);
-  return parse_las(path.string(), buffer.view());
 }
 
 }  // namespace crust::io

@@ -15,7 +15,7 @@ class ObjParser {
  public:
   ObjParser(const std::string& file, std::string_view data) : file_(file), lines_(data) {}
 
-  RawMesh run(Faces faces);
+  void run(PointSink& vertices, Faces faces);
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
@@ -24,7 +24,7 @@ class ObjParser {
   Vec3 vertex(Fields& fields);
   void face(Fields& fields, std::vector<Triangle>& out);
   PointId index(std::string_view entry);
-  void check_indices(const RawMesh& mesh) const;
+  void check_indices(const std::vector<Triangle>& triangles) const;
 
   const std::string& file_;
   LineReader lines_;
@@ -32,22 +32,20 @@ class ObjParser {
   std::size_t vertices_ = 0;  // read so far (negative indices count back from here)
 };
 
-RawMesh ObjParser::run(Faces faces) {
-  RawMesh mesh;
+void ObjParser::run(PointSink& vertices, Faces faces) {
   std::string_view line;
   while (lines_.next(line)) {
     Fields fields(trim(line.substr(0, line.find('#'))), kWhitespace);
     std::string_view keyword;
     if (!fields.next(keyword)) continue;
     if (keyword == "v") {
-      mesh.vertices.push_back(vertex(fields));
+      vertices.add(vertex(fields));
       ++vertices_;
-    } else if (keyword == "f" && faces == Faces::read) {
-      face(fields, mesh.triangles);
+    } else if (keyword == "f" && faces) {
+      face(fields, *faces);
     }
   }
-  check_indices(mesh);
-  return mesh;
+  if (faces) check_indices(*faces);
 }
 
 Vec3 ObjParser::vertex(Fields& fields) {
@@ -84,19 +82,19 @@ PointId ObjParser::index(std::string_view entry) {
 }
 
 /// Positive indices may name vertices defined later in the file: checked once at the end.
-void ObjParser::check_indices(const RawMesh& mesh) const {
-  for (const Triangle& t : mesh.triangles)
+void ObjParser::check_indices(const std::vector<Triangle>& triangles) const {
+  for (const Triangle& t : triangles)
     for (const PointId v : t)
-      if (v >= mesh.vertices.size()) {
+      if (v >= vertices_) {
         throw input_error(file_, "vertex index " + std::to_string(v + 1) + " out of range (" +
-                                     std::to_string(mesh.vertices.size()) + " vertices)");
+                                     std::to_string(vertices_) + " vertices)");
       }
 }
 
 }  // namespace
 
-RawMesh read_obj(const std::string& file, std::string_view data, Faces faces) {
-  return ObjParser(file, data).run(faces);
+void read_obj(const std::string& file, std::string_view data, PointSink& vertices, Faces faces) {
+  ObjParser(file, data).run(vertices, faces);
 }
 
 }  // namespace crust::io

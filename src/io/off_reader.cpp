@@ -17,7 +17,7 @@ class OffParser {
   OffParser(const std::string& file, std::string_view data)
       : file_(file), lines_(data), max_records_(data.size() / 6 + 1) {}
 
-  RawMesh run(Faces faces);
+  void run(PointSink& vertices, Faces faces);
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
@@ -43,22 +43,20 @@ class OffParser {
   std::vector<PointId> polygon_;
 };
 
-RawMesh OffParser::run(Faces faces) {
+void OffParser::run(PointSink& vertices, Faces faces) {
   header();
-  RawMesh mesh;
-  mesh.vertices.reserve(std::min<std::uint64_t>(nv_, max_records_));
+  vertices.expect(std::min<std::uint64_t>(nv_, max_records_));
   std::string_view line;
   for (std::uint64_t k = 0; k < nv_; ++k) {
     if (!next_line(line)) truncated(nv_, true, k);
-    mesh.vertices.push_back(vertex(line));
+    vertices.add(vertex(line));
   }
-  if (faces == Faces::skip) return mesh;
-  mesh.triangles.reserve(std::min<std::uint64_t>(nf_, max_records_));
+  if (!faces) return;
+  faces->reserve(std::min<std::uint64_t>(nf_, max_records_));
   for (std::uint64_t k = 0; k < nf_; ++k) {
     if (!next_line(line)) truncated(nf_, false, k);
-    face(line, mesh.triangles);
+    face(line, *faces);
   }
-  return mesh;
 }
 
 /// The next line that is not empty once its '#' comment is removed.
@@ -141,8 +139,8 @@ void OffParser::face(std::string_view line, std::vector<Triangle>& out) {
 
 }  // namespace
 
-RawMesh read_off(const std::string& file, std::string_view data, Faces faces) {
-  return OffParser(file, data).run(faces);
+void read_off(const std::string& file, std::string_view data, PointSink& vertices, Faces faces) {
+  OffParser(file, data).run(vertices, faces);
 }
 
 }  // namespace crust::io

@@ -37,8 +37,9 @@ class ElementReader {
  public:
   ElementReader(const std::string& file, Source source) : file_(file), src_(std::move(source)) {}
 
-  void read_vertices(const PlyPlan& plan, std::vector<Vec3>& out);
+  void read_vertices(const PlyPlan& plan, PointSink& out);
   void read_faces(const PlyPlan& plan, std::vector<Triangle>& out);
+  void read_fixed_vertices(const PlyPlan& plan, PointSink& out);
   void skip_element(const PlyElement& e);
 
  private:
@@ -70,12 +71,15 @@ class ElementReader {
 };
 
 template <class Source>
-void ElementReader<Source>::read_vertices(const PlyPlan& plan, std::vector<Vec3>& out) {
+void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out) {
   const PlyElement& e = *plan.vertex;
+  const std::size_t min_bytes = std::max<std::size_t>(1, Source::kBinary ? e.record_size() : 6);
+  out.expect(std::min<std::uint64_t>(e.count, src_.remaining() / min_bytes));
+  if constexpr (Source::kBinary) {
+    if (!e.has_lists()) return read_fixed_vertices(plan, out);
+  }
   std::vector<int> role(e.properties.size(), -1);
   for (int c = 0; c < 3; ++c) role[static_cast<std::size_t>(plan.xyz[c])] = c;
-  const std::size_t min_bytes = std::max<std::size_t>(1, Source::kBinary ? e.record_size() : 6);
-  out.reserve(std::min<std::uint64_t>(e.count, src_.remaining() / min_bytes));
   for (std::uint64_t k = 0; k < e.count; ++k) {
     std::array<double, 3> c{};
     for (std::size_t i = 0; i < role.size(); ++i) {
@@ -84,7 +88,27 @@ void ElementReader<Source>::read_vertices(const PlyPlan& plan, std::vector<Vec3>
                                    : skip_property(p);
       if (!ok) truncated(e, k);
     }
-    out.push_back({c[0], c[1], c[2]});
+    out.add({c[0], c[1], c[2]});
+  }
+}
+
+/// Binary records of fixed size: x, y, z sit at fixed offsets, the rest is stepped over.
+template <class Source>
+void ElementReader<Source>::read_fixed_vertices(const PlyPlan& plan, PointSink& out) {
+  const PlyElement& e = *plan.vertex;
+  std::array<std::size_t, 3> offset{};
+  std::array<PlyType, 3> type{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto p = static_cast<std::size_t>(plan.xyz[c]);
+    type[c] = e.properties[p].type;
+    for (std::size_t i = 0; i < p; ++i) offset[c] += type_size(e.properties[i].type);
+  }
+  const std::size_t size = e.record_size();
+  for (std::uint64_t k = 0; k < e.count; ++k) {
+    const char* record = src_.take(size);
+    if (record == nullptr) truncated(e, k);
+    out.add({src_.decode(record + offset[0], type[0]), src_.decode(record + offset[1], type[1]),
+             src_.decode(record + offset[2], type[2])});
   }
 }
 
@@ -142,11 +166,11 @@ void ElementReader<Source>::skip_element(const PlyElement& e) {
   }
 }
 
-PlyPlan make_plan(const std::string& file, const PlyHeader& header, Faces faces) {
+PlyPlan make_plan(const std::string& file, const PlyHeader& header, bool faces) {
   PlyPlan plan;
   for (const PlyElement& e : header.elements) {
     if (!plan.vertex && e.name == "vertex") plan.vertex = &e;
-    if (!plan.face && e.name == "face" && faces == Faces::read) plan.face = &e;
+    if (!plan.face && e.name == "face" && faces) plan.face = &e;
   }
   if (!plan.vertex) throw input_error(file, "no 'vertex' element in the PLY header");
   for (int c = 0; c < 3; ++c) {
@@ -171,38 +195,37 @@ PlyPlan make_plan(const std::string& file, const PlyHeader& header, Faces faces)
 }
 
 template <class Source>
-RawMesh read_elements(const std::string& file, const PlyHeader& header, const PlyPlan& plan,
-                      Source source) {
+void read_elements(const std::string& file, const PlyHeader& header, const PlyPlan& plan,
+                   Source source, PointSink& vertices, Faces faces) {
   ElementReader<Source> reader(file, std::move(source));
-  RawMesh mesh;
   bool vertices_done = false;
   bool faces_done = plan.face == nullptr;
   for (const PlyElement& e : header.elements) {
     if (vertices_done && faces_done) break;  // nothing wanted follows
     if (&e == plan.vertex) {
-      reader.read_vertices(plan, mesh.vertices);
+      reader.read_vertices(plan, vertices);
       vertices_done = true;
     } else if (&e == plan.face) {
-      reader.read_faces(plan, mesh.triangles);
+      reader.read_faces(plan, *faces);
       faces_done = true;
     } else {
       reader.skip_element(e);
     }
   }
-  return mesh;
 }
 
 }  // namespace
 
-RawMesh read_ply(const std::string& file, std::string_view data, Faces faces) {
+void read_ply(const std::string& file, std::string_view data, PointSink& vertices, Faces faces) {
   const PlyHeader header = parse_ply_header(file, data);
-  const PlyPlan plan = make_plan(file, header, faces);
+  const PlyPlan plan = make_plan(file, header, faces != nullptr);
   if (header.format == PlyFormat::ascii) {
     return read_elements(file, header, plan,
-                         AsciiSource(file, data.substr(header.data_offset), header.header_lines));
+                         AsciiSource(file, data.substr(header.data_offset), header.header_lines),
+                         vertices, faces);
   }
   const bool big = header.format == PlyFormat::binary_big_endian;
-  return read_elements(file, header, plan, BinarySource(data, header.data_offset, big));
+  read_elements(file, header, plan, BinarySource(data, header.data_offset, big), vertices, faces);
 }
 
 }  // namespace crust::io

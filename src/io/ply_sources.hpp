@@ -4,6 +4,7 @@
 //   bool skip(PlyType, uint64_t n)   skips n scalars; false at the end of the data
 //   uint64_t skip_records(size, n)   (binary only) skips up to n fixed-size records
 //   std::string where()              the current position, for messages
+// and, binary only, take(n) / decode(p, type) for records of fixed size.
 #pragma once
 
 #include <algorithm>
@@ -55,17 +56,12 @@ class BinarySource {
   std::size_t remaining() const { return data_.size() - pos_; }
   std::string where() const { return "byte offset " + std::to_string(pos_); }
 
- private:
-  bool fail() {
-    pos_ = data_.size();
-    return false;
-  }
-  template <class T>
-  T load(const char* p) const {
-    std::array<char, sizeof(T)> bytes;
-    std::memcpy(bytes.data(), p, sizeof(T));
-    if (swap_) std::reverse(bytes.begin(), bytes.end());
-    return std::bit_cast<T>(bytes);
+  /// The next `n` bytes (and steps over them), or nullptr when fewer are left.
+  const char* take(std::size_t n) {
+    if (remaining() < n) return fail(), nullptr;
+    const char* p = data_.data() + pos_;
+    pos_ += n;
+    return p;
   }
   double decode(const char* p, PlyType type) const {
     switch (type) {
@@ -81,6 +77,18 @@ class BinarySource {
     return 0;
   }
 
+ private:
+  bool fail() {
+    pos_ = data_.size();
+    return false;
+  }
+  template <class T>
+  T load(const char* p) const {
+    std::array<char, sizeof(T)> bytes;
+    std::memcpy(bytes.data(), p, sizeof(T));
+    if (swap_) std::reverse(bytes.begin(), bytes.end());
+    return std::bit_cast<T>(bytes);
+  }
   std::string_view data_;
   std::size_t pos_;
   bool swap_;

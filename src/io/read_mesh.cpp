@@ -11,7 +11,12 @@ namespace crust {
 
 namespace {
 
-io::RawMesh read_raw(const std::filesystem::path& path) {
+struct RawMesh {
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+};
+
+RawMesh read_raw(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string ext = io::lowercase_extension(path);
   if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".drc") {
@@ -19,16 +24,21 @@ io::RawMesh read_raw(const std::filesystem::path& path) {
                       "cannot read a mesh from '" + ext + "' (supported: .ply, .off, .obj, .drc)");
   }
   const io::FileBuffer buffer = io::load_file(path);
-  if (ext == ".obj") return io::read_obj(file, buffer.view(), io::Faces::read);
-  if (ext == ".drc") return io::read_draco(file, buffer.view(), io::Faces::read);
-  return ext == ".ply" ? io::read_ply(file, buffer.view(), io::Faces::read)
-                       : io::read_off(file, buffer.view(), io::Faces::read);
+  const auto reader = ext == ".obj"   ? io::read_obj
+                      : ext == ".drc" ? io::read_draco
+                      : ext == ".ply" ? io::read_ply
+                                      : io::read_off;
+  io::PointSink vertices;
+  RawMesh raw;
+  reader(file, buffer.view(), vertices, &raw.triangles);
+  raw.vertices = vertices.take();
+  return raw;
 }
 
 }  // namespace
 
 Mesh read_mesh(const std::filesystem::path& path) {
-  io::RawMesh raw = read_raw(path);
+  RawMesh raw = read_raw(path);
   Bounds bounds;
   for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
     if (!is_finite(raw.vertices[i])) {

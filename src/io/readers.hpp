@@ -1,7 +1,7 @@
-// Internal: the format readers behind read_points and read_mesh, and the Draco encoder.
-// Each reader parses a whole file held in memory and returns every vertex record (finite
-// or not) in file order; the callers drop non-finite points (read_points) or recentre
-// (read_mesh).
+// Internal: the format readers behind PointStream, read_points and read_mesh, and the Draco
+// encoder. Each reader parses a whole (mapped) file and puts every vertex record (finite or
+// not) into a PointSink in file order, and with a `faces` vector the triangles; the callers
+// drop non-finite points (PointStream) or recentre (read_mesh).
 #pragma once
 
 #include <cstdint>
@@ -12,41 +12,40 @@
 
 #include "crust/output_params.hpp"
 #include "crust/types.hpp"
+#include "io/point_sink.hpp"
 
 namespace crust::io {
 
-struct RawMesh {
-  std::vector<Vec3> vertices;
-  std::vector<Triangle> triangles;  // polygons fan-triangulated
-};
-
-enum class Faces { skip, read };
+/// `faces`: nullptr skips the faces (points only).
+using Faces = std::vector<Triangle>*;
 
 /// PLY (ascii, binary little/big endian): x, y, z of the 'vertex' element, and with
-/// Faces::read the 'vertex_indices' (or 'vertex_index') lists of the 'face' element.
-RawMesh read_ply(const std::string& file, std::string_view data, Faces faces);
+/// `faces` the 'vertex_indices' (or 'vertex_index') lists of the 'face' element.
+void read_ply(const std::string& file, std::string_view data, PointSink& vertices, Faces faces);
 
 /// OFF and its NOFF/COFF/... variants (ASCII).
-RawMesh read_off(const std::string& file, std::string_view data, Faces faces);
+void read_off(const std::string& file, std::string_view data, PointSink& vertices, Faces faces);
 
-/// Wavefront OBJ (ASCII): the `v x y z` lines and, with Faces::read, the `f` lines (entries
+/// Wavefront OBJ (ASCII): the `v x y z` lines and, with `faces`, the `f` lines (entries
 /// `i`, `i/t`, `i//n`, `i/t/n`; negative indices count back from the last vertex read).
-RawMesh read_obj(const std::string& file, std::string_view data, Faces faces);
+void read_obj(const std::string& file, std::string_view data, PointSink& vertices, Faces faces);
 
 /// Text points: the first three numbers of each line. `pts` enables the .pts conventions
 /// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
-std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts);
+void read_text_points(const std::string& file, std::string_view data, bool pts,
+                      PointSink& points);
 
 /// ASPRS LAS 1.0-1.4, uncompressed, point data record formats 0-10 (las_reader.cpp): the
-/// scaled and offset X, Y, Z of every record; input_index is the record index. Throws
-/// crust::Error (input) for a non-LAS file, an unsupported format, a record length below the
-/// format's minimum and truncated point data.
-PointCloud read_las(const std::filesystem::path& path);
+/// scaled and offset X, Y, Z of every record. Throws crust::Error (input) for a non-LAS
+/// file, an unsupported format, a record length below the format's minimum and truncated
+/// point data.
+void read_las(const std::string& file, std::string_view data, PointSink& points);
 
-/// Draco (.drc, draco_io.cpp): the position of every point and, with Faces::read, the
+/// Draco (.drc, draco_io.cpp): the position of every point and, with `faces`, the
 /// triangles (none for a Draco point cloud). Throws crust::Error (input) "not a Draco mesh:
-/// <Draco's message>" for a file Draco cannot decode.
-RawMesh read_draco(const std::string& file, std::string_view data, Faces faces);
+/// <Draco's message>" for a file Draco cannot decode. Decodes the whole file at once.
+void read_draco(const std::string& file, std::string_view data, PointSink& vertices,
+                Faces faces);
 
 /// The normal attribute of a Draco file, one per point in read_draco's order; empty when the
 /// file has none.

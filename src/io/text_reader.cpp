@@ -26,7 +26,7 @@ class TextPointParser {
   TextPointParser(const std::string& file, std::string_view data, bool pts)
       : file_(file), data_(data), lines_(data), pts_(pts) {}
 
-  std::vector<Vec3> run();
+  void run(PointSink& points);
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
@@ -44,9 +44,7 @@ class TextPointParser {
   std::optional<std::uint64_t> announced_;
 };
 
-std::vector<Vec3> TextPointParser::run() {
-  std::vector<Vec3> points;
-  points.reserve(static_cast<std::size_t>(std::count(data_.begin(), data_.end(), '\n')) + 1);
+void TextPointParser::run(PointSink& points) {
   std::string_view line;
   while (lines_.next(line)) {
     line = trim(line);
@@ -57,13 +55,12 @@ std::vector<Vec3> TextPointParser::run() {
     std::string_view token;
     fields.next(token);
     if (pts_ && pts_tag(token)) continue;
-    points.push_back(point(fields, token));
+    points.add(point(fields, token));
   }
-  if (announced_ && *announced_ != points.size()) {
+  if (announced_ && *announced_ != points.count()) {
     spdlog::warn("{}: the count line announces {} points, the file holds {}", file_, *announced_,
-                 points.size());
+                 points.count());
   }
-  return points;
 }
 
 /// A .pts file may start with a line holding only the number of points.
@@ -101,8 +98,9 @@ Vec3 TextPointParser::point(Fields& fields, std::string_view token) {
 
 }  // namespace
 
-std::vector<Vec3> read_text_points(const std::string& file, std::string_view data, bool pts) {
-  return TextPointParser(file, data, pts).run();
+void read_text_points(const std::string& file, std::string_view data, bool pts,
+                      PointSink& points) {
+  TextPointParser(file, data, pts).run(points);
 }
 
 }  // namespace crust::io

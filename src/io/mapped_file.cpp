@@ -1,4 +1,4 @@
-#include "grid/mapped_file.hpp"
+#include "io/mapped_file.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -12,7 +12,7 @@
 
 #include "crust/error.hpp"
 
-namespace crust::grid {
+namespace crust::io {
 
 namespace {
 
@@ -28,8 +28,12 @@ MappedFile::MappedFile(const std::filesystem::path& path, Mode mode, std::size_t
                            : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw fail(path, writable_ ? "cannot create the file" : "cannot open the file");
   if (writable_) {
-    if (::ftruncate(fd, static_cast<off_t>(bytes)) != 0) {
-      const Error e = fail(path, "cannot size the file");
+    // Reserve the blocks now: a write through the map to a sparse file on a full disk
+    // would raise SIGBUS instead of an error.
+    const int rc = bytes > 0 ? ::posix_fallocate(fd, 0, static_cast<off_t>(bytes)) : 0;
+    if (rc != 0) {
+      errno = rc;
+      const Error e = fail(path, "cannot reserve " + std::to_string(bytes) + " bytes");
       ::close(fd);
       throw e;
     }
@@ -86,13 +90,6 @@ void MappedFile::advise(Advice advice) const {
   ::madvise(data_, size_, advice == Advice::sequential ? MADV_SEQUENTIAL : MADV_RANDOM);
 }
 
-void MappedFile::close() {
-  if (data_ != nullptr && writable_ && ::msync(data_, size_, MS_SYNC) != 0) {
-    const Error e = fail(path_, "cannot write the file");
-    reset();
-    throw e;
-  }
-  reset();
-}
+void MappedFile::close() { reset(); }
 
-}  // namespace crust::grid
+}  // namespace crust::io

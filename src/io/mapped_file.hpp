@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 
-namespace crust::grid {
+namespace crust::io {
 
 class MappedFile {
  public:
@@ -21,7 +21,8 @@ class MappedFile {
   ~MappedFile();
 
   void advise(Advice advice) const;
-  /// Writes a `create` mapping back to the file (msync) and unmaps it. Throws crust::Error.
+  /// Unmaps. The kernel writes dirty pages of a `create` mapping back in its own time (the
+  /// blocks were reserved when the file was made, so that cannot fail for lack of space).
   void close();
   void* data() const { return data_; }
   std::size_t size() const { return size_; }
@@ -34,4 +35,4 @@ class MappedFile {
   bool writable_ = false;
 };
 
-}  // namespace crust::grid
+}  // namespace crust::io

@@ -1,0 +1,118 @@
+// DiskGrid's queries: exact k nearest neighbours with the ring extension of Fig. 7.1, and
+// radius search.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+#include <vector>
+
+#include "grid/grid_layout.hpp"
+
+namespace crust {
+
+using grid::Layout;
+
+namespace {
+
+using Candidate = std::pair<double, std::size_t>;  // squared distance, record
+
+std::vector<std::size_t> sorted_indices(std::vector<Candidate> c) {
+  std::sort(c.begin(), c.end());
+  std::vector<std::size_t> out(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) out[i] = c[i].second;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
+  const Impl& g = *impl_;
+  const Layout& l = g.layout;
+  k = std::min(k, size());
+  if (k == 0) return {};
+  const Vec3 p = q - g.origin;
+  const std::array<std::int64_t, 3> c{l.raw(p.x, 0), l.raw(p.y, 1), l.raw(p.z, 2)};
+  std::priority_queue<Candidate> heap;  // the k best so far, worst on top
+  const auto visit = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
+    const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
+    const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
+    for (std::size_t r = 0; r < cell.size(); ++r) {
+      const Candidate cand{squared_norm(g.rel(cell[r]) - p), base + r};
+      if (heap.size() < k) {
+        heap.push(cand);
+      } else if (cand < heap.top()) {
+        heap.pop();
+        heap.push(cand);
+      }
+    }
+  };
+  const auto lo = [&](int a, std::int64_t r) { return std::max<std::int64_t>(0, c[a] - r); };
+  const auto hi = [&](int a, std::int64_t r) {
+    return std::min<std::int64_t>(l.dims[a] - 1, c[a] + r);
+  };
+  // Rings before `start` lie wholly outside the grid.
+  std::int64_t start = 0;
+  for (int a = 0; a < 3; ++a) start = std::max({start, -c[a], c[a] - (l.dims[a] - 1)});
+  for (std::int64_t R = start;; ++R) {
+    for (std::int64_t i = lo(0, R); i <= hi(0, R); ++i) {
+      for (std::int64_t j = lo(1, R); j <= hi(1, R); ++j) {
+        if (std::abs(i - c[0]) == R || std::abs(j - c[1]) == R) {
+          for (std::int64_t m = lo(2, R); m <= hi(2, R); ++m) visit(i, j, m);
+        } else {
+          if (c[2] - R >= 0 && c[2] - R < l.dims[2]) visit(i, j, c[2] - R);
+          if (R > 0 && c[2] + R >= 0 && c[2] + R < l.dims[2]) visit(i, j, c[2] + R);
+        }
+      }
+    }
+    // Fig. 7.1's extension: unvisited cells lie outside the block of rings 0..R; stop once
+    // the k-th candidate is closer than that block's nearest face (faces past the grid's
+    // end do not count, nothing lies beyond them).
+    bool covered = true;
+    double inner = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] - R > 0) {
+        inner = std::fmin(inner, p[a] - (l.lo[a] + static_cast<double>(c[a] - R) * l.cell));
+        covered = false;
+      }
+      if (c[a] + R < l.dims[a] - 1) {
+        inner = std::fmin(inner, l.lo[a] + static_cast<double>(c[a] + R + 1) * l.cell - p[a]);
+        covered = false;
+      }
+    }
+    if (covered) break;
+    if (heap.size() == k && heap.top().first < inner * inner) break;
+  }
+  std::vector<Candidate> best;
+  best.reserve(heap.size());
+  for (; !heap.empty(); heap.pop()) best.push_back(heap.top());
+  return sorted_indices(std::move(best));
+}
+
+std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const {
+  const Impl& g = *impl_;
+  const Layout& l = g.layout;
+  if (!(r >= 0) || size() == 0) return {};
+  const Vec3 p = q - g.origin;
+  std::array<std::int64_t, 3> from{}, to{};
+  for (int a = 0; a < 3; ++a) {
+    from[a] = std::max<std::int64_t>(0, l.raw(p[a] - r, a));
+    to[a] = std::min<std::int64_t>(l.dims[a] - 1, l.raw(p[a] + r, a));
+  }
+  std::vector<Candidate> found;
+  for (std::int64_t i = from[0]; i <= to[0]; ++i) {
+    for (std::int64_t j = from[1]; j <= to[1]; ++j) {
+      for (std::int64_t m = from[2]; m <= to[2]; ++m) {
+        const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
+        const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
+        for (std::size_t e = 0; e < cell.size(); ++e) {
+          const double d2 = squared_norm(g.rel(cell[e]) - p);
+          if (d2 <= r * r) found.emplace_back(d2, base + e);
+        }
+      }
+    }
+  }
+  return sorted_indices(std::move(found));
+}
+
+}  // namespace crust
