@@ -15,7 +15,9 @@
 namespace crust {
 
 struct RunParams {
-  int threads = 0;  // 0 = all hardware threads
+  int threads = 0;           // 0 = all hardware threads
+  std::string workdir;       // empty = default_work_directory(output) (work_directory.hpp)
+  bool keep_workdir = false;
 };
 
 /// What a job file (`crust run JOB.toml`) processes. Relative paths are relative to the

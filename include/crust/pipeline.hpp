@@ -1,6 +1,7 @@
 // The whole reconstruction as the user sees it (thesis Fig. 6.1):
-//   read -> prepare (recentre, duplicates) -> CRUST core -> mesh -> write.
-// Later stages (grid, denoising, decimation, repair, replay) are steps added here.
+//   grid (stream the input into the disk-backed grid in the work directory) -> load ->
+//   prepare (recentre, duplicates) -> CRUST core -> repair -> assemble -> write.
+// Later stages (denoising, decimation, replay) are steps added here.
 #pragma once
 
 #include <filesystem>
@@ -21,10 +22,12 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect = false);
 
-/// Reads INPUT and builds its disk-backed grid in `workdir` (`crust grid`): the points file
-/// and the cell directory. Fills `report` (stages read and grid, memory peaks).
+/// Streams INPUT into its disk-backed grid in `workdir` (`crust grid`; created when
+/// missing, kept): the points file and the cell directory. With knn_k > 0, then queries the
+/// k nearest neighbours of every point, brick by brick within the memory budget (stage
+/// "knn": queries per second, mean distance to the k-th neighbour). Fills `report`.
 void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
-                     Report& report);
+                     Report& report, std::size_t knn_k = 0);
 
 /// The worker count a config asks for (0 = all hardware threads).
 int effective_threads(const Config& config);

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "crust/error.hpp"
+#include "crust/memory.hpp"
 
 namespace crust {
 namespace {
@@ -107,6 +108,33 @@ KeyDecl string_list_key(std::string name, Get get, std::string desc) {
   return k;
 }
 
+/// A byte count: an integer, or a string with a unit ("2GiB", "512MiB"); "auto" or 0 = 0.
+template <class Get>
+KeyDecl size_key(std::string name, Get get, std::string desc) {
+  const std::string range = "\"auto\", a byte count, or a size such as \"2GiB\" or \"512MiB\"";
+  KeyDecl k{std::move(name), std::move(desc), range, {}, {}};
+  k.set = [get, range, key = k.name](Config& c, const toml::node& n, const std::string& where) {
+    if (const auto v = n.as_integer(); v && v->get() >= 0) {
+      get(c) = static_cast<std::uint64_t>(v->get());
+      return;
+    }
+    const auto text = n.as_string();
+    if (!text) bad_value(where, key, range);
+    if (text->get() == "auto") {
+      get(c) = 0;
+      return;
+    }
+    const auto bytes = parse_byte_size(text->get());
+    if (!bytes) bad_value(where, key, range);
+    get(c) = *bytes;
+  };
+  k.show = [get](const Config& c) {
+    const std::uint64_t v = get(const_cast<Config&>(c));
+    return toml_quote(v == 0 ? "auto" : format_byte_size(v));
+  };
+  return k;
+}
+
 template <class Get>
 KeyDecl bool_key(std::string name, Get get, std::string desc) {
   KeyDecl k{std::move(name), std::move(desc), "true or false", {}, {}};
@@ -156,10 +184,18 @@ const std::vector<KeyDecl>& declarations() {
                  "job: JSON report file pattern ({stem} as in output); empty for none"),
       int_key("run.threads", [](Config& c) -> int& { return c.run.threads; }, 0, 1024,
               "worker threads; 0 = all hardware threads"),
+      string_key("run.workdir", [](Config& c) -> std::string& { return c.run.workdir; },
+                 "work directory for the grid and other temporary files; empty = <output stem>.crust-work "
+                 "beside the output (a job with several inputs uses one subdirectory per input)"),
+      bool_key("run.keep_workdir", [](Config& c) -> bool& { return c.run.keep_workdir; },
+               "keep the work directory after the run (it is removed otherwise, also when the run fails)"),
       real_key("grid.density", [](Config& c) -> double& { return c.grid.density; }, 0.01, 1000.0,
                "3D grid cell size = longest bounding-box side / (cbrt(N) / density) (7.1)"),
       int_key("grid.points_per_cell", [](Config& c) -> std::size_t& { return c.grid.points_per_cell; }, 0,
               1000000000, "when > 0: choose the cell size for about this many points per non-empty cell"),
+      size_key("grid.memory_budget", [](Config& c) -> std::uint64_t& { return c.grid.memory_budget; },
+               "bound on private (anonymous) memory for buffers, the cell directory and per-brick working "
+               "sets, e.g. \"2GiB\"; \"auto\" = half of the physical memory (mapped file pages not counted)"),
       enum_key<DelaunayMode>("crust.delaunay",
                [](Config& c) -> DelaunayMode& { return c.crust.delaunay; },
                {{"auto", DelaunayMode::automatic}, {"sequential", DelaunayMode::sequential},

@@ -14,11 +14,14 @@ constexpr int kSlots = 32;
 constexpr std::size_t kPathMax = 4096;
 std::array<std::atomic<bool>, kSlots> claimed{};  // the slot belongs to a caller
 std::array<std::atomic<bool>, kSlots> armed{};    // and its path is complete
+std::array<std::atomic<bool>, kSlots> is_directory{};
 std::array<std::array<char, kPathMax>, kSlots> paths{};
 
 extern "C" void on_signal(int sig) {
   for (int i = 0; i < kSlots; ++i)
-    if (armed[i].load()) ::unlink(paths[i].data());
+    if (armed[i].load() && !is_directory[i].load()) ::unlink(paths[i].data());
+  for (int i = kSlots - 1; i >= 0; --i)  // inner directories were registered later
+    if (armed[i].load() && is_directory[i].load()) ::rmdir(paths[i].data());
   ::_exit(128 + sig);
 }
 
@@ -32,12 +35,13 @@ void install_interrupt_handlers() {
   ::sigaction(SIGTERM, &action, nullptr);
 }
 
-int register_temporary(const char* path) {
+int register_temporary(const char* path, bool directory) {
   if (std::strlen(path) >= kPathMax) return -1;
   for (int i = 0; i < kSlots; ++i) {
     bool expected = false;
     if (!claimed[i].compare_exchange_strong(expected, true)) continue;
     std::strcpy(paths[i].data(), path);
+    is_directory[i] = directory;
     armed[i] = true;
     return i;
   }

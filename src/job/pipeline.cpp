@@ -1,19 +1,26 @@
 // The reconstruction pipeline.
 #include "crust/pipeline.hpp"
 
+#include <chrono>
+#include <mutex>
+#include <vector>
+
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include "crust/brick_iteration.hpp"
 #include "crust/crust_core.hpp"
 #include "crust/disk_grid.hpp"
 #include "crust/error.hpp"
 #include "crust/inspect.hpp"
 #include "crust/memory.hpp"
 #include "crust/mesh_io.hpp"
-#include "crust/point_io.hpp"
+#include "crust/point_stream.hpp"
 #include "crust/prepare_points.hpp"
 #include "crust/repair.hpp"
+#include "crust/restore_positions.hpp"
+#include "crust/work_directory.hpp"
 
 namespace crust {
 namespace {
@@ -33,6 +40,90 @@ Mesh assemble_mesh(const PreparedPoints& prepared, const std::vector<Triangle>& 
   mesh.triangles.reserve(triangles.size());
   for (const Triangle& t : triangles) mesh.triangles.push_back({vertex_of[t[0]], vertex_of[t[1]], vertex_of[t[2]]});
   return mesh;
+}
+
+/// Peak private bytes per point of the in-memory stages (Delaunay, CRUST core, repair),
+/// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS).
+constexpr double kCoreBytesPerPoint = 850;
+
+/// The first stage: the input streamed into the disk-backed grid.
+DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
+                    Report& report) {
+  StageTimer stage(report, "grid");
+  DiskGrid grid = DiskGrid::build(stream, workdir, config.grid);
+  stage.count("points_in_file", static_cast<double>(stream.points_in_file()));
+  stage.count("dropped_nonfinite", static_cast<double>(stream.dropped_nonfinite()));
+  stage.count("points", static_cast<double>(grid.size()));
+  stage.count("input_mib", static_cast<double>(stream.file_bytes()) / (1 << 20));
+  stage.count("cells", static_cast<double>(grid.cell_count()));
+  stage.count("cell_size", grid.cell_size());
+  stage.count("points_per_cell", grid.cell_count() ? static_cast<double>(grid.size()) / grid.cell_count() : 0.0);
+  stage.count("directory_mib", static_cast<double>(grid.directory_bytes()) / (1 << 20));
+  stage.count("memory_budget_mib", static_cast<double>(resolve_memory_budget(config.grid.memory_budget)) / (1 << 20));
+  if (stream.dropped_nonfinite() > 0) {
+    spdlog::warn("{}: dropped {} of {} points with non-finite coordinates", stream.path().string(),
+                 stream.dropped_nonfinite(), stream.points_in_file());
+  }
+  return grid;
+}
+
+/// The grid's records as points in memory for the in-memory stages.
+PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Config& config, Report& report) {
+  StageTimer stage(report, "load");
+  const std::uint64_t budget = resolve_memory_budget(config.grid.memory_budget);
+  const double need = kCoreBytesPerPoint * static_cast<double>(grid.size());
+  if (need > static_cast<double>(budget)) {
+    spdlog::warn("{}: {} points need about {} for the Delaunay and CRUST stages, more than "
+                 "grid.memory_budget = {}",
+                 stream.path().string(), grid.size(), format_byte_size(static_cast<std::uint64_t>(need)),
+                 format_byte_size(budget));
+  }
+  PointCloud cloud;
+  cloud.points_in_file = stream.points_in_file();
+  cloud.dropped_nonfinite = stream.dropped_nonfinite();
+  cloud.positions.reserve(grid.size());
+  cloud.input_index.reserve(grid.size());
+  for (const GridRecord& r : grid.records()) {
+    cloud.positions.push_back(grid.position(r));
+    cloud.input_index.push_back(r.index);
+  }
+  stage.count("points", static_cast<double>(cloud.positions.size()));
+  return cloud;
+}
+
+/// Every point's k nearest neighbours through the grid, brick by brick (a check of the grid
+/// and its benchmark).
+void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report& report) {
+  StageTimer stage(report, "knn");
+  const auto start = std::chrono::steady_clock::now();
+  // Per query: the heap of candidates and the result (k + 1 with the point itself).
+  const BrickPlan plan = plan_bricks(resolve_memory_budget(config.grid.memory_budget), (k + 1) * 24,
+                                     effective_threads(config));
+  std::mutex mutex;
+  double total = 0;
+  const std::size_t bricks = for_each_brick(grid, plan, 0, [&](const BrickView& view) {
+    double sum = 0;
+    for (std::size_t r = view.brick.first; r < view.brick.last; ++r) {
+      const Vec3 q = grid.position(grid.record(r));
+      const std::vector<std::size_t> nn = grid.knn(q, k + 1);
+      if (nn.size() > 1) sum += norm(grid.position(grid.record(nn.back())) - q);
+    }
+    const std::lock_guard lock(mutex);
+    total += sum;
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double n = static_cast<double>(grid.size());
+  stage.count("k", static_cast<double>(k));
+  stage.count("queries", n);
+  stage.count("queries_per_s", seconds > 0 ? n / seconds : 0.0);
+  stage.count("mean_kth_distance", n > 0 ? total / n : 0.0);
+  stage.count("bricks", static_cast<double>(bricks));
+  spdlog::info("kNN (k = {}) of {} points: {:.0f} queries/s over {} bricks", k, grid.size(),
+               seconds > 0 ? n / seconds : 0.0, bricks);
+}
+
+std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
+  return config.run.workdir.empty() ? default_work_directory(output) : std::filesystem::path(config.run.workdir);
 }
 
 }  // namespace
@@ -85,13 +176,19 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   const std::filesystem::path output_dir = output.parent_path();
   if (!output_dir.empty() && !std::filesystem::is_directory(output_dir))  // fail before the work, not after
     throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
+  PointStream stream(input);  // input errors before anything is created
+  WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
   PointCloud cloud;
   {
-    StageTimer stage(report, "read");
-    cloud = read_points(input);
-    stage.count("points", static_cast<double>(cloud.positions.size()));
+    const DiskGrid grid = grid_stage(stream, work.path(), config, report);
+    cloud = load_cloud(grid, stream, config, report);
   }
-  const Mesh mesh = reconstruct_points(cloud, config, report, input.string());
+  Mesh mesh = reconstruct_points(cloud, config, report, input.string());
+  cloud = {};
+  {
+    StageTimer stage(report, "exact");
+    stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
+  }
   {
     StageTimer stage(report, "write");
     write_mesh(output, mesh, config.output);
@@ -101,6 +198,9 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   if (inspect) {  // after the peaks: the figures describe the result, not the run
     StageTimer stage(report, "inspect");
     InspectOptions options;
+    stream.scan([&](const PointBatch& batch) {  // the exact input points
+      cloud.positions.insert(cloud.positions.end(), batch.positions.begin(), batch.positions.end());
+    });
     options.input_points = &cloud.positions;
     const Inspection result = inspect_mesh(mesh, options);
     report.inspection_json = inspection_json(result);
@@ -111,24 +211,16 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
 }
 
 void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
-                     Report& report) {
+                     Report& report, std::size_t knn_k) {
   PrivateMemorySampler sampler;
   report.input = input.string();
   report.output = workdir.string();
-  PointCloud cloud;
-  {
-    StageTimer stage(report, "read");
-    cloud = read_points(input);
-    stage.count("points", static_cast<double>(cloud.positions.size()));
-  }
-  {
-    StageTimer stage(report, "grid");
-    const DiskGrid grid = DiskGrid::build(cloud, workdir, config.grid);
-    stage.count("points", static_cast<double>(grid.size()));
-    stage.count("cells", static_cast<double>(grid.cell_count()));
-    stage.count("cell_size", grid.cell_size());
-    stage.count("points_per_cell", grid.cell_count() ? static_cast<double>(grid.size()) / grid.cell_count() : 0.0);
-  }
+  PointStream stream(input);
+  std::error_code ec;
+  std::filesystem::create_directories(workdir, ec);
+  if (ec) throw resource_error(workdir.string() + ": cannot create the work directory (" + ec.message() + ")");
+  const DiskGrid grid = grid_stage(stream, workdir, config, report);
+  if (knn_k > 0) knn_stage(grid, knn_k, config, report);
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();
 }

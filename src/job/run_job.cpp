@@ -99,7 +99,13 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
     try {
       std::filesystem::create_directories(item.output.parent_path());
       Report report;
-      reconstruct_file(item.input, item.output, config, report, !item.report.empty());
+      Config item_config = config;
+      if (!config.run.workdir.empty()) {  // relative to the job file, one per input when several
+        std::filesystem::path dir = resolve(job_file.parent_path(), config.run.workdir);
+        if (items.size() > 1) dir /= item.output.stem().string() + ".crust-work";
+        item_config.run.workdir = dir.string();
+      }
+      reconstruct_file(item.input, item.output, item_config, report, !item.report.empty());
       if (!item.report.empty()) report.write_json(item.report.string());
       spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), item.output.string(),
                    report.count("assemble", "vertices"), report.count("assemble", "triangles"), report.stage_table());

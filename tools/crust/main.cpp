@@ -23,9 +23,10 @@
 namespace {
 
 struct ReconstructArgs {
-  std::string input, output, config_file, report;
+  std::string input, output, config_file, report, workdir;
   std::vector<std::string> overrides;
   int threads = -1;
+  bool keep_workdir = false;
 };
 
 crust::Config load_config(const ReconstructArgs& a) {
@@ -33,6 +34,8 @@ crust::Config load_config(const ReconstructArgs& a) {
   if (!a.config_file.empty()) crust::load_config_file(a.config_file, config);
   for (const auto& s : a.overrides) crust::apply_override(s, config);
   if (a.threads >= 0) config.run.threads = a.threads;
+  if (!a.workdir.empty()) config.run.workdir = std::filesystem::absolute(a.workdir).string();
+  if (a.keep_workdir) config.run.keep_workdir = true;
   return config;
 }
 
@@ -129,6 +132,8 @@ int main(int argc, char** argv) {
   reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
   reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
   reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
+  reconstruct->add_option("--workdir", rec.workdir, "work directory for the grid (default: <output stem>.crust-work beside the output)");
+  reconstruct->add_flag("--keep-workdir", rec.keep_workdir, "keep the work directory (removed at the end otherwise)");
 
   ReconstructArgs job;
   auto* run = app.add_subcommand("run", "run a job file: its inputs, output pattern and parameters");
@@ -137,15 +142,20 @@ int main(int argc, char** argv) {
   bool force = false;
   run->add_flag("--force", force, "redo inputs whose output is already newer than the input");
   run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
+  run->add_option("--workdir", job.workdir, "work directory (one subdirectory per input when there are several)");
+  run->add_flag("--keep-workdir", job.keep_workdir, "keep the work directories (removed at the end otherwise)");
 
   ReconstructArgs grid_args;
   std::string workdir;
+  std::size_t knn_k = 0;
   auto* grid = app.add_subcommand("grid", "build the disk-backed 3D grid of a point file (to prepare a job, for benchmarks)");
   grid->add_option("INPUT", grid_args.input, "point file")->required();
   grid->add_option("--workdir", workdir, "directory for the grid's files (created if missing)")->required();
   grid->add_option("-c,--config", grid_args.config_file, "TOML configuration file");
   grid->add_option("--set", grid_args.overrides, "override one key: key=value (repeatable)");
   grid->add_option("--report", grid_args.report, "write a JSON report of the run");
+  grid->add_option("--knn", knn_k, "then query the K nearest neighbours of every point (a benchmark)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
 
   InspectArgs ins;
   auto* inspect = app.add_subcommand("inspect", "print the topology of a mesh and its distances to a reference");
@@ -191,9 +201,8 @@ int main(int argc, char** argv) {
     }
     if (*inspect) return run_inspect(ins);
     if (*grid) {
-      std::filesystem::create_directories(workdir);
       crust::Report report;
-      crust::build_grid_file(grid_args.input, workdir, load_config(grid_args), report);
+      crust::build_grid_file(grid_args.input, workdir, load_config(grid_args), report, knn_k);
       if (!grid_args.report.empty()) report.write_json(grid_args.report);
       spdlog::info("grid of {} points in {}\n{}", report.count("grid", "points"), workdir, report.stage_table());
       return 0;

@@ -1,0 +1,16 @@
+// The exact input coordinates of a mesh's vertices. The grid stores float32 positions
+// relative to the bounding-box centre (about 3e-8 of the extent apart from the input); one
+// more streaming pass over the input puts every vertex back on its input point exactly.
+#pragma once
+
+#include "crust/point_stream.hpp"
+#include "crust/types.hpp"
+
+namespace crust {
+
+/// Sets every vertex with a vertex_input_index to the input record of that index (relative
+/// to mesh.origin). Returns the number of vertices set. Throws crust::Error (input) when an
+/// index is not a finite record of the stream (the file changed during the run).
+std::size_t restore_input_positions(Mesh& mesh, PointStream& stream);
+
+}  // namespace crust
