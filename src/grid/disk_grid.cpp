@@ -17,7 +17,7 @@ void DiskGrid::Impl::map_records(std::uint64_t count) {
     records = {};
     return;
   }
-  map = io::MappedFile(point_file, io::MappedFile::Mode::read);
+  map = io::MappedFile(point_file);
   if (map.size() != count * sizeof(GridRecord)) {
     throw input_error(point_file.string(),
                       "holds " + std::to_string(map.size()) + " bytes, the cell directory expects " +

@@ -1,9 +1,9 @@
 // DiskGrid::build: points streamed into Morton-ordered cells of a mapped point file, in
 // three passes over the source (bounds; cell counts; records to their slots).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -13,7 +13,10 @@
 #include "crust/atomic_file.hpp"
 #include "crust/error.hpp"
 #include "crust/memory.hpp"
+#include "grid/bucket_scatter.hpp"
+#include "grid/cell_table.hpp"
 #include "grid/grid_layout.hpp"
+#include "io/positioned_file.hpp"
 
 namespace crust {
 
@@ -79,7 +82,10 @@ constexpr std::uint64_t kBuildBytesPerCell = 96;
 DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridParams& params) {
   check_workdir(workdir);
   auto impl = std::make_unique<Impl>();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [&t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const SourceSummary summary = summarize(scan);  // pass 1
+  spdlog::debug("grid: pass 1 (bounds) done at {:.3f} s", since());
   const std::uint64_t n = summary.count;
   impl->origin = summary.bounds.centre();
   impl->layout = grid::make_layout(summary.bounds, impl->origin,
@@ -87,58 +93,64 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
   const Layout& layout = impl->layout;
 
   // Pass 2: points per cell.
-  std::unordered_map<std::uint64_t, std::uint64_t> slot;  // cell code -> count, then cursor
+  grid::CellTable table;
+  std::vector<std::uint64_t> count;  // by cell number
   scan([&](const PointBatch& batch) {
-    for (const Vec3& p : batch.positions) ++slot[layout.code(grid::relative(p, impl->origin))];
+    for (const Vec3& p : batch.positions) {
+      const std::uint32_t c = table.insert(layout.code(grid::relative(p, impl->origin)));
+      if (c == count.size()) count.push_back(0);
+      ++count[c];
+    }
   });
+  spdlog::debug("grid: pass 2 (cell counts) done at {:.3f} s", since());
   const std::uint64_t budget = resolve_memory_budget(params.memory_budget);
-  if (slot.size() * kBuildBytesPerCell > budget) {
-    throw resource_error(workdir.string() + ": the grid's " + std::to_string(slot.size()) +
-                         " cells need about " +
-                         format_byte_size(slot.size() * kBuildBytesPerCell) +
+  const std::size_t cells = table.size();
+  if (cells * kBuildBytesPerCell > budget) {
+    throw resource_error(workdir.string() + ": the grid's " + std::to_string(cells) +
+                         " cells need about " + format_byte_size(cells * kBuildBytesPerCell) +
                          ", more than grid.memory_budget = " + format_byte_size(budget) +
                          "; raise the budget or make the cells larger (grid.density, "
                          "grid.points_per_cell)");
   }
-  std::vector<std::uint64_t> codes;
-  codes.reserve(slot.size());
-  for (const auto& entry : slot) codes.push_back(entry.first);
-  std::sort(codes.begin(), codes.end());
-  std::uint64_t next = 0;
-  for (const std::uint64_t code : codes) {
-    std::uint64_t& s = slot[code];
-    const std::uint64_t count = std::exchange(s, next);
-    const auto c = grid::cell_of_code(code);
-    impl->directory.insert(c[0], c[1], c[2], grid::CellRange{next, count});
-    next += count;
+  // Cells in Morton order: rank[cell number], first record of each rank.
+  std::vector<std::uint32_t> by_rank(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) by_rank[c] = c;
+  std::sort(by_rank.begin(), by_rank.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return table.codes()[a] < table.codes()[b]; });
+  std::vector<std::uint32_t> rank(cells);
+  std::vector<std::uint64_t> first(cells + 1, 0);
+  for (std::uint32_t r = 0; r < cells; ++r) {
+    const std::uint32_t c = by_rank[r];
+    rank[c] = r;
+    first[r + 1] = first[r] + count[c];
+    const auto xyz = grid::cell_of_code(table.codes()[c]);
+    impl->directory.insert(xyz[0], xyz[1], xyz[2], grid::CellRange{first[r], count[c]});
   }
-  codes = {};
+  by_rank = {};
+  count = {};
 
-  // Pass 3: every record to the next slot of its cell.
+  // Pass 3: records to their buckets (runs of cells), then each bucket sorted into cells.
   impl->point_file = workdir / "points.bin";
   try {
     AtomicOutput output(impl->point_file);
     {
-      io::MappedFile out(output.temp_path(), io::MappedFile::Mode::create, n * sizeof(GridRecord));
-      auto* records = static_cast<GridRecord*>(out.data());
-      std::uint64_t written = 0;
+      io::PositionedFile out(output.temp_path());
+      grid::BucketScatter scatter(out, first, budget);
       scan([&](const PointBatch& batch) {
         for (std::size_t i = 0; i < batch.positions.size(); ++i) {
           const Vec3 r = grid::relative(batch.positions[i], impl->origin);
-          const auto it = slot.find(layout.code(r));
-          if (it == slot.end() || written == n) {
-            throw resource_error("the point source changed between passes");
-          }
-          records[it->second++] = GridRecord{static_cast<float>(r.x), static_cast<float>(r.y),
-                                             static_cast<float>(r.z), batch.input_index[i]};
-          ++written;
+          const std::uint32_t c = table.find(layout.code(r));
+          if (c == grid::CellTable::kMissing) throw resource_error("the point source changed between passes");
+          scatter.add(rank[c], GridRecord{static_cast<float>(r.x), static_cast<float>(r.y),
+                                          static_cast<float>(r.z), batch.input_index[i]});
         }
       });
-      if (written != n) throw resource_error("the point source changed between passes");
+      spdlog::debug("grid: pass 3 records in {} buckets at {:.3f} s", scatter.bucket_count(), since());
+      scatter.finish([&](const GridRecord& r) { return rank[table.find(layout.code(r))]; });
       out.close();
     }
+    spdlog::debug("grid: pass 3 (records) done at {:.3f} s", since());
     output.commit();
-    slot = {};
     impl->map_records(n);
     impl->directory.save(workdir / "cells.vdb",
                          grid::GridMeta{impl->origin, layout.lo, layout.cell, layout.dims, n});

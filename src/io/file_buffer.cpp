@@ -25,7 +25,7 @@ FileBuffer load_file(const std::filesystem::path& path) {
   if (size == 0) throw input_error(file, "file is empty");
   FileBuffer buffer;
   try {
-    buffer.map = MappedFile(path, MappedFile::Mode::read);
+    buffer.map = MappedFile(path);
   } catch (const Error& e) {
     throw input_error(file, std::string("cannot map: ") + e.what());
   }

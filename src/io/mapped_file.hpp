@@ -1,4 +1,4 @@
-// POSIX memory mappings of whole files: read-only for queries, read-write to fill a new file.
+// POSIX read-only memory mappings of whole files (inputs, the grid's point file).
 #pragma once
 
 #include <cstddef>
@@ -8,12 +8,10 @@ namespace crust::io {
 
 class MappedFile {
  public:
-  enum class Mode { read, create };
   enum class Advice { sequential, random };
   MappedFile() = default;
-  /// `create`: makes (truncates) the file with `bytes` bytes, mapped read-write.
-  /// `read`: maps the existing file read-only (`bytes` is ignored). Throws crust::Error.
-  MappedFile(const std::filesystem::path& path, Mode mode, std::size_t bytes = 0);
+  /// Maps the existing file read-only. Throws crust::Error (resource) naming it.
+  explicit MappedFile(const std::filesystem::path& path);
   MappedFile(MappedFile&& o) noexcept;
   MappedFile& operator=(MappedFile&& o) noexcept;
   MappedFile(const MappedFile&) = delete;
@@ -21,9 +19,6 @@ class MappedFile {
   ~MappedFile();
 
   void advise(Advice advice) const;
-  /// Unmaps. The kernel writes dirty pages of a `create` mapping back in its own time (the
-  /// blocks were reserved when the file was made, so that cannot fail for lack of space).
-  void close();
   void* data() const { return data_; }
   std::size_t size() const { return size_; }
 
@@ -32,7 +27,6 @@ class MappedFile {
   std::filesystem::path path_;
   void* data_ = nullptr;
   std::size_t size_ = 0;
-  bool writable_ = false;
 };
 
 }  // namespace crust::io
