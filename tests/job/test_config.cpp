@@ -5,6 +5,7 @@
 
 #include "crust/config.hpp"
 #include "crust/error.hpp"
+#include "crust/memory.hpp"
 #include "support/test_data.hpp"
 
 namespace crust {
@@ -92,6 +93,35 @@ TEST(Config, MalformedTomlNamesTheFileAndLine) {
   const std::string msg = error_of([&] { load_config_file(path, config); });
   EXPECT_NE(msg.find(path.string() + ":2"), std::string::npos) << msg;
   EXPECT_NE(error_of([&] { load_config_file(dir / "missing.toml", config); }).find("not found"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace crust
+
+namespace crust {
+namespace {
+
+TEST(ConfigMemoryBudget, SizesWithUnitsBytesAndAuto) {
+  Config c;
+  apply_override("grid.memory_budget=\"2GiB\"", c);
+  EXPECT_EQ(c.grid.memory_budget, std::uint64_t{2} << 30);
+  apply_override("grid.memory_budget=\"512 MiB\"", c);
+  EXPECT_EQ(c.grid.memory_budget, std::uint64_t{512} << 20);
+  apply_override("grid.memory_budget=\"1.5GB\"", c);
+  EXPECT_EQ(c.grid.memory_budget, std::uint64_t{1500000000});
+  apply_override("grid.memory_budget=1048576", c);
+  EXPECT_EQ(c.grid.memory_budget, std::uint64_t{1} << 20);
+  EXPECT_NE(config_as_toml(c).find("memory_budget = \"1MiB\""), std::string::npos) << config_as_toml(c);
+  apply_override("grid.memory_budget=\"auto\"", c);
+  EXPECT_EQ(c.grid.memory_budget, 0u);
+  EXPECT_NE(config_as_toml(c).find("memory_budget = \"auto\""), std::string::npos);
+  const std::string msg = error_of([&] { apply_override("grid.memory_budget=\"2 parsecs\"", c); });
+  EXPECT_NE(msg.find("grid.memory_budget"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2GiB"), std::string::npos) << msg;
+  EXPECT_EQ(parse_byte_size("800M"), std::uint64_t{800} << 20);
+  EXPECT_EQ(parse_byte_size("-1GiB"), std::nullopt);
+  EXPECT_GT(resolve_memory_budget(0), 0u);
+  EXPECT_EQ(resolve_memory_budget(12345), 12345u);
 }
 
 }  // namespace
