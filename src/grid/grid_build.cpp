@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <string>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -53,9 +52,9 @@ double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, cons
   // Target occupancy: adjust the cell size from the measured mean of non-empty cells.
   const double target = static_cast<double>(params.points_per_cell);
   double cell = extent / std::cbrt(std::fmax(n / target, 1.0));
-  for (int pass = 0; pass < 6; ++pass) {
+  for (int pass = 0; pass < 5; ++pass) {
     const Layout l = grid::make_layout(s.bounds, origin, cell);
-    std::unordered_set<std::uint64_t> occupied;
+    grid::CellTable occupied;
     scan([&](const PointBatch& batch) {
       for (const Vec3& p : batch.positions) occupied.insert(l.code(grid::relative(p, origin)));
     });

@@ -34,7 +34,23 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
   const Vec3 p = q - g.origin;
   const std::array<std::int64_t, 3> c{l.raw(p.x, 0), l.raw(p.y, 1), l.raw(p.z, 2)};
   std::priority_queue<Candidate> heap;  // the k best so far, worst on top
+  // Squared distance from p to cell (i, j, m); border cells reach out to infinity, since
+  // points beyond the grid are clamped into them.
+  const auto cell_distance = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
+    const std::int64_t idx[3] = {i, j, m};
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double from = l.lo[a] + static_cast<double>(idx[a]) * l.cell;
+      double gap = 0;
+      if (idx[a] > 0 && p[a] < from) gap = from - p[a];
+      if (idx[a] < l.dims[a] - 1 && p[a] > from + l.cell) gap = p[a] - from - l.cell;
+      d2 += gap * gap;
+    }
+    return d2;
+  };
   const auto visit = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
+    // A cell farther than the k-th candidate cannot improve the result (ties included).
+    if (heap.size() == k && cell_distance(i, j, m) > heap.top().first) return;
     const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
     const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
     for (std::size_t r = 0; r < cell.size(); ++r) {

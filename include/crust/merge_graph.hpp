@@ -1,0 +1,80 @@
+// The merge graph of the decimation (thesis 7.3, 12.1): a forest whose leaves are the original
+// points (ids 0 .. leaves-1: the records of the first grid) and whose inner nodes are merged
+// points (ids leaves, leaves + 1, ... in order of creation); the roots are the reduced points.
+//
+// On disk, in the work directory, append-only:
+//   merges.bin  "CRUSTMRG", uint32 version (1), uint32 0, uint64 leaves, then per iteration
+//               "ITER", uint32 iteration, uint64 merge count, count x {uint64 parent, a, b}
+//   nodes.bin   per node id: float32 x, y, z (relative to the first grid's origin) and
+//               uint32 weight (the number of original points it stands for)
+// All integers little endian.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crust {
+
+struct Merge {
+  std::uint64_t parent, a, b;
+};
+
+struct GraphNode {
+  float x, y, z;
+  std::uint32_t weight;
+};
+
+inline constexpr std::uint32_t kMergeGraphVersion = 1;
+
+/// Appends iterations to merges.bin. Throws crust::Error (resource) naming the file.
+class MergeGraphWriter {
+ public:
+  MergeGraphWriter(const std::filesystem::path& path, std::uint64_t leaves);
+  ~MergeGraphWriter();
+  MergeGraphWriter(const MergeGraphWriter&) = delete;
+  MergeGraphWriter& operator=(const MergeGraphWriter&) = delete;
+  void append_iteration(std::uint32_t iteration, std::span<const Merge> merges);
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Reads merges.bin: the iteration table on open, one iteration's merges on demand.
+/// Throws crust::Error (input) naming the file for a bad magic, version or a truncated file.
+class MergeGraphReader {
+ public:
+  explicit MergeGraphReader(const std::filesystem::path& path);
+  ~MergeGraphReader();
+  MergeGraphReader(MergeGraphReader&&) noexcept;
+  MergeGraphReader& operator=(MergeGraphReader&&) noexcept;
+
+  std::uint64_t leaves() const;
+  std::size_t iterations() const;
+  std::uint64_t merges(std::size_t iteration) const;  // count
+  std::vector<Merge> read(std::size_t iteration) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct MergeGraphCheck {
+  bool ok = false;
+  std::string problem;  // the first violated invariant, empty when ok
+  std::uint64_t leaves = 0, merges = 0, roots = 0;
+};
+
+/// Verifies the invariants: parents numbered leaves, leaves + 1, ... in order; children
+/// existing before their parent; every node a child at most once (so every original point is
+/// exactly one leaf of exactly one tree); and, with `nodes` (nodes.bin), leaf weights 1,
+/// weight(parent) = weight(a) + weight(b), root weights summing to the leaves.
+MergeGraphCheck check_merge_graph(const std::filesystem::path& merges,
+                                  const std::filesystem::path& nodes = {});
+
+}  // namespace crust

@@ -1,0 +1,170 @@
+#include "crust/merge_graph.hpp"
+
+#include <array>
+#include <cstring>
+#include <string>
+
+#include "crust/error.hpp"
+#include "io/mapped_file.hpp"
+#include "io/positioned_file.hpp"
+
+namespace crust {
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'T', 'M', 'R', 'G'};
+constexpr char kIter[4] = {'I', 'T', 'E', 'R'};
+constexpr std::size_t kHeader = 24;
+constexpr std::size_t kIterHeader = 16;
+
+static_assert(sizeof(Merge) == 24 && sizeof(GraphNode) == 16);
+
+}  // namespace
+
+struct MergeGraphWriter::Impl {
+  io::PositionedFile file;
+  std::uint64_t offset = 0;
+  explicit Impl(const std::filesystem::path& p) : file(p) {}
+};
+
+MergeGraphWriter::MergeGraphWriter(const std::filesystem::path& path, std::uint64_t leaves)
+    : impl_(std::make_unique<Impl>(path)) {
+  std::array<char, kHeader> h{};
+  std::memcpy(h.data(), kMagic, 8);
+  const std::uint32_t version = kMergeGraphVersion, zero = 0;
+  std::memcpy(h.data() + 8, &version, 4);
+  std::memcpy(h.data() + 12, &zero, 4);
+  std::memcpy(h.data() + 16, &leaves, 8);
+  impl_->file.write_at(h.data(), h.size(), 0);
+  impl_->offset = kHeader;
+}
+
+MergeGraphWriter::~MergeGraphWriter() = default;
+
+void MergeGraphWriter::append_iteration(std::uint32_t iteration, std::span<const Merge> merges) {
+  std::array<char, kIterHeader> h{};
+  std::memcpy(h.data(), kIter, 4);
+  std::memcpy(h.data() + 4, &iteration, 4);
+  const std::uint64_t count = merges.size();
+  std::memcpy(h.data() + 8, &count, 8);
+  impl_->file.write_at(h.data(), h.size(), impl_->offset);
+  impl_->file.write_at(merges.data(), merges.size_bytes(), impl_->offset + kIterHeader);
+  impl_->offset += kIterHeader + merges.size_bytes();
+}
+
+void MergeGraphWriter::close() { impl_->file.close(); }
+
+struct MergeGraphReader::Impl {
+  std::filesystem::path path;
+  io::MappedFile map;
+  std::uint64_t leaves = 0;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> table;  // offset of the merges, count
+};
+
+MergeGraphReader::MergeGraphReader(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  const std::string file = path.string();
+  try {
+    impl_->map = io::MappedFile(path);
+  } catch (const Error& e) {
+    throw input_error(file, std::string("cannot read the merge graph: ") + e.what());
+  }
+  const char* d = static_cast<const char*>(impl_->map.data());
+  const std::size_t size = impl_->map.size();
+  if (size < kHeader || std::memcmp(d, kMagic, 8) != 0) throw input_error(file, "not a crust merge graph");
+  std::uint32_t version = 0;
+  std::memcpy(&version, d + 8, 4);
+  if (version != kMergeGraphVersion) {
+    throw input_error(file, "merge graph version " + std::to_string(version) + ", this crust reads version " +
+                                std::to_string(kMergeGraphVersion));
+  }
+  std::memcpy(&impl_->leaves, d + 16, 8);
+  std::uint64_t at = kHeader;
+  while (at < size) {
+    if (size - at < kIterHeader || std::memcmp(d + at, kIter, 4) != 0) {
+      throw input_error(file, "bad iteration header at byte offset " + std::to_string(at));
+    }
+    std::uint64_t count = 0;
+    std::memcpy(&count, d + at + 8, 8);
+    if (count > (size - at - kIterHeader) / sizeof(Merge)) {
+      throw input_error(file, "truncated: iteration " + std::to_string(impl_->table.size()) + " announces " +
+                                  std::to_string(count) + " merges at byte offset " + std::to_string(at));
+    }
+    impl_->table.emplace_back(at + kIterHeader, count);
+    at += kIterHeader + count * sizeof(Merge);
+  }
+}
+
+MergeGraphReader::~MergeGraphReader() = default;
+MergeGraphReader::MergeGraphReader(MergeGraphReader&&) noexcept = default;
+MergeGraphReader& MergeGraphReader::operator=(MergeGraphReader&&) noexcept = default;
+
+std::uint64_t MergeGraphReader::leaves() const { return impl_->leaves; }
+std::size_t MergeGraphReader::iterations() const { return impl_->table.size(); }
+std::uint64_t MergeGraphReader::merges(std::size_t i) const { return impl_->table.at(i).second; }
+
+std::vector<Merge> MergeGraphReader::read(std::size_t i) const {
+  const auto [offset, count] = impl_->table.at(i);
+  std::vector<Merge> out(count);
+  std::memcpy(out.data(), static_cast<const char*>(impl_->map.data()) + offset, count * sizeof(Merge));
+  return out;
+}
+
+MergeGraphCheck check_merge_graph(const std::filesystem::path& merges, const std::filesystem::path& nodes) {
+  MergeGraphCheck c;
+  const MergeGraphReader graph(merges);
+  c.leaves = graph.leaves();
+  std::vector<bool> used;  // node was a child
+  std::uint64_t next = c.leaves;
+  const auto fail = [&](const std::string& what) {
+    c.problem = what;
+    return c;
+  };
+  for (std::size_t it = 0; it < graph.iterations(); ++it) {
+    for (const Merge& m : graph.read(it)) {
+      if (m.parent != next) {
+        return fail("iteration " + std::to_string(it) + ": parent " + std::to_string(m.parent) + ", expected " +
+                    std::to_string(next));
+      }
+      for (const std::uint64_t child : {m.a, m.b}) {
+        if (child >= m.parent) return fail("node " + std::to_string(m.parent) + " has a later child " + std::to_string(child));
+        if (used.size() <= child) used.resize(child + 1, false);
+        if (used[child]) return fail("node " + std::to_string(child) + " is merged twice");
+        used[child] = true;
+      }
+      ++next;
+      ++c.merges;
+    }
+  }
+  c.roots = next;
+  for (std::uint64_t id = 0; id < next && id < used.size(); ++id) c.roots -= used[id] ? 1 : 0;
+  if (!nodes.empty()) {
+    const io::MappedFile map(nodes);
+    if (map.size() < next * sizeof(GraphNode)) {
+      return fail(nodes.string() + " holds " + std::to_string(map.size() / sizeof(GraphNode)) + " nodes of " +
+                  std::to_string(next));
+    }
+    const auto* node = static_cast<const GraphNode*>(map.data());
+    for (std::uint64_t id = 0; id < c.leaves; ++id) {
+      if (node[id].weight != 1) return fail("leaf " + std::to_string(id) + " has weight " + std::to_string(node[id].weight));
+    }
+    std::uint64_t root_weight = 0;
+    for (std::size_t it = 0; it < graph.iterations(); ++it) {
+      for (const Merge& m : graph.read(it)) {
+        if (node[m.parent].weight != node[m.a].weight + node[m.b].weight) {
+          return fail("weight of node " + std::to_string(m.parent) + " is not the sum of its children's");
+        }
+      }
+    }
+    for (std::uint64_t id = 0; id < next; ++id) {
+      if (id >= used.size() || !used[id]) root_weight += node[id].weight;
+    }
+    if (root_weight != c.leaves) {
+      return fail("the roots' weights add up to " + std::to_string(root_weight) + ", not " + std::to_string(c.leaves));
+    }
+  }
+  c.ok = true;
+  return c;
+}
+
+}  // namespace crust
