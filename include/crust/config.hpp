@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crust/crust_params.hpp"
+#include "crust/decimate_params.hpp"
 #include "crust/grid_params.hpp"
 #include "crust/output_params.hpp"
 #include "crust/repair_params.hpp"
@@ -33,6 +34,7 @@ struct Config {
   JobParams job;
   RunParams run;
   GridParams grid;
+  DecimateParams decimate;
   CrustParams crust;
   RepairParams repair;
   OutputParams output;

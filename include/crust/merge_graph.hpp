@@ -37,7 +37,10 @@ class MergeGraphWriter {
   ~MergeGraphWriter();
   MergeGraphWriter(const MergeGraphWriter&) = delete;
   MergeGraphWriter& operator=(const MergeGraphWriter&) = delete;
-  void append_iteration(std::uint32_t iteration, std::span<const Merge> merges);
+  /// An iteration's merges may come in several pieces, between begin and end.
+  void begin_iteration(std::uint32_t iteration);
+  void append(std::span<const Merge> merges);
+  void end_iteration();
   void close();
 
  private:

@@ -8,7 +8,7 @@
 
 namespace crust {
 
-/// Sets every vertex with a vertex_input_index to the input record of that index (relative
+/// Sets every vertex with a vertex_input_index (other than kNoInputIndex) to the input record of that index (relative
 /// to mesh.origin). Returns the number of vertices set. Throws crust::Error (input) when an
 /// index is not a finite record of the stream (the file changed during the run).
 std::size_t restore_input_positions(Mesh& mesh, PointStream& stream);

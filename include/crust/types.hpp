@@ -51,6 +51,8 @@ using CellId = std::uint32_t;
 /// Index of a triangle.
 using FaceId = std::uint32_t;
 inline constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+/// A vertex_input_index for a vertex that stands for no input point.
+inline constexpr std::uint64_t kNoInputIndex = std::numeric_limits<std::uint64_t>::max();
 
 using Triangle = std::array<PointId, 3>;
 

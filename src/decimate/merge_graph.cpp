@@ -23,7 +23,9 @@ static_assert(sizeof(Merge) == 24 && sizeof(GraphNode) == 16);
 
 struct MergeGraphWriter::Impl {
   io::PositionedFile file;
-  std::uint64_t offset = 0;
+  std::uint64_t offset = 0;        // end of the data written
+  std::uint64_t iteration_at = 0;  // header of the open iteration
+  std::uint64_t count = 0;         // its merges so far
   explicit Impl(const std::filesystem::path& p) : file(p) {}
 };
 
@@ -41,15 +43,24 @@ MergeGraphWriter::MergeGraphWriter(const std::filesystem::path& path, std::uint6
 
 MergeGraphWriter::~MergeGraphWriter() = default;
 
-void MergeGraphWriter::append_iteration(std::uint32_t iteration, std::span<const Merge> merges) {
+void MergeGraphWriter::begin_iteration(std::uint32_t iteration) {
   std::array<char, kIterHeader> h{};
   std::memcpy(h.data(), kIter, 4);
   std::memcpy(h.data() + 4, &iteration, 4);
-  const std::uint64_t count = merges.size();
-  std::memcpy(h.data() + 8, &count, 8);
   impl_->file.write_at(h.data(), h.size(), impl_->offset);
-  impl_->file.write_at(merges.data(), merges.size_bytes(), impl_->offset + kIterHeader);
-  impl_->offset += kIterHeader + merges.size_bytes();
+  impl_->iteration_at = impl_->offset;
+  impl_->offset += kIterHeader;
+  impl_->count = 0;
+}
+
+void MergeGraphWriter::append(std::span<const Merge> merges) {
+  impl_->file.write_at(merges.data(), merges.size_bytes(), impl_->offset);
+  impl_->offset += merges.size_bytes();
+  impl_->count += merges.size();
+}
+
+void MergeGraphWriter::end_iteration() {  // the count, now known, into the header
+  impl_->file.write_at(&impl_->count, sizeof impl_->count, impl_->iteration_at + 8);
 }
 
 void MergeGraphWriter::close() { impl_->file.close(); }

@@ -14,7 +14,7 @@ std::size_t restore_input_positions(Mesh& mesh, PointStream& stream) {
   std::vector<std::pair<std::uint64_t, PointId>> wanted;  // (file index, vertex), by index
   wanted.reserve(mesh.vertices.size());
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    wanted.emplace_back(mesh.vertex_input_index[v], static_cast<PointId>(v));
+    if (mesh.vertex_input_index[v] != kNoInputIndex) wanted.emplace_back(mesh.vertex_input_index[v], static_cast<PointId>(v));
   }
   std::sort(wanted.begin(), wanted.end());
   std::size_t next = 0;

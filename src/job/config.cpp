@@ -196,6 +196,16 @@ const std::vector<KeyDecl>& declarations() {
       size_key("grid.memory_budget", [](Config& c) -> std::uint64_t& { return c.grid.memory_budget; },
                "bound on private (anonymous) memory for buffers, the cell directory and per-brick working "
                "sets, e.g. \"2GiB\"; \"auto\" = half of the physical memory (mapped file pages not counted)"),
+      bool_key("decimate.enabled", [](Config& c) -> bool& { return c.decimate.enabled; },
+               "decimate (7.3) when the input has more points than decimate.target_points, or than the memory "
+               "budget allows for the Delaunay/CRUST stages when that is 0"),
+      int_key("decimate.target_points", [](Config& c) -> std::size_t& { return c.decimate.target_points; }, 0,
+              std::int64_t{1} << 40, "decimate until at most this many points remain; 0 = what grid.memory_budget allows"),
+      bool_key("decimate.replay", [](Config& c) -> bool& { return c.decimate.replay; },
+               "replay the merge graph backwards after the reconstruction, putting every original point back into "
+               "the mesh (12.1); false stops at the reduced reconstruction (a preview)"),
+      int_key("decimate.max_iterations", [](Config& c) -> int& { return c.decimate.max_iterations; }, 1, 1000,
+              "decimation iterations at most"),
       enum_key<DelaunayMode>("crust.delaunay",
                [](Config& c) -> DelaunayMode& { return c.crust.delaunay; },
                {{"auto", DelaunayMode::automatic}, {"sequential", DelaunayMode::sequential},

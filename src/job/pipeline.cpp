@@ -11,6 +11,8 @@
 
 #include "crust/brick_iteration.hpp"
 #include "crust/crust_core.hpp"
+#include "crust/decimation.hpp"
+#include "crust/replay.hpp"
 #include "crust/disk_grid.hpp"
 #include "crust/error.hpp"
 #include "crust/inspect.hpp"
@@ -122,6 +124,20 @@ void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report
                seconds > 0 ? n / seconds : 0.0, bricks);
 }
 
+/// How many points the in-memory stages may take: decimate.target_points, or what the memory
+/// budget allows at the measured bytes per point.
+std::uint64_t decimation_target(const Config& config, std::uint64_t points) {
+  if (config.decimate.target_points > 0) return config.decimate.target_points;
+  const std::uint64_t budget = resolve_memory_budget(config.grid.memory_budget);
+  const auto target = static_cast<std::uint64_t>(static_cast<double>(budget) / kCoreBytesPerPoint);
+  if (config.decimate.enabled && points > target) {
+    spdlog::info("decimating to {} points: what grid.memory_budget = {} allows at {:.0f} bytes per point for the "
+                 "Delaunay and CRUST stages",
+                 target, format_byte_size(budget), kCoreBytesPerPoint);
+  }
+  return target;
+}
+
 std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
   return config.run.workdir.empty() ? default_work_directory(output) : std::filesystem::path(config.run.workdir);
 }
@@ -178,20 +194,39 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
   PointStream stream(input);  // input errors before anything is created
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
-  PointCloud cloud;
+  Mesh mesh;
   {
     const DiskGrid grid = grid_stage(stream, work.path(), config, report);
-    cloud = load_cloud(grid, stream, config, report);
+    const std::uint64_t target = decimation_target(config, grid.size());
+    if (config.decimate.enabled && grid.size() > target) {
+      DecimationResult reduced =
+          decimate(grid, work.path(), target, config.decimate, config.grid, effective_threads(config), report);
+      reduced.reduced.points_in_file = stream.points_in_file();
+      reduced.reduced.dropped_nonfinite = stream.dropped_nonfinite();
+      mesh = reconstruct_points(reduced.reduced, config, report, input.string());
+      if (config.decimate.replay) {
+        mesh = replay_merges(mesh, reduced, grid, report);
+      } else {
+        mesh.vertex_input_index.clear();  // merged points stand for no single input point
+      }
+    } else {
+      mesh = reconstruct_points(load_cloud(grid, stream, config, report), config, report, input.string());
+    }
   }
-  Mesh mesh = reconstruct_points(cloud, config, report, input.string());
-  cloud = {};
+  PointCloud cloud;
   {
     StageTimer stage(report, "exact");
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
   }
   {
-    StageTimer stage(report, "write");
+    StageTimer stage(report, "write");  // counts: what was written (after decimation and replay)
     write_mesh(output, mesh, config.output);
+    stage.count("vertices", static_cast<double>(mesh.vertices.size()));
+    stage.count("triangles", static_cast<double>(mesh.triangles.size()));
+    for (auto& [key, value] : report.summary) {
+      if (key == "vertices") value = static_cast<double>(mesh.vertices.size());
+      if (key == "triangles") value = static_cast<double>(mesh.triangles.size());
+    }
   }
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();

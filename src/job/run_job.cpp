@@ -108,9 +108,9 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       reconstruct_file(item.input, item.output, item_config, report, !item.report.empty());
       if (!item.report.empty()) report.write_json(item.report.string());
       spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), item.output.string(),
-                   report.count("assemble", "vertices"), report.count("assemble", "triangles"), report.stage_table());
+                   report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
       row.points = report.count("prepare", "points", 0);
-      row.triangles = report.count("assemble", "triangles", 0);
+      row.triangles = report.count("write", "triangles", 0);
       row.peak = static_cast<double>(report.peak_rss_bytes);
       row.bytes = static_cast<double>(std::filesystem::file_size(item.output));
     } catch (const Error& e) {

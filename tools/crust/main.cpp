@@ -44,8 +44,8 @@ int run_reconstruct(const ReconstructArgs& a) {
   crust::Report report;
   crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty());
   if (!a.report.empty()) report.write_json(a.report);
-  spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("assemble", "vertices"),
-               report.count("assemble", "triangles"), report.stage_table());
+  spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
+               report.count("write", "triangles"), report.stage_table());
   return 0;
 }
 

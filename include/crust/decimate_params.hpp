@@ -1,0 +1,20 @@
+// Parameters of the decimation (thesis 7.3) and of the backward replay (12.1).
+#pragma once
+
+#include <cstddef>
+
+namespace crust {
+
+struct DecimateParams {
+  /// Decimate when the input has more points than target_points (or than the memory budget
+  /// allows for the Delaunay/CRUST stages when target_points is 0).
+  bool enabled = true;
+  std::size_t target_points = 0;
+  /// Put every original point back into the mesh after reconstructing the reduced set;
+  /// false stops after the reduced reconstruction (a quick preview).
+  bool replay = true;
+  /// Iterations at most (each merges every mutually nearest pair once).
+  int max_iterations = 64;
+};
+
+}  // namespace crust

@@ -1,0 +1,26 @@
+// The backward replay of the decimation (thesis 12.1, our implementation of its future work):
+// iterations in reverse; each merged vertex splits into its two children: one takes over
+// the vertex, the other is projected along the vertex normal into the vertex's star and
+// inserted by splitting the triangle it falls in, then local edge flips restore a
+// Delaunay-like condition in the tangent plane, never creating a non-manifold edge, a
+// duplicate face or a fold-over. Both children take their own positions; at the end every
+// vertex is an original point.
+#pragma once
+
+#include <cstdint>
+
+#include "crust/decimation.hpp"
+#include "crust/disk_grid.hpp"
+#include "crust/report.hpp"
+#include "crust/types.hpp"
+
+namespace crust {
+
+/// `reduced`: the reconstruction of the decimated points, vertex_input_index = merge graph
+/// node of each vertex. Returns the mesh of the original points: vertex_input_index = file
+/// index (through `grid`, the first grid), positions relative to grid.origin(). Adds the
+/// stage "replay" (splits, flips, sector misses, fold-overs left, leaves missing because
+/// their reduced point was not in the mesh).
+Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report);
+
+}  // namespace crust

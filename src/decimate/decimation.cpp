@@ -1,0 +1,237 @@
+#include "crust/decimation.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "crust/brick_iteration.hpp"
+#include "crust/error.hpp"
+#include "crust/memory.hpp"
+#include "crust/merge_graph.hpp"
+#include "crust/point_stream.hpp"
+#include "io/mapped_file.hpp"
+#include "io/positioned_file.hpp"
+
+namespace crust {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A point of the next level: absolute position and merge graph node.
+struct LevelPoint {
+  double x, y, z;
+  std::uint64_t node;
+};
+
+/// What one brick contributes to the next level.
+struct BrickOutput {
+  std::vector<LevelPoint> carried;
+  std::vector<Merge> merges;         // parent filled in later, in brick order
+  std::vector<GraphNode> parents;    // their nodes (relative to the first grid's origin)
+  std::vector<Vec3> parent_positions;  // absolute
+};
+
+/// The nearest other record of record r (ties by record number), or kNone-like max.
+constexpr std::size_t kNoNeighbour = static_cast<std::size_t>(-1);
+
+std::size_t nearest_other(const DiskGrid& g, std::size_t r) {
+  const std::vector<std::size_t> nn = g.knn(g.position(g.record(r)), 2);
+  for (const std::size_t s : nn)
+    if (s != r) return s;
+  return kNoNeighbour;
+}
+
+/// Mutually nearest pairs among the brick's records: a pair is emitted by its lower record.
+/// `first_level`: the records of the first grid carry file indices; their nodes are the
+/// record numbers. Later levels' records carry their node.
+BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNode* nodes, const Vec3& origin0,
+                           bool first_level) {
+  const auto node_of = [&](std::size_t r) { return first_level ? std::uint64_t{r} : g.record(r).index; };
+  BrickOutput out;
+  std::vector<std::size_t> nn(b.size());
+  for (std::size_t r = b.first; r < b.last; ++r) nn[r - b.first] = nearest_other(g, r);
+  for (std::size_t r = b.first; r < b.last; ++r) {
+    const std::size_t s = nn[r - b.first];
+    const GridRecord& rec = g.record(r);
+    const std::uint64_t a = node_of(r);
+    bool mutual = false;
+    if (s != kNoNeighbour) {
+      const std::size_t t = s >= b.first && s < b.last ? nn[s - b.first] : nearest_other(g, s);
+      mutual = t == r;
+    }
+    if (!mutual) {
+      const Vec3 p = g.position(rec);
+      out.carried.push_back({p.x, p.y, p.z, a});
+      continue;
+    }
+    if (s < r) continue;  // emitted with s
+    const std::uint64_t b_node = node_of(s);
+    const double wa = nodes[a].weight, wb = nodes[b_node].weight;
+    const Vec3 p = (g.position(rec) * wa + g.position(g.record(s)) * wb) / (wa + wb);
+    const Vec3 rel = p - origin0;
+    out.merges.push_back({0, a, b_node});
+    out.parents.push_back({static_cast<float>(rel.x), static_cast<float>(rel.y), static_cast<float>(rel.z),
+                           nodes[a].weight + nodes[b_node].weight});
+    out.parent_positions.push_back(p);
+  }
+  return out;
+}
+
+/// Points of a level file (LevelPoint records) as a grid source.
+DiskGrid::Scan level_scan(const io::MappedFile& file) {
+  return [&file](const PointStream::Visitor& visit) {
+    const auto* pts = static_cast<const LevelPoint*>(file.data());
+    const std::size_t n = file.size() / sizeof(LevelPoint);
+    std::vector<Vec3> pos;
+    std::vector<std::uint64_t> ids;
+    for (std::size_t first = 0; first < n; first += PointStream::kBatchSize) {
+      const std::size_t count = std::min(PointStream::kBatchSize, n - first);
+      pos.resize(count);
+      ids.resize(count);
+      for (std::size_t i = 0; i < count; ++i) {
+        pos[i] = {pts[first + i].x, pts[first + i].y, pts[first + i].z};
+        ids[i] = pts[first + i].node;
+      }
+      visit(PointBatch{pos, ids});
+    }
+  };
+}
+
+void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {
+  std::vector<GraphNode> chunk;
+  for (std::size_t first = 0; first < g.size(); first += PointStream::kBatchSize) {
+    const std::size_t count = std::min(PointStream::kBatchSize, g.size() - first);
+    chunk.clear();
+    for (std::size_t r = first; r < first + count; ++r) {
+      const GridRecord& rec = g.record(r);
+      chunk.push_back({rec.x, rec.y, rec.z, 1});
+    }
+    nodes.write_at(chunk.data(), chunk.size() * sizeof(GraphNode), first * sizeof(GraphNode));
+  }
+}
+
+}  // namespace
+
+DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::uint64_t target,
+                          const DecimateParams& params, const GridParams& grid_params, int threads,
+                          Report& report) {
+  StageTimer stage(report, "decimate");
+  DecimationResult result;
+  result.leaves = grid.size();
+  result.merges = workdir / "merges.bin";
+  result.nodes = workdir / "nodes.bin";
+  const Vec3 origin0 = grid.origin();
+  // Leaf r is record r of the first grid: the records' index field becomes the node id.
+  io::PositionedFile nodes(result.nodes);
+  write_leaves(grid, nodes);
+  MergeGraphWriter graph(result.merges, grid.size());
+  std::uint64_t next_id = grid.size();
+
+  const std::uint64_t budget = resolve_memory_budget(grid_params.memory_budget);
+  std::optional<DiskGrid> level;  // the current level when it is not `grid`
+  const DiskGrid* current = &grid;
+  int level_dir = 0;
+  const std::uint64_t before = grid.size();
+  while (current->size() > target && static_cast<int>(result.iterations) < params.max_iterations) {
+    const io::MappedFile node_map(result.nodes);
+    const auto* node = static_cast<const GraphNode*>(node_map.data());
+    // Level 0's records carry file indices; its node ids are the record numbers.
+    const bool first_level = current == &grid;
+    const fs::path level_file = workdir / "level.tmp";
+    io::PositionedFile next_points(level_file);
+    std::uint64_t written = 0;
+    graph.begin_iteration(static_cast<std::uint32_t>(result.iterations));
+
+    // About 80 bytes per point of a brick in flight: neighbours, outputs.
+    const BrickPlan plan = plan_bricks(budget / 4, 80, threads);
+    const std::vector<GridBrick> bricks = current->bricks(plan.max_points);
+    const std::size_t chunk = static_cast<std::size_t>(plan.concurrency) * 4;
+    std::vector<BrickOutput> outputs;
+    tbb::task_arena arena(plan.concurrency);
+    std::vector<Merge> merges;
+    std::vector<GraphNode> parents;
+    std::vector<LevelPoint> points;
+    std::uint64_t merged_pairs = 0;
+    for (std::size_t c0 = 0; c0 < bricks.size(); c0 += chunk) {
+      const std::size_t c1 = std::min(bricks.size(), c0 + chunk);
+      outputs.assign(c1 - c0, {});
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const auto& range) {
+          for (std::size_t b = range.begin(); b != range.end(); ++b) {
+            outputs[b - c0] = decimate_brick(*current, bricks[b], node, origin0, first_level);
+          }
+        }, tbb::simple_partitioner());
+      });
+      // In brick order: parents numbered, merges and nodes appended, the level written.
+      merges.clear();
+      parents.clear();
+      points.clear();
+      for (BrickOutput& o : outputs) {
+        for (std::size_t m = 0; m < o.merges.size(); ++m) {
+          Merge merge = o.merges[m];
+          merge.parent = next_id + merges.size();
+          merges.push_back(merge);
+          parents.push_back(o.parents[m]);
+          const Vec3& p = o.parent_positions[m];
+          points.push_back({p.x, p.y, p.z, merge.parent});
+        }
+        points.insert(points.end(), o.carried.begin(), o.carried.end());
+      }
+      graph.append(merges);
+      nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
+      next_points.write_at(points.data(), points.size() * sizeof(LevelPoint), written * sizeof(LevelPoint));
+      written += points.size();
+      next_id += merges.size();
+      merged_pairs += merges.size();
+    }
+    graph.end_iteration();
+    next_points.close();
+    ++result.iterations;
+    spdlog::info("decimation iteration {}: {} -> {} points ({} mutually nearest pairs merged)", result.iterations,
+                 current->size(), written, merged_pairs);
+    // The next level's grid, in the other of two level directories.
+    const fs::path dir = workdir / ("level-" + std::to_string(level_dir));
+    level_dir ^= 1;
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir, ec);
+    if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
+    {
+      const io::MappedFile level_points(level_file);
+      DiskGrid next = DiskGrid::build(level_scan(level_points), dir, grid_params);
+      level.reset();  // the previous level's files go with it
+      if (current != &grid) fs::remove_all(workdir / ("level-" + std::to_string(level_dir)), ec);
+      level.emplace(std::move(next));
+    }
+    fs::remove(level_file, ec);
+    current = &*level;
+    if (merged_pairs == 0) break;
+  }
+  graph.close();
+  nodes.close();
+  result.reduced.positions.reserve(current->size());
+  result.reduced.input_index.reserve(current->size());
+  for (std::size_t r = 0; r < current->size(); ++r) {
+    const GridRecord& rec = current->record(r);
+    result.reduced.positions.push_back(current->position(rec));
+    result.reduced.input_index.push_back(current == &grid ? r : rec.index);
+  }
+  result.reduced.points_in_file = grid.size();
+  stage.count("points_before", static_cast<double>(before));
+  stage.count("points_after", static_cast<double>(current->size()));
+  stage.count("target", static_cast<double>(target));
+  stage.count("iterations", static_cast<double>(result.iterations));
+  stage.count("merges", static_cast<double>(next_id - grid.size()));
+  return result;
+}
+
+}  // namespace crust

@@ -1,0 +1,84 @@
+#include "replay/corner_mesh.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+namespace crust::replay {
+
+void CornerMesh::star(std::uint32_t v, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  const std::uint32_t start = vertex_corner[v];
+  if (start == kNoCorner) return;
+  std::uint32_t c = start;
+  do {
+    out.push_back(c);
+    c = swing(c);
+  } while (c != kNoCorner && c != start && out.size() < 4096);
+  if (c == start) return;
+  // Open fan: prepend the corners the other way round.
+  std::vector<std::uint32_t> back;
+  for (c = swing_back(start); c != kNoCorner && back.size() < 4096; c = swing_back(c)) back.push_back(c);
+  out.insert(out.begin(), back.rbegin(), back.rend());
+}
+
+Vec3 CornerMesh::triangle_normal(std::uint32_t t) const {
+  const Vec3 a = pos(vertex[3 * t]), b = pos(vertex[3 * t + 1]), c = pos(vertex[3 * t + 2]);
+  return cross(b - a, c - a);
+}
+
+CornerMesh build_corner_mesh(const Mesh& mesh) {
+  CornerMesh m;
+  const std::size_t nt = mesh.triangles.size();
+  m.vertex.resize(3 * nt);
+  m.opposite.assign(3 * nt, kNoCorner);
+  m.vertex_corner.assign(mesh.vertices.size(), kNoCorner);
+  m.position.resize(mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3& p = mesh.vertices[v];
+    m.position[v] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+  }
+  // Half-edges (from, to, corner facing them), sorted to pair (a, b) with (b, a).
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(3 * nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const std::uint32_t c = 3 * t + i;
+      m.vertex[c] = mesh.triangles[t][i];
+      if (m.vertex_corner[m.vertex[c]] == kNoCorner) m.vertex_corner[m.vertex[c]] = c;
+    }
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const std::uint32_t c = 3 * t + i;
+      edges.emplace_back(m.vertex[CornerMesh::next(c)], m.vertex[CornerMesh::prev(c)], c);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  const auto find = [&](std::uint32_t a, std::uint32_t b) {
+    return std::equal_range(edges.begin(), edges.end(), std::make_tuple(a, b, 0u),
+                            [](const auto& x, const auto& y) {
+                              return std::tie(std::get<0>(x), std::get<1>(x)) < std::tie(std::get<0>(y), std::get<1>(y));
+                            });
+  };
+  for (const auto& [a, b, c] : edges) {
+    if (m.opposite[c] != kNoCorner || a > b) continue;
+    const auto same = find(a, b);
+    const auto twin = find(b, a);
+    if (same.second - same.first != 1 || twin.second - twin.first != 1) continue;  // non-manifold
+    const std::uint32_t o = std::get<2>(*twin.first);
+    m.opposite[c] = o;
+    m.opposite[o] = c;
+  }
+  // Boundary vertices start their corner at the fan's first triangle, so star() is cheap.
+  for (std::uint32_t v = 0; v < m.vertex_corner.size(); ++v) {
+    std::uint32_t c = m.vertex_corner[v];
+    if (c == kNoCorner) continue;
+    for (std::size_t guard = 0; guard < 4096; ++guard) {
+      const std::uint32_t b = m.swing_back(c);
+      if (b == kNoCorner || b == m.vertex_corner[v]) break;
+      c = b;
+    }
+    m.vertex_corner[v] = c;
+  }
+  return m;
+}
+
+}  // namespace crust::replay
