@@ -7,6 +7,9 @@ struct OutputParams {
   int draco_position_bits = 14;      // Draco position quantization (bits per coordinate)
   int draco_compression_level = 7;   // Draco compression level 0 (fastest) .. 10 (smallest)
   bool draco_normals = false;        // also store vertex normals in .drc output
+  /// .ply: a vertex property `input_index` (uint, or double beyond 2^32 - 1) with the file
+  /// index of the input point each vertex is, when known.
+  bool input_index = true;
 };
 
 }  // namespace crust

@@ -68,17 +68,31 @@ class BlockWriter {
   std::string buffer_;
 };
 
-void write_ply(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams&) {
+void write_ply(BlockWriter& w, const std::string&, const Mesh& mesh, const OutputParams& params) {
+  const bool indexed = params.input_index && mesh.vertex_input_index.size() == mesh.vertices.size();
+  bool wide = false;  // an index (or kNoInputIndex, written as -1) beyond uint32
+  if (indexed) {
+    for (const std::uint64_t i : mesh.vertex_input_index) wide = wide || (i != kNoInputIndex && i >= kNone);
+  }
   w.text("ply\nformat binary_little_endian 1.0\ncomment written by crust\nelement vertex ");
   w.number(std::uint64_t{mesh.vertices.size()});
-  w.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
+  w.text("\nproperty double x\nproperty double y\nproperty double z\n");
+  if (indexed) w.text(wide ? "property double input_index\n" : "property uint input_index\n");
+  w.text("element face ");
   w.number(std::uint64_t{mesh.triangles.size()});
   w.text("\nproperty list uchar int vertex_indices\nend_header\n");
-  for (const Vec3& v : mesh.vertices) {
-    const Vec3 p = mesh.origin + v;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3 p = mesh.origin + mesh.vertices[i];
     w.little_endian(p.x);
     w.little_endian(p.y);
     w.little_endian(p.z);
+    if (!indexed) continue;
+    const std::uint64_t index = mesh.vertex_input_index[i];
+    if (wide) {
+      w.little_endian(index == kNoInputIndex ? -1.0 : static_cast<double>(index));
+    } else {
+      w.little_endian(index == kNoInputIndex ? kNone : static_cast<std::uint32_t>(index));
+    }
   }
   for (const Triangle& t : mesh.triangles) {
     w.little_endian(std::uint8_t{3});

@@ -253,6 +253,8 @@ const std::vector<KeyDecl>& declarations() {
               0, 10, "Draco (.drc) output: compression level, 0 fastest to 10 smallest"),
       bool_key("output.draco_normals", [](Config& c) -> bool& { return c.output.draco_normals; },
                "Draco (.drc) output: also store vertex normals"),
+      bool_key("output.input_index", [](Config& c) -> bool& { return c.output.input_index; },
+               ".ply output: a vertex property input_index with the file index of each vertex's input point"),
   };
   return keys;
 }

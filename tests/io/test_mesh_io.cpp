@@ -1,6 +1,8 @@
 // write_mesh / read_mesh round trips, AtomicOutput, and what a failed write leaves behind.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -75,11 +77,26 @@ TEST(MeshWriter, PlyIsBinaryLittleEndianWithDoubleCoordinates) {
   const std::string bytes = test::io::read_file(dir / "m.ply");
   ASSERT_TRUE(bytes.starts_with("ply\nformat binary_little_endian 1.0\n"));
   const std::string tail =
-      "element vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+      "element vertex 4\nproperty double x\nproperty double y\nproperty double z\nproperty uint input_index\n"
       "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
   const std::size_t header_end = bytes.find(tail);
   ASSERT_NE(header_end, std::string::npos);
-  EXPECT_EQ(bytes.size(), header_end + tail.size() + 4 * 3 * 8 + 4 * (1 + 3 * 4));
+  const std::size_t data = header_end + tail.size();
+  EXPECT_EQ(bytes.size(), data + 4 * (3 * 8 + 4) + 4 * (1 + 3 * 4));
+  for (std::uint32_t v = 0; v < 4; ++v) {  // the input index after each vertex's coordinates
+    std::uint32_t index = 0;
+    std::memcpy(&index, bytes.data() + data + v * 28 + 24, 4);
+    EXPECT_EQ(index, mesh.vertex_input_index[v]);
+  }
+  const Mesh back = read_mesh(dir / "m.ply");  // readers step over the extra property
+  EXPECT_EQ(back.vertices.size(), 4u);
+
+  OutputParams plain;
+  plain.input_index = false;
+  write_mesh(dir / "plain.ply", mesh, plain);
+  const std::string plain_bytes = test::io::read_file(dir / "plain.ply");
+  EXPECT_EQ(plain_bytes.find("input_index"), std::string::npos);
+  EXPECT_EQ(plain_bytes.size(), bytes.size() - 4 * 4 - std::string("property uint input_index\n").size());
 }
 
 /// Shortest round-trip form (std::to_chars), so 6000000 may come out as 6e+06.
