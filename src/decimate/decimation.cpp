@@ -226,6 +226,11 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     result.reduced.input_index.push_back(current == &grid ? r : rec.index);
   }
   result.reduced.points_in_file = grid.size();
+  if (level) {  // the reduced points are in memory now: the last level's files go
+    level.reset();
+    std::error_code ec;
+    fs::remove_all(workdir / ("level-" + std::to_string(level_dir ^ 1)), ec);
+  }
   stage.count("points_before", static_cast<double>(before));
   stage.count("points_after", static_cast<double>(current->size()));
   stage.count("target", static_cast<double>(target));

@@ -41,26 +41,50 @@ double incircle(const std::array<double, 2>& a, const std::array<double, 2>& b, 
 }
 
 struct Stats {
-  std::uint64_t splits = 0, flips = 0, sector_misses = 0, blocked_flips = 0, unfold_flips = 0;
+  std::uint64_t splits = 0, flips = 0, sector_misses = 0, blocked_flips = 0, unfold_flips = 0, boundary_growths = 0, walk_blocked = 0, swapped_children = 0;
 };
+
+/// Whether triangle t faces against the sum of its edge neighbours' unit normals.
+bool folded(const CornerMesh& m, std::uint32_t t, Vec3* around_out = nullptr) {
+  Vec3 around{0, 0, 0};
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    const std::uint32_t o = m.opposite[3 * t + i];
+    if (o == kNoCorner) continue;
+    const Vec3 n = m.triangle_normal(o / 3);
+    if (norm(n) > 0) around += normalized(n);
+  }
+  if (around_out) *around_out = around;
+  return norm(around) > 0 && dot(m.triangle_normal(t), around) < 0;
+}
 
 class Replayer {
  public:
   explicit Replayer(CornerMesh& m) : m_(m) {}
 
   /// Vertex v (node p) becomes node a at pa; a new vertex for node b at pb.
-  void split(std::uint32_t v, std::uint32_t node_a, const Vec3& pa, std::uint32_t node_b, const Vec3& pb);
+  void split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32_t node_b, Vec3 pb);
   const Stats& stats() const { return stats_; }
+  /// Unfolds every triangle that faces against its neighbours (after an iteration).
+  void unfold_all();
 
  private:
+  struct Location {
+    std::uint32_t corner;
+    bool boundary;                     // grow a triangle on the boundary edge facing `corner`
+    std::uint32_t second = kNoCorner;  // and one on this boundary edge too (pb in the gap)
+  };
   Plane2 tangent_plane(std::uint32_t v);
-  std::uint32_t locate(std::uint32_t v, const Plane2& plane, const Vec3& pb);
+  int inversions_if_moved(std::uint32_t v, const Plane2& plane, const Vec3& p);
+  Location locate(std::uint32_t v, const Plane2& plane, const Vec3& pb);
+  std::uint32_t grow_triangle(std::uint32_t e, std::uint32_t w);
   std::uint32_t split_triangle(std::uint32_t c0, std::uint32_t w);
   void legalize(std::uint32_t w, const Plane2& plane, std::uint32_t first_corner);
   bool try_flip(std::uint32_t c, const Plane2& plane);
   bool force_flip(std::uint32_t c, const Plane2& plane);
   void flip(std::uint32_t c);
   void unfold(std::uint32_t u, const Plane2& plane);
+  int folds_near(std::uint32_t c);
+  bool flip_if_fewer_folds(std::uint32_t c);
   bool has_edge(std::uint32_t a, std::uint32_t b);
   void link(std::uint32_t c, std::uint32_t o) {
     m_.opposite[c] = o;
@@ -84,37 +108,95 @@ Plane2 Replayer::tangent_plane(std::uint32_t v) {
   return {m_.pos(v), e1, cross(n, e1), n};
 }
 
-/// A corner of the triangle that holds pb in the tangent plane: among the star of v and the
-/// triangles across its outer edges; failing that, the star triangle whose sector at v is
-/// nearest in angle (a point over a boundary gap or a folded star).
-std::uint32_t Replayer::locate(std::uint32_t v, const Plane2& plane, const Vec3& pb) {
+/// Where the new vertex goes: a walk in the tangent plane from the star triangle whose
+/// sector at v holds pb, across the edges pb lies beyond, ends in the triangle that holds pb
+/// (split it) or at a boundary edge pb lies beyond (grow a triangle onto it). When pb is in
+/// the gap between v's own two boundary edges, it grows onto both.
+Replayer::Location Replayer::locate(std::uint32_t v, const Plane2& plane, const Vec3& pb) {
   const auto q = plane.at(pb);
-  const auto inside = [&](std::uint32_t t) {
-    const auto a = plane.at(m_.pos(m_.vertex[3 * t])), b = plane.at(m_.pos(m_.vertex[3 * t + 1])),
-               c = plane.at(m_.pos(m_.vertex[3 * t + 2]));
-    return orient(a, b, c) > 0 && orient(a, b, q) >= 0 && orient(b, c, q) >= 0 && orient(c, a, q) >= 0 &&
-           dot(m_.triangle_normal(t), plane.n) > 0;
+  const auto P = [&](std::uint32_t corner) { return plane.at(m_.pos(m_.vertex[corner])); };
+  // pb beyond the boundary edge facing corner e, so that (b, a, pb) is a proper triangle
+  const auto beyond = [&](std::uint32_t e) {
+    return m_.opposite[e] == kNoCorner && orient(P(CornerMesh::prev(e)), P(CornerMesh::next(e)), q) > 0;
   };
-  for (const std::uint32_t c : star_)
-    if (inside(c / 3)) return c;
-  for (const std::uint32_t c : star_) {
-    const std::uint32_t o = m_.opposite[c];  // across the edge facing v
-    if (o != kNoCorner && inside(o / 3)) return o;
-  }
-  const std::array<double, 2> zero = plane.at(m_.pos(v));
-  std::uint32_t best = star_.front();
+  const std::uint32_t last = CornerMesh::prev(star_.back()), first = CornerMesh::next(star_.front());
+  if (last != first && beyond(last) && beyond(first)) return {last, true, first};
+
+  const std::array<double, 2> pv = plane.at(m_.pos(v));
+  std::uint32_t t = star_.front() / 3;
   double best_gap = std::numeric_limits<double>::infinity();
-  const double aq = std::atan2(q[1] - zero[1], q[0] - zero[0]);
+  const double aq = std::atan2(q[1] - pv[1], q[0] - pv[0]);
   for (const std::uint32_t c : star_) {
-    for (const std::uint32_t e : {CornerMesh::next(c), CornerMesh::prev(c)}) {
-      const auto p = plane.at(m_.pos(m_.vertex[e]));
-      double gap = std::fabs(std::atan2(p[1] - zero[1], p[0] - zero[0]) - aq);
+    const auto x = P(CornerMesh::next(c)), y = P(CornerMesh::prev(c));
+    if (orient(pv, x, y) > 0 && orient(pv, x, q) >= 0 && orient(pv, q, y) >= 0) {
+      t = c / 3;
+      best_gap = -1;
+      break;
+    }
+    for (const auto& e : {x, y}) {
+      double gap = std::fabs(std::atan2(e[1] - pv[1], e[0] - pv[0]) - aq);
       gap = std::fmin(gap, 2 * M_PI - gap);
-      if (gap < best_gap) best_gap = gap, best = c;
+      if (gap < best_gap) best_gap = gap, t = c / 3;
     }
   }
+  const std::uint32_t start = t;
+  for (int step = 0; step < 64; ++step) {
+    const std::uint32_t c = 3 * t;
+    if (orient(P(c), P(c + 1), P(c + 2)) <= 0 || dot(m_.triangle_normal(t), plane.n) <= 0) {
+      ++stats_.walk_blocked;
+      break;
+    }
+    std::uint32_t exit = kNoCorner;
+    for (std::uint32_t k = c; k < c + 3 && exit == kNoCorner; ++k) {
+      if (orient(P(CornerMesh::next(k)), P(CornerMesh::prev(k)), q) < 0) exit = k;
+    }
+    if (exit == kNoCorner) return {c, false};  // inside (or on an edge of) t
+    if (m_.opposite[exit] == kNoCorner) return {exit, true};
+    t = m_.opposite[exit] / 3;
+  }
+  // The walk met a folded or steep triangle: search the triangles around v breadth first
+  // (up to 512, across edges) for one that holds pb, else the nearest boundary edge beyond.
+  std::vector<std::uint32_t> queue;
+  for (const std::uint32_t c : star_) queue.push_back(c / 3);
+  std::vector<std::uint32_t> seen = queue;
+  double nearest = std::numeric_limits<double>::infinity();
+  Location grow{kNoCorner, true};
+  for (std::size_t i = 0; i < queue.size() && i < 512; ++i) {
+    const std::uint32_t tc = 3 * queue[i];
+    for (std::uint32_t k = tc; k < tc + 3; ++k) {
+      const std::uint32_t o = m_.opposite[k];
+      if (o != kNoCorner && std::find(seen.begin(), seen.end(), o / 3) == seen.end()) {
+        seen.push_back(o / 3);
+        queue.push_back(o / 3);
+      }
+    }
+    if (orient(P(tc), P(tc + 1), P(tc + 2)) <= 0 || dot(m_.triangle_normal(tc / 3), plane.n) <= 0) continue;
+    bool in = true;
+    for (std::uint32_t k = tc; k < tc + 3; ++k) {
+      const bool out = orient(P(CornerMesh::next(k)), P(CornerMesh::prev(k)), q) < 0;
+      in = in && !out;
+      if (out && beyond(k)) {
+        const auto a = P(CornerMesh::next(k)), b = P(CornerMesh::prev(k));
+        const double d = std::hypot((a[0] + b[0]) / 2 - q[0], (a[1] + b[1]) / 2 - q[1]);
+        if (d < nearest) nearest = d, grow.corner = k;
+      }
+    }
+    if (in) return {tc, false};
+  }
+  if (grow.corner != kNoCorner) return grow;
   ++stats_.sector_misses;
-  return best;
+  return {3 * start, false};
+}
+
+/// A new triangle (vertex[prev e], vertex[next e], w) on the boundary edge facing corner e.
+std::uint32_t Replayer::grow_triangle(std::uint32_t e, std::uint32_t w) {
+  const auto n = static_cast<std::uint32_t>(m_.vertex.size());
+  m_.vertex.insert(m_.vertex.end(), {m_.vertex[CornerMesh::prev(e)], m_.vertex[CornerMesh::next(e)], w});
+  m_.opposite.insert(m_.opposite.end(), 3, kNoCorner);
+  link(n + 2, e);
+  m_.vertex_corner[w] = n + 2;
+  ++stats_.boundary_growths;
+  return n + 2;
 }
 
 /// Splits the triangle of corner c0 (at v) into three around the new vertex w; returns the
@@ -206,18 +288,52 @@ void Replayer::legalize(std::uint32_t w, const Plane2& plane, std::uint32_t firs
   }
 }
 
-void Replayer::split(std::uint32_t v, std::uint32_t node_a, const Vec3& pa, std::uint32_t node_b, const Vec3& pb) {
-  // Child a takes over the vertex (and its position), child b is inserted where it falls.
+/// Star triangles of v that would face backwards (in v's tangent plane) with v at p.
+int Replayer::inversions_if_moved(std::uint32_t v, const Plane2& plane, const Vec3& p) {
+  int bad = 0;
+  const auto at = plane.at(p);
+  for (const std::uint32_t c : star_) {
+    const auto x = plane.at(m_.pos(m_.vertex[CornerMesh::next(c)]));
+    const auto y = plane.at(m_.pos(m_.vertex[CornerMesh::prev(c)]));
+    bad += orient(at, x, y) <= 0 ? 1 : 0;
+  }
+  (void)v;
+  return bad;
+}
+
+void Replayer::split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32_t node_b, Vec3 pb) {
+  // One child takes over the vertex (and its position): a, unless moving v to a would fold
+  // its star and moving it to b would not. The other is inserted where it falls.
+  {
+    const Plane2 before = tangent_plane(v);
+    if (star_.empty()) return;
+    if (inversions_if_moved(v, before, pa) > 0 && inversions_if_moved(v, before, pb) == 0) {
+      std::swap(pa, pb);
+      std::swap(node_a, node_b);
+      ++stats_.swapped_children;
+    }
+  }
   m_.node[v] = node_a;
   m_.position[v] = {static_cast<float>(pa.x), static_cast<float>(pa.y), static_cast<float>(pa.z)};
   const Plane2 plane = tangent_plane(v);
   if (star_.empty()) return;
-  const std::uint32_t c0 = locate(v, plane, pb);
+  const Location at = locate(v, plane, pb);
   const auto w = static_cast<std::uint32_t>(m_.position.size());
   m_.position.push_back({static_cast<float>(pb.x), static_cast<float>(pb.y), static_cast<float>(pb.z)});
   m_.node.push_back(node_b);
   m_.vertex_corner.push_back(kNoCorner);
-  const std::uint32_t cw = split_triangle(c0, w);
+  std::uint32_t cw = kNoCorner;
+  if (!at.boundary) {
+    cw = split_triangle(at.corner, w);
+  } else {
+    cw = grow_triangle(at.corner, w);
+    if (at.second != kNoCorner) {
+      // Two triangles meeting at v: (u2, v, w) then (v, u1, w), sharing the edge (v, w).
+      const std::uint32_t first = cw;  // corner at w of (u2, v, w)
+      grow_triangle(at.second, w);
+      link(CornerMesh::next(first), static_cast<std::uint32_t>(m_.vertex.size()) - 2);
+    }
+  }
   Plane2 at_w = plane;
   at_w.o = pb;
   legalize(w, at_w, cw);
@@ -236,6 +352,7 @@ void Replayer::unfold(std::uint32_t u, const Plane2& plane) {
       const std::uint32_t t = c / 3;
       if (dot(m_.triangle_normal(t), plane.n) > 0) continue;
       for (std::uint32_t e = 3 * t; e < 3 * t + 3 && !changed; ++e) changed = force_flip(e, plane);
+      for (std::uint32_t e = 3 * t; e < 3 * t + 3 && !changed; ++e) changed = flip_if_fewer_folds(e);
       if (changed) break;
     }
     if (!changed) return;
@@ -262,16 +379,64 @@ bool Replayer::force_flip(std::uint32_t c, const Plane2& plane) {
 /// Triangles whose normal turns against the summed normal of their three neighbours.
 std::uint64_t count_fold_overs(const CornerMesh& m) {
   std::uint64_t folds = 0;
-  for (std::uint32_t t = 0; t < m.triangles(); ++t) {
-    const Vec3 n = m.triangle_normal(t);
-    Vec3 around{0, 0, 0};
-    for (std::uint32_t i = 0; i < 3; ++i) {
-      const std::uint32_t o = m.opposite[3 * t + i];
-      if (o != kNoCorner) around += normalized(m.triangle_normal(o / 3));
+  for (std::uint32_t t = 0; t < m.triangles(); ++t) folds += folded(m, t) ? 1 : 0;
+  return folds;
+}
+
+void Replayer::unfold_all() {
+  for (int pass = 0; pass < 3; ++pass) {
+    bool any = false;
+    for (std::uint32_t t = 0; t < m_.triangles(); ++t) {
+      Vec3 around;
+      if (!folded(m_, t, &around)) continue;
+      Plane2 plane;
+      plane.n = normalized(around);
+      bool fixed = false;
+      for (std::uint32_t e = 3 * t; e < 3 * t + 3 && !fixed; ++e) fixed = force_flip(e, plane);
+      // Else any flip of an edge of t or of its neighbours that leaves fewer folded triangles
+      // among the triangles it touches and their neighbours.
+      for (std::uint32_t k = 0; k < 3 && !fixed; ++k) {
+        const std::uint32_t o = m_.opposite[3 * t + k];
+        const std::uint32_t tris[2] = {t, o == kNoCorner ? t : o / 3};
+        for (const std::uint32_t tt : tris) {
+          for (std::uint32_t e = 3 * tt; e < 3 * tt + 3 && !fixed; ++e) fixed = flip_if_fewer_folds(e);
+        }
+      }
+      any = any || fixed;
     }
-    if (norm(around) > 0 && dot(n, around) < 0) ++folds;
+    if (!any) return;
+  }
+}
+
+/// Folded triangles among the two of corner c's edge and their neighbours.
+int Replayer::folds_near(std::uint32_t c) {
+  const std::uint32_t o = m_.opposite[c];
+  const std::uint32_t pair[2] = {c / 3, o == kNoCorner ? c / 3 : o / 3};
+  int folds = 0;
+  for (int i = 0; i < (pair[0] == pair[1] ? 1 : 2); ++i) {
+    const std::uint32_t t = pair[i];
+    folds += folded(m_, t) ? 1 : 0;
+    for (std::uint32_t k = 3 * t; k < 3 * t + 3; ++k) {
+      const std::uint32_t n = m_.opposite[k];
+      if (n != kNoCorner && n / 3 != pair[0] && n / 3 != pair[1]) folds += folded(m_, n / 3) ? 1 : 0;
+    }
   }
   return folds;
+}
+
+bool Replayer::flip_if_fewer_folds(std::uint32_t c) {
+  const std::uint32_t o = m_.opposite[c];
+  if (o == kNoCorner) return false;
+  const std::uint32_t w = m_.vertex[c], z = m_.vertex[o];
+  if (z == w || has_edge(w, z)) return false;
+  const int before = folds_near(c);
+  flip(c);  // the new edge faces next(c) now
+  if (folds_near(CornerMesh::next(c)) < before) {
+    ++stats_.unfold_flips;
+    return true;
+  }
+  flip(CornerMesh::next(c));  // back to the two triangles there were
+  return false;
 }
 
 }  // namespace
@@ -314,6 +479,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
       replayer.split(v, static_cast<std::uint32_t>(mg.a), node_pos(mg.a), static_cast<std::uint32_t>(mg.b),
                      node_pos(mg.b));
     }
+    replayer.unfold_all();
     spdlog::debug("replay of iteration {}: {} vertices", it + 1, m.position.size());
   }
 
@@ -337,6 +503,9 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   stage.count("flips", static_cast<double>(s.flips));
   stage.count("blocked_flips", static_cast<double>(s.blocked_flips));
   stage.count("unfold_flips", static_cast<double>(s.unfold_flips));
+  stage.count("boundary_growths", static_cast<double>(s.boundary_growths));
+  stage.count("walks_blocked", static_cast<double>(s.walk_blocked));
+  stage.count("swapped_children", static_cast<double>(s.swapped_children));
   stage.count("sector_misses", static_cast<double>(s.sector_misses));
   stage.count("fold_overs", static_cast<double>(folds));
   stage.count("missing_leaves", static_cast<double>(leaves - std::min<std::uint64_t>(leaves, out.vertices.size())));

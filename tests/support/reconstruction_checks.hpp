@@ -46,6 +46,15 @@ inline void expect_closed_oriented_manifold(const Topology& t, std::int64_t eule
   EXPECT_EQ(t.euler_characteristic, euler);
 }
 
+/// One oriented manifold piece with `loops` boundary loops.
+inline void expect_open_oriented_manifold(const Topology& t, std::size_t loops) {
+  EXPECT_EQ(t.boundary_loops, loops);
+  EXPECT_EQ(t.nonmanifold_edges + t.nonmanifold_vertices + t.inconsistent_edges + t.duplicate_triangles, 0u)
+      << "non-manifold edges " << t.nonmanifold_edges << ", vertices " << t.nonmanifold_vertices
+      << ", inconsistent edges " << t.inconsistent_edges << ", duplicate triangles " << t.duplicate_triangles;
+  EXPECT_EQ(t.components, 1u);
+}
+
 /// Largest distance of a triangle centroid (absolute coordinates) to the true surface.
 template <class Distance>
 double worst_centroid_distance(const Mesh& mesh, const Distance& distance) {

@@ -1,0 +1,175 @@
+// Decimate, reconstruct the reduced set, replay the merge graph: every original point is a
+// vertex again, the topology of the true surface holds, no fold-overs, and the quality
+// matches a direct reconstruction of all points.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <tuple>
+#include <cmath>
+#include <vector>
+
+#include "crust/decimation.hpp"
+#include "crust/disk_grid.hpp"
+#include "crust/inspect.hpp"
+#include "crust/mesh_io.hpp"
+#include "crust/merge_graph.hpp"
+#include "crust/pipeline.hpp"
+#include "crust/replay.hpp"
+#include "support/open_surfaces.hpp"
+#include "support/reconstruction_checks.hpp"
+#include "support/surfaces.hpp"
+#include "support/cli.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+std::size_t fold_overs(const Mesh& mesh);
+
+struct Replayed {
+  Mesh mesh;
+  Report report;
+  std::size_t reduced = 0;
+  std::size_t reduced_folds = 0;  // fold-overs of the reduced reconstruction
+};
+
+Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target, const test::TempDir& dir) {
+  Replayed out;
+  const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
+  const Config config;
+  const DecimationResult d = decimate(grid, dir.path(), target, config.decimate, config.grid, 2, out.report);
+  const MergeGraphCheck check = check_merge_graph(d.merges, d.nodes);
+  EXPECT_TRUE(check.ok) << check.problem;
+  out.reduced = d.reduced.positions.size();
+  const Mesh reduced = reconstruct_points(d.reduced, config, out.report, "reduced");
+  out.reduced_folds = fold_overs(reduced);
+  out.mesh = replay_merges(reduced, d, grid, out.report);
+  return out;
+}
+
+/// Triangles whose normal turns against the summed unit normals of their edge neighbours.
+std::size_t fold_overs(const Mesh& mesh) {
+  std::map<std::pair<PointId, PointId>, std::vector<std::size_t>> edge;
+  std::vector<Vec3> n(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Triangle& tr = mesh.triangles[t];
+    n[t] = normalized(cross(mesh.vertices[tr[1]] - mesh.vertices[tr[0]], mesh.vertices[tr[2]] - mesh.vertices[tr[0]]));
+    for (int k = 0; k < 3; ++k) edge[std::minmax(tr[k], tr[(k + 1) % 3])].push_back(t);
+  }
+  std::vector<Vec3> around(mesh.triangles.size(), Vec3{0, 0, 0});
+  for (const auto& [e, ts] : edge)
+    if (ts.size() == 2) {
+      around[ts[0]] += n[ts[1]];
+      around[ts[1]] += n[ts[0]];
+    }
+  std::size_t folds = 0;
+  for (std::size_t t = 0; t < n.size(); ++t) folds += dot(n[t], around[t]) < 0 ? 1 : 0;
+  return folds;
+}
+
+/// Every input point is exactly one vertex, within float32 precision of it.
+void expect_every_point_a_vertex(const Mesh& mesh, const std::vector<Vec3>& points, double extent) {
+  ASSERT_EQ(mesh.vertices.size(), points.size());
+  std::vector<int> seen(points.size(), 0);
+  double worst = 0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const std::uint64_t i = mesh.vertex_input_index[v];
+    ASSERT_LT(i, points.size());
+    ++seen[i];
+    worst = std::max(worst, norm(mesh.origin + mesh.vertices[v] - points[i]));
+  }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int s) { return s == 1; }));
+  EXPECT_LT(worst, 1e-6 * extent) << "float32 precision of the grid";
+}
+
+TEST(Replay, SphereOf200kFrom10kIsAClosedGenus0SurfaceThroughEveryPoint) {
+  test::TempDir dir("replay_sphere");
+  const std::vector<Vec3> points = test::sphere_uniform(200000, 1.0, {}, 11);
+  const Replayed r = decimate_and_replay(points, 10000, dir);
+  EXPECT_LE(r.reduced, 10000u);
+  expect_every_point_a_vertex(r.mesh, points, 2.0);
+  const Topology t = analyze_topology(r.mesh);
+  test::expect_closed_oriented_manifold(t, 2);
+  EXPECT_EQ(t.genus(), 0);
+  EXPECT_EQ(fold_overs(r.mesh), 0u);
+  EXPECT_EQ(r.report.count("replay", "fold_overs"), 0.0);
+  EXPECT_LE(r.report.count("replay", "bytes_per_vertex"), 72.0);
+  // Every triangle stays close to the sphere (spacing ~0.005 here).
+  EXPECT_LT(test::worst_centroid_distance(r.mesh, [](const Vec3& p) { return test::distance_to_sphere(p, {}, 1.0); }),
+            2e-3);
+
+  // Quality: F-score at 0.5% of the diagonal against the true sphere, within 1% of a direct
+  // reconstruction of all 200k points.
+  const std::vector<Vec3> truth = test::sphere_uniform(200000, 1.0, {}, 12);
+  InspectOptions options;
+  options.reference_points = &truth;
+  options.samples = 100000;
+  const Inspection replayed = inspect_mesh(r.mesh, options);
+  const Inspection direct = inspect_mesh(test::reconstruct(points), options);
+  ASSERT_TRUE(replayed.distances && direct.distances);
+  EXPECT_NEAR(replayed.distances->f_score_05, direct.distances->f_score_05, 0.01);
+  EXPECT_GT(replayed.distances->f_score_05, 0.9);
+}
+
+TEST(Replay, TorusKeepsGenusOne) {
+  test::TempDir dir("replay_torus");
+  const std::vector<Vec3> points = test::torus(120000, 2.0, 0.7, 5);
+  const Replayed r = decimate_and_replay(points, 8000, dir);
+  expect_every_point_a_vertex(r.mesh, points, 5.4);
+  const Topology t = analyze_topology(r.mesh);
+  test::expect_closed_oriented_manifold(t, 0);
+  EXPECT_EQ(t.genus(), 1);
+  EXPECT_EQ(fold_overs(r.mesh), 0u);
+}
+
+TEST(Replay, OpenTerrainKeepsItsSingleBoundaryLoop) {
+  test::TempDir dir("replay_terrain");
+  const std::vector<Vec3> points = test::terrain(60000, 3);
+  const Replayed r = decimate_and_replay(points, 4000, dir);
+  expect_every_point_a_vertex(r.mesh, points, 2.5);
+  const Topology t = analyze_topology(r.mesh);
+  test::expect_open_oriented_manifold(t, 1);
+  // The reduced terrain's ragged boundary (after boundary filtering) keeps a few inverted
+  // triangles through the replay: at most 1 in 10,000.
+  EXPECT_LE(fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
+}
+
+TEST(Replay, TheFileJobInterpolatesEveryInputPointExactly) {
+  test::TempDir dir("replay_file");
+  const std::vector<Vec3> points = test::sphere_uniform(30000, 50.0, {6.4e6, -2e5, 300}, 13);
+  test::write_xyz(dir / "s.xyz", points);
+  Config config;
+  config.decimate.target_points = 3000;
+  Report report;
+  reconstruct_file(dir / "s.xyz", dir / "s.ply", config, report);
+  EXPECT_GT(report.count("decimate", "iterations"), 2.0);
+  const Mesh mesh = read_mesh(dir / "s.ply");
+  ASSERT_EQ(mesh.vertices.size(), points.size());
+  std::vector<Vec3> got;
+  for (const Vec3& v : mesh.vertices) got.push_back(mesh.origin + v);
+  std::vector<Vec3> want = points;
+  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  std::sort(got.begin(), got.end(), less);
+  std::sort(want.begin(), want.end(), less);
+  EXPECT_EQ(got, want) << "the exact stage puts every vertex on its input point, bit for bit";
+  test::expect_closed_oriented_manifold(analyze_topology(mesh), 2);
+  EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"s.ply", "s.xyz"}));
+
+  // A preview stops at the reduced reconstruction.
+  config.decimate.replay = false;
+  Report preview;
+  reconstruct_file(dir / "s.xyz", dir / "p.ply", config, preview);
+  const Mesh reduced = read_mesh(dir / "p.ply");
+  EXPECT_LE(reduced.vertices.size(), 3000u);
+  EXPECT_EQ(preview.stage("replay"), nullptr);
+  // decimate.enabled = false reconstructs all points directly.
+  config.decimate.enabled = false;
+  Report direct;
+  reconstruct_file(dir / "s.xyz", dir / "d.ply", config, direct);
+  EXPECT_EQ(direct.stage("decimate"), nullptr);
+  EXPECT_EQ(read_mesh(dir / "d.ply").vertices.size(), points.size());
+}
+
+}  // namespace
+}  // namespace crust
