@@ -16,6 +16,8 @@ struct GridParams {
   /// directory, per-brick working sets. 0 = half of the physical memory (see
   /// resolve_memory_budget in memory.hpp). Pages of mapped files are not counted.
   std::uint64_t memory_budget = 0;
+  /// When > 0 (set by stages, not a config key): this cell size, overriding both rules.
+  double cell_size = 0;
 };
 
 }  // namespace crust

@@ -14,6 +14,9 @@ namespace crust {
 
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh,
                 const OutputParams& params = {});
+/// The same, for a mesh that is not needed afterwards: its arrays are freed as soon as the
+/// writer has copied them (Draco's encoder holds its own copy), lowering the peak memory.
+void write_mesh(const std::filesystem::path& path, Mesh&& mesh, const OutputParams& params = {});
 
 /// Reads a .ply, .off, .obj or .drc mesh (vertices and triangles; polygons are
 /// fan-triangulated). The origin is the bounding-box centre of the vertices, positions are

@@ -1,6 +1,7 @@
 #include "crust/decimation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -34,6 +35,7 @@ struct LevelPoint {
 
 /// What one brick contributes to the next level.
 struct BrickOutput {
+  double nn_distance_sum = 0;  // of the brick's points to their nearest neighbours
   std::vector<LevelPoint> carried;
   std::vector<Merge> merges;         // parent filled in later, in brick order
   std::vector<GraphNode> parents;    // their nodes (relative to the first grid's origin)
@@ -58,7 +60,12 @@ BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNod
   const auto node_of = [&](std::size_t r) { return first_level ? std::uint64_t{r} : g.record(r).index; };
   BrickOutput out;
   std::vector<std::size_t> nn(b.size());
-  for (std::size_t r = b.first; r < b.last; ++r) nn[r - b.first] = nearest_other(g, r);
+  for (std::size_t r = b.first; r < b.last; ++r) {
+    nn[r - b.first] = nearest_other(g, r);
+    if (nn[r - b.first] != kNoNeighbour) {
+      out.nn_distance_sum += norm(g.position(g.record(r)) - g.position(g.record(nn[r - b.first])));
+    }
+  }
   for (std::size_t r = b.first; r < b.last; ++r) {
     const std::size_t s = nn[r - b.first];
     const GridRecord& rec = g.record(r);
@@ -161,6 +168,7 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     std::vector<GraphNode> parents;
     std::vector<LevelPoint> points;
     std::uint64_t merged_pairs = 0;
+    double nn_distance_sum = 0;
     for (std::size_t c0 = 0; c0 < bricks.size(); c0 += chunk) {
       const std::size_t c1 = std::min(bricks.size(), c0 + chunk);
       outputs.assign(c1 - c0, {});
@@ -176,6 +184,7 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
       parents.clear();
       points.clear();
       for (BrickOutput& o : outputs) {
+        nn_distance_sum += o.nn_distance_sum;
         for (std::size_t m = 0; m < o.merges.size(); ++m) {
           Merge merge = o.merges[m];
           merge.parent = next_id + merges.size();
@@ -206,8 +215,15 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     fs::create_directories(dir, ec);
     if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
     {
+      // Cells of a few times the next level's spacing: about 20 points each on a surface, so
+      // that the nearest-neighbour queries look at few points (the thesis's rule gives
+      // hundreds per cell on a surface).
+      const double spacing = nn_distance_sum / static_cast<double>(std::max<std::size_t>(current->size(), 1)) *
+                             std::sqrt(static_cast<double>(current->size()) / static_cast<double>(std::max<std::uint64_t>(written, 1)));
+      GridParams level_params = grid_params;
+      level_params.cell_size = 4 * spacing;
       const io::MappedFile level_points(level_file);
-      DiskGrid next = DiskGrid::build(level_scan(level_points), dir, grid_params);
+      DiskGrid next = DiskGrid::build(level_scan(level_points), dir, level_params);
       level.reset();  // the previous level's files go with it
       if (current != &grid) fs::remove_all(workdir / ("level-" + std::to_string(level_dir)), ec);
       level.emplace(std::move(next));

@@ -45,6 +45,7 @@ double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, cons
   const double extent = std::fmax(size.x, std::fmax(size.y, size.z));
   const double n = static_cast<double>(s.count);
   if (!(extent > 0)) return 1.0;
+  if (params.cell_size > 0) return params.cell_size;
   if (params.points_per_cell == 0) {
     const double d = params.density > 0 ? params.density : GridParams{}.density;
     return extent / (std::cbrt(n) / d);

@@ -135,14 +135,17 @@ std::vector<Vec3> point_values(const draco::PointCloud& cloud,
 
 }  // namespace
 
-std::string encode_draco(const std::string& file, const Mesh& mesh, const OutputParams& params) {
+std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams& params, bool release) {
   check_params(file, params);
   const bool normals = params.draco_normals && !mesh.triangles.empty();
-  const std::unique_ptr<draco::Mesh> out = to_draco(mesh, normals);
-  draco::Encoder encoder;
+  const bool has_vertices = !mesh.vertices.empty(), has_triangles = !mesh.triangles.empty();
   const int speed = 10 - params.draco_compression_level;
+  if (speed < 10 && has_triangles) warn_about_edgebreaker_losses(file, mesh);
+  const std::unique_ptr<draco::Mesh> out = to_draco(mesh, normals);
+  if (release) mesh = {};
+  draco::Encoder encoder;
   encoder.SetSpeedOptions(speed, speed);
-  if (!mesh.vertices.empty()) {  // Draco 1.5.5 crashes quantizing an empty attribute
+  if (has_vertices) {  // Draco 1.5.5 crashes quantizing an empty attribute
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION,
                                      params.draco_position_bits);
   }
@@ -150,13 +153,11 @@ std::string encode_draco(const std::string& file, const Mesh& mesh, const Output
 
   // Draco cannot encode a mesh without triangles; vertices alone become a point cloud.
   draco::EncoderBuffer buffer;
-  const draco::Status status = mesh.triangles.empty()
-                                   ? encoder.EncodePointCloudToBuffer(*out, &buffer)
-                                   : encoder.EncodeMeshToBuffer(*out, &buffer);
+  const draco::Status status = !has_triangles ? encoder.EncodePointCloudToBuffer(*out, &buffer)
+                                              : encoder.EncodeMeshToBuffer(*out, &buffer);
   if (!status.ok()) {
     throw resource_error(file + ": Draco encoding failed: " + status.error_msg_string());
   }
-  if (speed < 10 && !mesh.triangles.empty()) warn_about_edgebreaker_losses(file, mesh);
   return {buffer.data(), buffer.size()};
 }
 

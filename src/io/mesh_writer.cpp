@@ -142,13 +142,19 @@ void write_obj(BlockWriter& w, const std::string&, const Mesh& mesh, const Outpu
   text_faces(w, mesh, "f ", 1);
 }
 
-void write_draco(BlockWriter& w, const std::string& file, const Mesh& mesh,
-                 const OutputParams& params) {
-  w.text(io::encode_draco(file, mesh, params));
+void write_draco(BlockWriter& w, const std::string& file, Mesh& mesh, const OutputParams& params,
+                 bool release) {
+  w.text(io::encode_draco(file, mesh, params, release));
 }
 
-using MeshWriter = void (*)(BlockWriter&, const std::string& file, const Mesh&,
-                            const OutputParams&);
+// The text and PLY writers only read the mesh.
+template <void (*Write)(BlockWriter&, const std::string&, const Mesh&, const OutputParams&)>
+void reading(BlockWriter& w, const std::string& file, Mesh& mesh, const OutputParams& params, bool) {
+  Write(w, file, mesh, params);
+}
+
+/// `release`: the writer may free the mesh's arrays once it has what it needs.
+using MeshWriter = void (*)(BlockWriter&, const std::string& file, Mesh&, const OutputParams&, bool release);
 
 struct MeshFormat {
   std::string_view extension;
@@ -156,7 +162,7 @@ struct MeshFormat {
 };
 
 constexpr std::array<MeshFormat, 4> kFormats{
-    {{".ply", write_ply}, {".off", write_off}, {".obj", write_obj}, {".drc", write_draco}}};
+    {{".ply", reading<write_ply>}, {".off", reading<write_off>}, {".obj", reading<write_obj>}, {".drc", write_draco}}};
 
 const MeshFormat* find_format(const std::filesystem::path& path) {
   const std::string ext = io::lowercase_extension(path);
@@ -187,7 +193,9 @@ bool is_supported_mesh_format(const std::filesystem::path& path) {
   return find_format(path) != nullptr;
 }
 
-void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const OutputParams& params) {
+namespace {
+
+void write_any(const std::filesystem::path& path, Mesh& mesh, const OutputParams& params, bool release) {
   const MeshFormat* format = find_format(path);
   if (!format) {
     throw input_error(path.string(), "unsupported output format '" + io::lowercase_extension(path) +
@@ -201,7 +209,7 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const Outpu
                          std::strerror(errno) + ")");
   }
   BlockWriter writer(out);
-  format->write(writer, path.string(), mesh, params);
+  format->write(writer, path.string(), mesh, params, release);
   writer.flush();
   out.close();
   if (out.fail()) {
@@ -209,6 +217,17 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const Outpu
                          "); is the disk full?");
   }
   output.commit();
+}
+
+}  // namespace
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const OutputParams& params) {
+  write_any(path, const_cast<Mesh&>(mesh), params, false);  // release = false: only read
+}
+
+void write_mesh(const std::filesystem::path& path, Mesh&& mesh, const OutputParams& params) {
+  write_any(path, mesh, params, true);
+  mesh = {};
 }
 
 }  // namespace crust

@@ -56,7 +56,8 @@ std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view d
 /// params.draco_normals area-weighted vertex normals (10 bits). A mesh without triangles
 /// becomes a Draco point cloud. Throws crust::Error
 /// (config) for parameters out of range, (resource) when Draco fails; both name `file`.
-std::string encode_draco(const std::string& file, const Mesh& mesh, const OutputParams& params);
+/// With `release`, the mesh's arrays are freed once Draco has its copy (before encoding).
+std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams& params, bool release = false);
 
 /// Appends the fan triangulation (p0, pi, pi+1) of a polygon.
 inline void fan_triangulate(const std::vector<PointId>& polygon, std::vector<Triangle>& out) {

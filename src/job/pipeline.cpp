@@ -45,8 +45,9 @@ Mesh assemble_mesh(const PreparedPoints& prepared, const std::vector<Triangle>& 
 }
 
 /// Peak private bytes per point of the in-memory stages (Delaunay, CRUST core, repair),
-/// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS).
-constexpr double kCoreBytesPerPoint = 850;
+/// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS),
+/// with a margin.
+constexpr double kCoreBytesPerPoint = 1000;
 
 /// The first stage: the input streamed into the disk-backed grid.
 DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
@@ -220,12 +221,18 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   }
   {
     StageTimer stage(report, "write");  // counts: what was written (after decimation and replay)
-    write_mesh(output, mesh, config.output);
-    stage.count("vertices", static_cast<double>(mesh.vertices.size()));
-    stage.count("triangles", static_cast<double>(mesh.triangles.size()));
+    const auto vertices = static_cast<double>(mesh.vertices.size());
+    const auto triangles = static_cast<double>(mesh.triangles.size());
+    if (inspect) {
+      write_mesh(output, mesh, config.output);
+    } else {
+      write_mesh(output, std::move(mesh), config.output);  // freed early: a lower peak
+    }
+    stage.count("vertices", vertices);
+    stage.count("triangles", triangles);
     for (auto& [key, value] : report.summary) {
-      if (key == "vertices") value = static_cast<double>(mesh.vertices.size());
-      if (key == "triangles") value = static_cast<double>(mesh.triangles.size());
+      if (key == "vertices") value = vertices;
+      if (key == "triangles") value = triangles;
     }
   }
   report.peak_rss_bytes = peak_rss_bytes();

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -64,7 +63,8 @@ class Replayer {
   /// Vertex v (node p) becomes node a at pa; a new vertex for node b at pb.
   void split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32_t node_b, Vec3 pb);
   const Stats& stats() const { return stats_; }
-  /// Unfolds every triangle that faces against its neighbours (after an iteration).
+  /// Unfolds every triangle that faces against its neighbours (once, at the end: each split
+  /// unfolds its own surroundings already).
   void unfold_all();
 
  private:
@@ -94,6 +94,7 @@ class Replayer {
   CornerMesh& m_;
   Stats stats_;
   std::vector<std::uint32_t> star_;
+  std::vector<std::uint32_t> edge_star_;
   std::vector<std::uint32_t> stack_;
 };
 
@@ -224,9 +225,8 @@ std::uint32_t Replayer::split_triangle(std::uint32_t c0, std::uint32_t w) {
 }
 
 bool Replayer::has_edge(std::uint32_t a, std::uint32_t b) {
-  std::vector<std::uint32_t> s;
-  m_.star(a, s);
-  for (const std::uint32_t c : s) {
+  m_.star(a, edge_star_);
+  for (const std::uint32_t c : edge_star_) {
     if (m_.vertex[CornerMesh::next(c)] == b || m_.vertex[CornerMesh::prev(c)] == b) return true;
   }
   return false;
@@ -404,7 +404,7 @@ void Replayer::unfold_all() {
       }
       any = any || fixed;
     }
-    if (!any) return;
+    if (!any) break;
   }
 }
 
@@ -465,38 +465,44 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   m.opposite.reserve(6 * leaves + 64);
 
   Replayer replayer(m);
-  std::unordered_map<std::uint32_t, std::uint32_t> merge_of;  // parent node -> merge
   for (std::size_t it = graph.iterations(); it-- > 0;) {
     const std::vector<Merge> merges = graph.read(it);
-    merge_of.clear();
-    merge_of.reserve(merges.size());
-    for (std::uint32_t i = 0; i < merges.size(); ++i) merge_of.emplace(static_cast<std::uint32_t>(merges[i].parent), i);
+    if (merges.empty()) continue;
+    const std::uint64_t first = merges.front().parent;  // an iteration's parents are consecutive
     const auto vertices = static_cast<std::uint32_t>(m.position.size());  // this level's vertices
     for (std::uint32_t v = 0; v < vertices; ++v) {
-      const auto found = merge_of.find(m.node[v]);
-      if (found == merge_of.end()) continue;
-      const Merge& mg = merges[found->second];
+      const std::uint64_t k = m.node[v] - first;  // wraps for earlier nodes
+      if (k >= merges.size()) continue;
+      const Merge& mg = merges[k];
       replayer.split(v, static_cast<std::uint32_t>(mg.a), node_pos(mg.a), static_cast<std::uint32_t>(mg.b),
                      node_pos(mg.b));
     }
-    replayer.unfold_all();
     spdlog::debug("replay of iteration {}: {} vertices", it + 1, m.position.size());
   }
 
+  replayer.unfold_all();
+  const Stats& s = replayer.stats();
+  const std::uint64_t folds = count_fold_overs(m);
+  const double bytes_per_vertex =
+      static_cast<double>(m.position.capacity() * sizeof(replay::Float3) + m.node.capacity() * 4 +
+                          m.vertex_corner.capacity() * 4 + m.vertex.capacity() * 4 + m.opposite.capacity() * 4) /
+      static_cast<double>(std::max<std::size_t>(1, m.position.size()));
+  // The mesh, freeing the corner table as it is copied out.
   Mesh out;
   out.origin = grid.origin();
+  m.opposite = {};
+  m.vertex_corner = {};
   out.vertices.reserve(m.position.size());
-  out.vertex_input_index.reserve(m.position.size());
-  for (std::size_t v = 0; v < m.position.size(); ++v) {
-    out.vertices.push_back(m.pos(static_cast<std::uint32_t>(v)));
-    out.vertex_input_index.push_back(m.node[v] < leaves ? grid.record(m.node[v]).index : kNoInputIndex);
-  }
+  for (std::size_t v = 0; v < m.position.size(); ++v) out.vertices.push_back(m.pos(static_cast<std::uint32_t>(v)));
+  m.position = {};
+  out.vertex_input_index.reserve(m.node.size());
+  for (const std::uint32_t n : m.node) out.vertex_input_index.push_back(n < leaves ? grid.record(n).index : kNoInputIndex);
+  m.node = {};
   out.triangles.reserve(m.triangles());
   for (std::size_t t = 0; t < m.triangles(); ++t) {
     out.triangles.push_back({m.vertex[3 * t], m.vertex[3 * t + 1], m.vertex[3 * t + 2]});
   }
-  const Stats& s = replayer.stats();
-  const std::uint64_t folds = count_fold_overs(m);
+  m.vertex = {};
   stage.count("vertices", static_cast<double>(out.vertices.size()));
   stage.count("triangles", static_cast<double>(out.triangles.size()));
   stage.count("splits", static_cast<double>(s.splits));
@@ -509,10 +515,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   stage.count("sector_misses", static_cast<double>(s.sector_misses));
   stage.count("fold_overs", static_cast<double>(folds));
   stage.count("missing_leaves", static_cast<double>(leaves - std::min<std::uint64_t>(leaves, out.vertices.size())));
-  stage.count("bytes_per_vertex",
-              static_cast<double>(m.position.capacity() * sizeof(replay::Float3) + m.node.capacity() * 4 +
-                                  m.vertex_corner.capacity() * 4 + m.vertex.capacity() * 4 + m.opposite.capacity() * 4) /
-                  static_cast<double>(std::max<std::size_t>(1, m.position.size())));
+  stage.count("bytes_per_vertex", bytes_per_vertex);
   return out;
 }
 

@@ -146,8 +146,12 @@ TEST(GridBricks, BricksPartitionTheRecordsAndContainTheirCells) {
       }
     }
     EXPECT_EQ(next, g.size());
-    if (max == 200) EXPECT_GT(bricks.size(), 40000u / 200 / 2);
-    if (max == g.size()) EXPECT_EQ(bricks.size(), 1u);
+    if (max == 200) {
+      EXPECT_GT(bricks.size(), 40000u / 200 / 2);
+    }
+    if (max == g.size()) {
+      EXPECT_EQ(bricks.size(), 1u);
+    }
   }
 }
 
@@ -268,7 +272,9 @@ TEST(GridClusters, TwoClustersAMillionUnitsApart) {
       // the neighbours come from the query's own cluster
       for (const std::size_t r : nn) EXPECT_LT(norm(g.position(g.record(r)) - query), 20.0);
     }
-    if (per_cell > 0) EXPECT_GT(g.cell_count(), 20000u / 16 / 4);
+    if (per_cell > 0) {
+      EXPECT_GT(g.cell_count(), 20000u / 16 / 4);
+    }
   }
 }
 
