@@ -1,7 +1,10 @@
 #include "replay/corner_mesh.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <tuple>
+
+#include "crust/morton.hpp"
 
 namespace crust::replay {
 
@@ -24,6 +27,53 @@ void CornerMesh::star(std::uint32_t v, std::vector<std::uint32_t>& out) const {
 Vec3 CornerMesh::triangle_normal(std::uint32_t t) const {
   const Vec3 a = pos(vertex[3 * t]), b = pos(vertex[3 * t + 1]), c = pos(vertex[3 * t + 2]);
   return cross(b - a, c - a);
+}
+
+void reorder_spatially(CornerMesh& m) {
+  const auto nv = static_cast<std::uint32_t>(m.position.size());
+  const auto nt = static_cast<std::uint32_t>(m.triangles());
+  Bounds b;
+  for (const Float3& p : m.position) b.extend({p.x, p.y, p.z});
+  // Vertices by Morton code.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) key[v] = {morton_code(m.pos(v), b), v};
+  std::sort(key.begin(), key.end());
+  std::vector<std::uint32_t> new_vertex(nv);
+  for (std::uint32_t i = 0; i < nv; ++i) new_vertex[key[i].second] = i;
+  {
+    std::vector<Float3> position(nv);
+    std::vector<std::uint32_t> node(nv);
+    for (std::uint32_t i = 0; i < nv; ++i) {
+      position[i] = m.position[key[i].second];
+      node[i] = m.node[key[i].second];
+    }
+    m.position = std::move(position);
+    m.node = std::move(node);
+  }
+  key = {};
+  for (std::uint32_t& v : m.vertex) v = new_vertex[v];
+  // Triangles by their smallest (new) vertex.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> order(nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    order[t] = {std::min({m.vertex[3 * t], m.vertex[3 * t + 1], m.vertex[3 * t + 2]}), t};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::uint32_t> new_triangle(nt);
+  for (std::uint32_t i = 0; i < nt; ++i) new_triangle[order[i].second] = i;
+  const auto corner = [&](std::uint32_t c) { return c == kNoCorner ? c : 3 * new_triangle[c / 3] + c % 3; };
+  std::vector<std::uint32_t> vertex(m.vertex.size()), opposite(m.opposite.size());
+  for (std::uint32_t i = 0; i < nt; ++i) {
+    const std::uint32_t t = order[i].second;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      vertex[3 * i + k] = m.vertex[3 * t + k];
+      opposite[3 * i + k] = corner(m.opposite[3 * t + k]);
+    }
+  }
+  std::vector<std::uint32_t> vertex_corner(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) vertex_corner[new_vertex[v]] = corner(m.vertex_corner[v]);
+  m.vertex = std::move(vertex);
+  m.opposite = std::move(opposite);
+  m.vertex_corner = std::move(vertex_corner);
 }
 
 CornerMesh build_corner_mesh(const Mesh& mesh) {

@@ -47,6 +47,11 @@ struct CornerMesh {
   Vec3 triangle_normal(std::uint32_t t) const;  // not normalised (twice the area)
 };
 
+/// Renumbers vertices along a Morton curve of their positions and triangles by their first
+/// vertex, so that neighbours sit close in memory (the replay appends vertices and triangles
+/// in creation order, which scatters them). Capacities are not kept: reserve again.
+void reorder_spatially(CornerMesh& m);
+
 /// Builds the corner table of a consistently oriented mesh; edges with more than two
 /// triangles or with clashing orientation are left unlinked (treated as boundaries).
 CornerMesh build_corner_mesh(const Mesh& mesh);

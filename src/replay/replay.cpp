@@ -458,17 +458,24 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
     m.position[v] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
   }
   const std::uint64_t leaves = decimation.leaves;
-  m.position.reserve(leaves);
-  m.node.reserve(leaves);
-  m.vertex_corner.reserve(leaves);
-  m.vertex.reserve(6 * leaves + 64);
-  m.opposite.reserve(6 * leaves + 64);
+  const auto reserve = [&] {  // the final sizes, so that the arrays never reallocate
+    m.position.reserve(leaves);
+    m.node.reserve(leaves);
+    m.vertex_corner.reserve(leaves);
+    m.vertex.reserve(6 * leaves + 64);
+    m.opposite.reserve(6 * leaves + 64);
+  };
+  reserve();
 
   Replayer replayer(m);
   for (std::size_t it = graph.iterations(); it-- > 0;) {
     const std::vector<Merge> merges = graph.read(it);
     if (merges.empty()) continue;
     const std::uint64_t first = merges.front().parent;  // an iteration's parents are consecutive
+    if (m.position.size() > (std::size_t{1} << 16)) {  // neighbours close in memory again
+      replay::reorder_spatially(m);
+      reserve();
+    }
     const auto vertices = static_cast<std::uint32_t>(m.position.size());  // this level's vertices
     for (std::uint32_t v = 0; v < vertices; ++v) {
       const std::uint64_t k = m.node[v] - first;  // wraps for earlier nodes

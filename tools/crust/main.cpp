@@ -27,6 +27,7 @@ struct ReconstructArgs {
   std::vector<std::string> overrides;
   int threads = -1;
   bool keep_workdir = false;
+  bool no_inspect = false;
 };
 
 crust::Config load_config(const ReconstructArgs& a) {
@@ -42,7 +43,7 @@ crust::Config load_config(const ReconstructArgs& a) {
 int run_reconstruct(const ReconstructArgs& a) {
   const crust::Config config = load_config(a);
   crust::Report report;
-  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty());
+  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty() && !a.no_inspect);
   if (!a.report.empty()) report.write_json(a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
                report.count("write", "triangles"), report.stage_table());
@@ -134,6 +135,8 @@ int main(int argc, char** argv) {
   reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
   reconstruct->add_option("--workdir", rec.workdir, "work directory for the grid (default: <output stem>.crust-work beside the output)");
   reconstruct->add_flag("--keep-workdir", rec.keep_workdir, "keep the work directory (removed at the end otherwise)");
+  reconstruct->add_flag("--no-inspect", rec.no_inspect,
+                        "leave crust inspect's figures out of the report (the mesh is then freed before it is encoded)");
 
   ReconstructArgs job;
   auto* run = app.add_subcommand("run", "run a job file: its inputs, output pattern and parameters");
