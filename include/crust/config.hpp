@@ -11,6 +11,7 @@
 #include "crust/decimate_params.hpp"
 #include "crust/grid_params.hpp"
 #include "crust/output_params.hpp"
+#include "crust/preprocess_params.hpp"
 #include "crust/repair_params.hpp"
 
 namespace crust {
@@ -34,6 +35,9 @@ struct Config {
   JobParams job;
   RunParams run;
   GridParams grid;
+  PreprocessParams preprocess;
+  OutlierParams outliers;
+  DenoiseParams denoise;
   DecimateParams decimate;
   CrustParams crust;
   RepairParams repair;

@@ -23,4 +23,13 @@ namespace crust {
 /// their reduced point was not in the mesh).
 Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report);
 
+struct FoldRepair {
+  std::uint64_t before = 0, after = 0, flips = 0;  // fold-overs before and after, edge flips made
+};
+
+/// Flips edges away from triangles that face against their neighbours (the replay's
+/// unfolding, on any mesh, e.g. after the denoised points moved back to the raw scan). The
+/// vertices do not move; only the triangles change.
+FoldRepair repair_fold_overs(Mesh& mesh);
+
 }  // namespace crust

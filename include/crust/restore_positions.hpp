@@ -8,8 +8,9 @@
 
 namespace crust {
 
-/// Sets every vertex with a vertex_input_index (other than kNoInputIndex) to the input record of that index (relative
-/// to mesh.origin). Returns the number of vertices set. Throws crust::Error (input) when an
+/// Sets every vertex with a vertex_input_index (other than kNoInputIndex) to the input record
+/// of that index. The mesh becomes absolute (origin 0): writers add the origin back, and
+/// (p - o) + o is not always p in floating point. Returns the number of vertices set. Throws crust::Error (input) when an
 /// index is not a finite record of the stream (the file changed during the run).
 std::size_t restore_input_positions(Mesh& mesh, PointStream& stream);
 

@@ -18,6 +18,7 @@
 #include "crust/memory.hpp"
 #include "crust/merge_graph.hpp"
 #include "crust/point_stream.hpp"
+#include "grid/level_file.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
 
@@ -27,11 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A point of the next level: absolute position and merge graph node.
-struct LevelPoint {
-  double x, y, z;
-  std::uint64_t node;
-};
+using grid::LevelPoint;
+using grid::level_scan;
 
 /// What one brick contributes to the next level.
 struct BrickOutput {
@@ -91,26 +89,6 @@ BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNod
     out.parent_positions.push_back(p);
   }
   return out;
-}
-
-/// Points of a level file (LevelPoint records) as a grid source.
-DiskGrid::Scan level_scan(const io::MappedFile& file) {
-  return [&file](const PointStream::Visitor& visit) {
-    const auto* pts = static_cast<const LevelPoint*>(file.data());
-    const std::size_t n = file.size() / sizeof(LevelPoint);
-    std::vector<Vec3> pos;
-    std::vector<std::uint64_t> ids;
-    for (std::size_t first = 0; first < n; first += PointStream::kBatchSize) {
-      const std::size_t count = std::min(PointStream::kBatchSize, n - first);
-      pos.resize(count);
-      ids.resize(count);
-      for (std::size_t i = 0; i < count; ++i) {
-        pos[i] = {pts[first + i].x, pts[first + i].y, pts[first + i].z};
-        ids[i] = pts[first + i].node;
-      }
-      visit(PointBatch{pos, ids});
-    }
-  };
 }
 
 void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {

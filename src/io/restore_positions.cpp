@@ -17,6 +17,10 @@ std::size_t restore_input_positions(Mesh& mesh, PointStream& stream) {
     if (mesh.vertex_input_index[v] != kNoInputIndex) wanted.emplace_back(mesh.vertex_input_index[v], static_cast<PointId>(v));
   }
   std::sort(wanted.begin(), wanted.end());
+  // Absolute coordinates with a zero origin: writers add the origin back, and (p - o) + o is
+  // not always p in floating point.
+  for (Vec3& v : mesh.vertices) v += mesh.origin;
+  mesh.origin = {0, 0, 0};
   std::size_t next = 0;
   stream.scan([&](const PointBatch& batch) {
     // Both sequences ascend: merge the batch's indices with the wanted ones.
@@ -27,7 +31,7 @@ std::size_t restore_input_positions(Mesh& mesh, PointStream& stream) {
       } else if (batch.input_index[i] > wanted[next].first) {
         break;  // not a finite record of this batch: reported below
       } else {
-        mesh.vertices[wanted[next].second] = batch.positions[i] - mesh.origin;
+        mesh.vertices[wanted[next].second] = batch.positions[i];
         ++next;  // several vertices never share an input point, but allow it
         if (next < wanted.size() && wanted[next].first == batch.input_index[i]) continue;
         ++i;

@@ -196,6 +196,33 @@ const std::vector<KeyDecl>& declarations() {
       size_key("grid.memory_budget", [](Config& c) -> std::uint64_t& { return c.grid.memory_budget; },
                "bound on private (anonymous) memory for buffers, the cell directory and per-brick working "
                "sets, e.g. \"2GiB\"; \"auto\" = half of the physical memory (mapped file pages not counted)"),
+      string_list_key("preprocess.order", [](Config& c) -> std::vector<std::string>& { return c.preprocess.order; },
+                      "the preprocessing steps in their order: \"outliers\", \"denoise\" (the thesis notes they may be "
+                      "swapped); a step runs when its method is not \"none\""),
+      enum_key<OutlierMethod>("outliers.method", [](Config& c) -> OutlierMethod& { return c.outliers.method; },
+               {{"none", OutlierMethod::none}, {"statistical", OutlierMethod::statistical},
+                {"radius", OutlierMethod::radius}},
+               "outlier removal: statistical (mean distance to the k nearest neighbours), radius (few neighbours "
+               "within a radius), or none"),
+      int_key("outliers.k", [](Config& c) -> std::size_t& { return c.outliers.k; }, 1, 1000,
+              "statistical: neighbours of the mean distance"),
+      real_key("outliers.std_ratio", [](Config& c) -> double& { return c.outliers.std_ratio; }, 0.0, 100.0,
+               "statistical: a point is an outlier above the mean + std_ratio standard deviations"),
+      real_key("outliers.radius", [](Config& c) -> double& { return c.outliers.radius; }, 0.0, 1e12,
+               "radius: the search radius; 0 = 3 x the mean nearest-neighbour distance"),
+      int_key("outliers.min_neighbours", [](Config& c) -> std::size_t& { return c.outliers.min_neighbours; }, 1, 1000,
+              "radius: a point with fewer neighbours within the radius is an outlier"),
+      enum_key<DenoiseMethod>("denoise.method", [](Config& c) -> DenoiseMethod& { return c.denoise.method; },
+               {{"none", DenoiseMethod::none}, {"laplace", DenoiseMethod::laplace}, {"normal", DenoiseMethod::normal}},
+               "point denoising: laplace (7.2.1), normal (7.2.2, PCA of the neighbours), or none"),
+      int_key("denoise.k", [](Config& c) -> std::size_t& { return c.denoise.k; }, 3, 1000,
+              "nearest neighbours of the denoising"),
+      int_key("denoise.iterations", [](Config& c) -> int& { return c.denoise.iterations; }, 0, 100,
+              "denoising iterations; 0 = the method's default (laplace 1, normal 2); more Laplace iterations "
+              "cluster the points (a warning says so)"),
+      bool_key("denoise.translate_back", [](Config& c) -> bool& { return c.denoise.translate_back; },
+               "after reconstruction and repair, move every vertex back to its input point (7.2.2), so the mesh "
+               "interpolates the raw scan"),
       bool_key("decimate.enabled", [](Config& c) -> bool& { return c.decimate.enabled; },
                "decimate (7.3) when the input has more points than decimate.target_points, or than the memory "
                "budget allows for the Delaunay/CRUST stages when that is 0"),

@@ -1,6 +1,7 @@
 // The reconstruction pipeline.
 #include "crust/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "crust/brick_iteration.hpp"
 #include "crust/crust_core.hpp"
 #include "crust/decimation.hpp"
+#include "crust/preprocess.hpp"
 #include "crust/replay.hpp"
 #include "crust/disk_grid.hpp"
 #include "crust/error.hpp"
@@ -139,6 +141,30 @@ std::uint64_t decimation_target(const Config& config, std::uint64_t points) {
   return target;
 }
 
+/// 7.2.2: every vertex back to its (raw, noisy) input point; triangles whose orientation
+/// flips are counted, fold-overs that appear are flipped away.
+void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
+  StageTimer stage(report, "translate_back");
+  const auto normals = [&] {
+    std::vector<Vec3> n(mesh.triangles.size());
+    for (std::size_t t = 0; t < n.size(); ++t) {
+      const Triangle& tr = mesh.triangles[t];
+      n[t] = cross(mesh.vertices[tr[1]] - mesh.vertices[tr[0]], mesh.vertices[tr[2]] - mesh.vertices[tr[0]]);
+    }
+    return n;
+  };
+  const std::vector<Vec3> before = normals();
+  stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
+  const std::vector<Vec3> after = normals();
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < before.size(); ++t) flipped += dot(before[t], after[t]) < 0 ? 1 : 0;
+  const FoldRepair repair = repair_fold_overs(mesh);
+  stage.count("flipped_triangles", static_cast<double>(flipped));
+  stage.count("fold_overs", static_cast<double>(repair.before));
+  stage.count("fold_overs_left", static_cast<double>(repair.after));
+  stage.count("repair_flips", static_cast<double>(repair.flips));
+}
+
 std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
   return config.run.workdir.empty() ? default_work_directory(output) : std::filesystem::path(config.run.workdir);
 }
@@ -197,7 +223,10 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
   Mesh mesh;
   {
-    const DiskGrid grid = grid_stage(stream, work.path(), config, report);
+    const DiskGrid input_grid = grid_stage(stream, work.path(), config, report);
+    const std::optional<DiskGrid> preprocessed =
+        preprocess(input_grid, work.path(), config, effective_threads(config), report);
+    const DiskGrid& grid = preprocessed ? *preprocessed : input_grid;
     const std::uint64_t target = decimation_target(config, grid.size());
     if (config.decimate.enabled && grid.size() > target) {
       DecimationResult reduced =
@@ -215,9 +244,14 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     }
   }
   PointCloud cloud;
-  {
+  const bool denoised = config.denoise.method != DenoiseMethod::none &&
+                        std::find(config.preprocess.order.begin(), config.preprocess.order.end(), "denoise") !=
+                            config.preprocess.order.end();
+  if (!denoised) {
     StageTimer stage(report, "exact");
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
+  } else if (config.denoise.translate_back) {
+    translate_back(mesh, stream, report);
   }
   {
     StageTimer stage(report, "write");  // counts: what was written (after decimation and replay)

@@ -83,8 +83,11 @@ CornerMesh build_corner_mesh(const Mesh& mesh) {
   m.opposite.assign(3 * nt, kNoCorner);
   m.vertex_corner.assign(mesh.vertices.size(), kNoCorner);
   m.position.resize(mesh.vertices.size());
+  Bounds b;  // float32 relative to the centre, whatever the mesh's origin
+  for (const Vec3& p : mesh.vertices) b.extend(p);
+  const Vec3 centre = b.empty() ? Vec3{} : b.centre();
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vec3& p = mesh.vertices[v];
+    const Vec3 p = mesh.vertices[v] - centre;
     m.position[v] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
   }
   // Half-edges (from, to, corner facing them), sorted to pair (a, b) with (b, a).

@@ -526,4 +526,18 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   return out;
 }
 
+FoldRepair repair_fold_overs(Mesh& mesh) {
+  CornerMesh m = replay::build_corner_mesh(mesh);
+  m.node.assign(mesh.vertices.size(), 0);
+  FoldRepair r;
+  r.before = count_fold_overs(m);
+  if (r.before == 0) return r;
+  Replayer replayer(m);
+  replayer.unfold_all();
+  r.after = count_fold_overs(m);
+  r.flips = replayer.stats().unfold_flips;
+  for (std::size_t t = 0; t < m.triangles(); ++t) mesh.triangles[t] = {m.vertex[3 * t], m.vertex[3 * t + 1], m.vertex[3 * t + 2]};
+  return r;
+}
+
 }  // namespace crust

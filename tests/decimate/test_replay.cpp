@@ -25,7 +25,7 @@
 namespace crust {
 namespace {
 
-std::size_t fold_overs(const Mesh& mesh);
+using test::count_fold_overs;
 
 struct Replayed {
   Mesh mesh;
@@ -43,29 +43,9 @@ Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target
   EXPECT_TRUE(check.ok) << check.problem;
   out.reduced = d.reduced.positions.size();
   const Mesh reduced = reconstruct_points(d.reduced, config, out.report, "reduced");
-  out.reduced_folds = fold_overs(reduced);
+  out.reduced_folds = count_fold_overs(reduced);
   out.mesh = replay_merges(reduced, d, grid, out.report);
   return out;
-}
-
-/// Triangles whose normal turns against the summed unit normals of their edge neighbours.
-std::size_t fold_overs(const Mesh& mesh) {
-  std::map<std::pair<PointId, PointId>, std::vector<std::size_t>> edge;
-  std::vector<Vec3> n(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Triangle& tr = mesh.triangles[t];
-    n[t] = normalized(cross(mesh.vertices[tr[1]] - mesh.vertices[tr[0]], mesh.vertices[tr[2]] - mesh.vertices[tr[0]]));
-    for (int k = 0; k < 3; ++k) edge[std::minmax(tr[k], tr[(k + 1) % 3])].push_back(t);
-  }
-  std::vector<Vec3> around(mesh.triangles.size(), Vec3{0, 0, 0});
-  for (const auto& [e, ts] : edge)
-    if (ts.size() == 2) {
-      around[ts[0]] += n[ts[1]];
-      around[ts[1]] += n[ts[0]];
-    }
-  std::size_t folds = 0;
-  for (std::size_t t = 0; t < n.size(); ++t) folds += dot(n[t], around[t]) < 0 ? 1 : 0;
-  return folds;
 }
 
 /// Every input point is exactly one vertex, within float32 precision of it.
@@ -92,7 +72,7 @@ TEST(Replay, SphereOf200kFrom10kIsAClosedGenus0SurfaceThroughEveryPoint) {
   const Topology t = analyze_topology(r.mesh);
   test::expect_closed_oriented_manifold(t, 2);
   EXPECT_EQ(t.genus(), 0);
-  EXPECT_EQ(fold_overs(r.mesh), 0u);
+  EXPECT_EQ(count_fold_overs(r.mesh), 0u);
   EXPECT_EQ(r.report.count("replay", "fold_overs"), 0.0);
   EXPECT_LE(r.report.count("replay", "bytes_per_vertex"), 72.0);
   // Every triangle stays close to the sphere (spacing ~0.005 here).
@@ -120,7 +100,7 @@ TEST(Replay, TorusKeepsGenusOne) {
   const Topology t = analyze_topology(r.mesh);
   test::expect_closed_oriented_manifold(t, 0);
   EXPECT_EQ(t.genus(), 1);
-  EXPECT_EQ(fold_overs(r.mesh), 0u);
+  EXPECT_EQ(count_fold_overs(r.mesh), 0u);
 }
 
 TEST(Replay, OpenTerrainKeepsItsSingleBoundaryLoop) {
@@ -132,7 +112,7 @@ TEST(Replay, OpenTerrainKeepsItsSingleBoundaryLoop) {
   test::expect_open_oriented_manifold(t, 1);
   // The reduced terrain's ragged boundary (after boundary filtering) keeps a few inverted
   // triangles through the replay: at most 1 in 10,000.
-  EXPECT_LE(fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
+  EXPECT_LE(count_fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
 }
 
 TEST(Replay, TheFileJobInterpolatesEveryInputPointExactly) {

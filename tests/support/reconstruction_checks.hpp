@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "crust/config.hpp"
 #include "crust/mesh_topology.hpp"
@@ -53,6 +54,26 @@ inline void expect_open_oriented_manifold(const Topology& t, std::size_t loops) 
       << "non-manifold edges " << t.nonmanifold_edges << ", vertices " << t.nonmanifold_vertices
       << ", inconsistent edges " << t.inconsistent_edges << ", duplicate triangles " << t.duplicate_triangles;
   EXPECT_EQ(t.components, 1u);
+}
+
+/// Triangles whose normal turns against the summed unit normals of their edge neighbours.
+inline std::size_t count_fold_overs(const Mesh& mesh) {
+  std::map<std::pair<PointId, PointId>, std::vector<std::size_t>> edge;
+  std::vector<Vec3> n(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Triangle& tr = mesh.triangles[t];
+    n[t] = normalized(cross(mesh.vertices[tr[1]] - mesh.vertices[tr[0]], mesh.vertices[tr[2]] - mesh.vertices[tr[0]]));
+    for (int k = 0; k < 3; ++k) edge[std::minmax(tr[k], tr[(k + 1) % 3])].push_back(t);
+  }
+  std::vector<Vec3> around(mesh.triangles.size(), Vec3{0, 0, 0});
+  for (const auto& [e, ts] : edge)
+    if (ts.size() == 2) {
+      around[ts[0]] += n[ts[1]];
+      around[ts[1]] += n[ts[0]];
+    }
+  std::size_t folds = 0;
+  for (std::size_t t = 0; t < n.size(); ++t) folds += dot(n[t], around[t]) < 0 ? 1 : 0;
+  return folds;
 }
 
 /// Largest distance of a triangle centroid (absolute coordinates) to the true surface.

@@ -1,0 +1,78 @@
+// Outlier removal: statistical (mean distance to the k nearest neighbours) or radius-based.
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "crust/preprocess.hpp"
+#include "preprocess/transform_grid.hpp"
+
+namespace crust {
+
+namespace {
+
+/// Mean distance of record r to its k nearest other records.
+double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k) {
+  const Vec3 q = g.position(g.record(r));
+  const std::vector<std::size_t> nn = g.knn(q, k + 1);
+  double sum = 0;
+  std::size_t n = 0;
+  for (const std::size_t s : nn) {
+    if (s == r) continue;
+    sum += norm(g.position(g.record(s)) - q);
+    ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace
+
+DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
+                         const GridParams& grid_params, int threads, Report& report) {
+  StageTimer stage(report, "outliers");
+  const std::size_t n = grid.size();
+  std::atomic<std::size_t> removed{0};
+  DiskGrid out = [&] {
+    if (params.method == OutlierMethod::statistical) {
+      // Pass 1: every point's mean neighbour distance (4 bytes per point), its mean and sigma.
+      std::vector<float> d(n);
+      pre::visit_grid(grid, grid_params, threads, (params.k + 1) * 24,
+                             [&](std::size_t r) { d[r] = static_cast<float>(mean_neighbour_distance(grid, r, params.k)); });
+      double sum = 0, sum2 = 0;
+      for (const float v : d) sum += v, sum2 += static_cast<double>(v) * v;
+      const double mean = n ? sum / static_cast<double>(n) : 0;
+      const double sigma = n ? std::sqrt(std::fmax(0.0, sum2 / static_cast<double>(n) - mean * mean)) : 0;
+      const double limit = mean + params.std_ratio * sigma;
+      stage.count("mean_distance", mean);
+      stage.count("sigma", sigma);
+      return pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
+        if (d[r] > limit) return ++removed, std::nullopt;
+        return grid.position(grid.record(r));
+      });
+    }
+    // Radius: the radius given, or 3 x the mean nearest-neighbour distance (from a sample).
+    double radius = params.radius;
+    if (!(radius > 0)) {
+      double sum = 0;
+      std::size_t count = 0;
+      const std::size_t stride = std::max<std::size_t>(1, n / 20000);
+      for (std::size_t r = 0; r < n; r += stride, ++count) sum += mean_neighbour_distance(grid, r, 1);
+      radius = count ? 3 * sum / static_cast<double>(count) : 0;
+    }
+    stage.count("radius", radius);
+    return pre::transform_grid(grid, dir, grid_params, threads, 64, [&](std::size_t r) -> std::optional<Vec3> {
+      const Vec3 q = grid.position(grid.record(r));
+      if (grid.radius_search(q, radius).size() < params.min_neighbours + 1) return ++removed, std::nullopt;
+      return q;
+    });
+  }();
+  stage.count("points_before", static_cast<double>(n));
+  stage.count("removed", static_cast<double>(removed.load()));
+  stage.count("points", static_cast<double>(out.size()));
+  spdlog::info("outliers: removed {} of {} points", removed.load(), n);
+  return out;
+}
+
+}  // namespace crust
