@@ -14,8 +14,8 @@ enum class DenoiseMethod { none, laplace, normal };
 struct OutlierParams {
   OutlierMethod method = OutlierMethod::none;
   std::size_t k = 8;              // statistical: neighbours of the mean distance
-  double std_ratio = 3.0;         // statistical: removed above mean + std_ratio * sigma
-  double radius = 0;              // radius: search radius; 0 = 3 x the mean neighbour distance
+  double std_ratio = 3.0;         // statistical: removed above mean + std_ratio * sigma (of the inliers)
+  double radius = 0;              // radius: search radius; 0 = 4 x the mean neighbour distance
   std::size_t min_neighbours = 4; // radius: removed with fewer neighbours within the radius
 };
 

@@ -1,6 +1,7 @@
 // Outlier removal: statistical (mean distance to the k nearest neighbours) or radius-based.
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <vector>
 
@@ -40,11 +41,25 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
       std::vector<float> d(n);
       pre::visit_grid(grid, grid_params, threads, (params.k + 1) * 24,
                              [&](std::size_t r) { d[r] = static_cast<float>(mean_neighbour_distance(grid, r, params.k)); });
-      double sum = 0, sum2 = 0;
-      for (const float v : d) sum += v, sum2 += static_cast<double>(v) * v;
-      const double mean = n ? sum / static_cast<double>(n) : 0;
-      const double sigma = n ? std::sqrt(std::fmax(0.0, sum2 / static_cast<double>(n) - mean * mean)) : 0;
-      const double limit = mean + params.std_ratio * sigma;
+      // The mean and sigma of the inliers: the outliers' own large distances would inflate
+      // sigma and hide the outliers close to the surface, so the statistics are recomputed
+      // over the points within the limit until it settles (sigma clipping, 5 rounds at most).
+      double limit = std::numeric_limits<double>::infinity(), mean = 0, sigma = 0;
+      for (int round = 0; round < 5; ++round) {
+        double sum = 0, sum2 = 0;
+        std::size_t count = 0;
+        for (const float v : d) {
+          if (v > limit) continue;
+          sum += v, sum2 += static_cast<double>(v) * v;
+          ++count;
+        }
+        if (count == 0) break;
+        mean = sum / static_cast<double>(count);
+        sigma = std::sqrt(std::fmax(0.0, sum2 / static_cast<double>(count) - mean * mean));
+        const double next = mean + params.std_ratio * sigma;
+        if (next == limit) break;
+        limit = next;
+      }
       stage.count("mean_distance", mean);
       stage.count("sigma", sigma);
       return pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
@@ -52,14 +67,14 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
         return grid.position(grid.record(r));
       });
     }
-    // Radius: the radius given, or 3 x the mean nearest-neighbour distance (from a sample).
+    // Radius: the radius given, or 4 x the mean nearest-neighbour distance (from a sample).
     double radius = params.radius;
     if (!(radius > 0)) {
       double sum = 0;
       std::size_t count = 0;
       const std::size_t stride = std::max<std::size_t>(1, n / 20000);
       for (std::size_t r = 0; r < n; r += stride, ++count) sum += mean_neighbour_distance(grid, r, 1);
-      radius = count ? 3 * sum / static_cast<double>(count) : 0;
+      radius = count ? 4 * sum / static_cast<double>(count) : 0;
     }
     stage.count("radius", radius);
     return pre::transform_grid(grid, dir, grid_params, threads, 64, [&](std::size_t r) -> std::optional<Vec3> {

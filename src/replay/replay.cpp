@@ -384,7 +384,7 @@ std::uint64_t count_fold_overs(const CornerMesh& m) {
 }
 
 void Replayer::unfold_all() {
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 8; ++pass) {
     bool any = false;
     for (std::uint32_t t = 0; t < m_.triangles(); ++t) {
       Vec3 around;

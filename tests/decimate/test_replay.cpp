@@ -126,13 +126,7 @@ TEST(Replay, TheFileJobInterpolatesEveryInputPointExactly) {
   EXPECT_GT(report.count("decimate", "iterations"), 2.0);
   const Mesh mesh = read_mesh(dir / "s.ply");
   ASSERT_EQ(mesh.vertices.size(), points.size());
-  std::vector<Vec3> got;
-  for (const Vec3& v : mesh.vertices) got.push_back(mesh.origin + v);
-  std::vector<Vec3> want = points;
-  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
-  std::sort(got.begin(), got.end(), less);
-  std::sort(want.begin(), want.end(), less);
-  EXPECT_EQ(got, want) << "the exact stage puts every vertex on its input point, bit for bit";
+  test::expect_file_vertices_are(dir / "s.ply", points);  // the exact stage, bit for bit
   test::expect_closed_oriented_manifold(analyze_topology(mesh), 2);
   EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"s.ply", "s.xyz"}));
 

@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <map>
+#include <filesystem>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "crust/config.hpp"
 #include "crust/mesh_topology.hpp"
 #include "crust/pipeline.hpp"
+#include "crust/point_io.hpp"
 #include "support/surfaces.hpp"
 
 namespace crust::test {
@@ -54,6 +57,16 @@ inline void expect_open_oriented_manifold(const Topology& t, std::size_t loops) 
       << "non-manifold edges " << t.nonmanifold_edges << ", vertices " << t.nonmanifold_vertices
       << ", inconsistent edges " << t.inconsistent_edges << ", duplicate triangles " << t.duplicate_triangles;
   EXPECT_EQ(t.components, 1u);
+}
+
+/// The vertices stored in a mesh file (read as points: read_mesh recentres) are exactly
+/// `points`, as a set, bit for bit.
+inline void expect_file_vertices_are(const std::filesystem::path& file, std::vector<Vec3> points) {
+  std::vector<Vec3> got = read_points(file).positions;
+  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  std::sort(got.begin(), got.end(), less);
+  std::sort(points.begin(), points.end(), less);
+  EXPECT_EQ(got, points) << file << ": the vertices are not exactly the input points";
 }
 
 /// Triangles whose normal turns against the summed unit normals of their edge neighbours.
