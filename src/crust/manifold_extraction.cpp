@@ -313,15 +313,19 @@ class Extractor {
         if (extend(t, j)) progress = true, drain();
       }
       if (progress) continue;
+      // Every pending edge that still cannot proceed may pinch now, one after another, each
+      // growth drained before the next (pinching one and retrying all the others strictly
+      // made this quadratic in the deferred edges: minutes on noisy scans). An edge whose
+      // front an earlier pinch has closed is skipped by extend().
+      deferred.clear();
       for (const auto& [t, j] : pending)
         if (extend(t, j, true)) {
           progress = true;
           ++stats.pinches;
           pinched.push_back(oriented[accepted.back()][2]);
           drain();
-          break;
         }
-      if (!progress) break;  // the strict round above has already re-deferred the others
+      if (!progress) break;
     }
     deferred.clear();
   }
