@@ -1,7 +1,10 @@
 // Config keys: declared once, TOML files, --set overrides, clear errors.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "crust/config.hpp"
 #include "crust/error.hpp"
@@ -122,6 +125,28 @@ TEST(ConfigMemoryBudget, SizesWithUnitsBytesAndAuto) {
   EXPECT_EQ(parse_byte_size("-1GiB"), std::nullopt);
   EXPECT_GT(resolve_memory_budget(0), 0u);
   EXPECT_EQ(resolve_memory_budget(12345), 12345u);
+}
+
+}  // namespace
+}  // namespace crust
+
+namespace crust {
+namespace {
+
+TEST(ConfigFiles, EveryShippedConfigLoadsAndDefaultsMatchTheGeneratedFile) {
+  const std::filesystem::path dir = std::filesystem::path(CRUST_SOURCE_DIR) / "configs";
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    Config c;
+    EXPECT_NO_THROW(load_config_file(entry.path(), c)) << entry.path();
+    ++files;
+  }
+  EXPECT_GE(files, 4u);
+  // configs/default.toml is `crust config --defaults` with a two-line preface.
+  std::ifstream in(dir / "default.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(defaults_as_toml()), std::string::npos) << "regenerate configs/default.toml";
 }
 
 }  // namespace
