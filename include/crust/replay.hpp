@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "crust/decimation.hpp"
 #include "crust/disk_grid.hpp"
@@ -29,7 +30,9 @@ struct FoldRepair {
 
 /// Flips edges away from triangles that face against their neighbours (the replay's
 /// unfolding, on any mesh, e.g. after the denoised points moved back to the raw scan). The
-/// vertices do not move; only the triangles change.
-FoldRepair repair_fold_overs(Mesh& mesh);
+/// vertices do not move; only the triangles change. With `reference_normals` (per vertex,
+/// e.g. of the surface before the vertices moved), triangles facing against those are
+/// flipped away first.
+FoldRepair repair_fold_overs(Mesh& mesh, const std::vector<Vec3>* reference_normals = nullptr);
 
 }  // namespace crust

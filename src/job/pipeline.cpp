@@ -154,11 +154,14 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
     return n;
   };
   const std::vector<Vec3> before = normals();
+  std::vector<Vec3> vertex_normals(mesh.vertices.size(), Vec3{0, 0, 0});  // of the denoised surface
+  for (std::size_t t = 0; t < before.size(); ++t)
+    for (const PointId v : mesh.triangles[t]) vertex_normals[v] += before[t];
   stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
   const std::vector<Vec3> after = normals();
   std::size_t flipped = 0;
   for (std::size_t t = 0; t < before.size(); ++t) flipped += dot(before[t], after[t]) < 0 ? 1 : 0;
-  const FoldRepair repair = repair_fold_overs(mesh);
+  const FoldRepair repair = repair_fold_overs(mesh, &vertex_normals);
   stage.count("flipped_triangles", static_cast<double>(flipped));
   stage.count("fold_overs", static_cast<double>(repair.before));
   stage.count("fold_overs_left", static_cast<double>(repair.after));

@@ -58,7 +58,7 @@ bool folded(const CornerMesh& m, std::uint32_t t, Vec3* around_out = nullptr) {
 
 class Replayer {
  public:
-  explicit Replayer(CornerMesh& m) : m_(m) {}
+  explicit Replayer(CornerMesh& m, const std::vector<Vec3>* reference = nullptr) : m_(m), reference_(reference) {}
 
   /// Vertex v (node p) becomes node a at pa; a new vertex for node b at pb.
   void split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32_t node_b, Vec3 pb);
@@ -91,7 +91,11 @@ class Replayer {
     if (o != kNoCorner) m_.opposite[o] = c;
   }
 
+  /// Folded: against the neighbours, or with reference vertex normals, against those.
+  bool bad(std::uint32_t t, Vec3* direction = nullptr) const;
+
   CornerMesh& m_;
+  const std::vector<Vec3>* reference_;  // per vertex, or null
   Stats stats_;
   std::vector<std::uint32_t> star_;
   std::vector<std::uint32_t> edge_star_;
@@ -383,12 +387,19 @@ std::uint64_t count_fold_overs(const CornerMesh& m) {
   return folds;
 }
 
+bool Replayer::bad(std::uint32_t t, Vec3* direction) const {
+  if (!reference_) return folded(m_, t, direction);
+  const Vec3 r = (*reference_)[m_.vertex[3 * t]] + (*reference_)[m_.vertex[3 * t + 1]] + (*reference_)[m_.vertex[3 * t + 2]];
+  if (direction) *direction = r;
+  return norm(r) > 0 && dot(m_.triangle_normal(t), r) <= 0;
+}
+
 void Replayer::unfold_all() {
   for (int pass = 0; pass < 8; ++pass) {
     bool any = false;
     for (std::uint32_t t = 0; t < m_.triangles(); ++t) {
       Vec3 around;
-      if (!folded(m_, t, &around)) continue;
+      if (!bad(t, &around)) continue;
       Plane2 plane;
       plane.n = normalized(around);
       bool fixed = false;
@@ -415,10 +426,10 @@ int Replayer::folds_near(std::uint32_t c) {
   int folds = 0;
   for (int i = 0; i < (pair[0] == pair[1] ? 1 : 2); ++i) {
     const std::uint32_t t = pair[i];
-    folds += folded(m_, t) ? 1 : 0;
+    folds += bad(t) ? 1 : 0;
     for (std::uint32_t k = 3 * t; k < 3 * t + 3; ++k) {
       const std::uint32_t n = m_.opposite[k];
-      if (n != kNoCorner && n / 3 != pair[0] && n / 3 != pair[1]) folds += folded(m_, n / 3) ? 1 : 0;
+      if (n != kNoCorner && n / 3 != pair[0] && n / 3 != pair[1]) folds += bad(n / 3) ? 1 : 0;
     }
   }
   return folds;
@@ -526,16 +537,21 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   return out;
 }
 
-FoldRepair repair_fold_overs(Mesh& mesh) {
+FoldRepair repair_fold_overs(Mesh& mesh, const std::vector<Vec3>* reference_normals) {
   CornerMesh m = replay::build_corner_mesh(mesh);
   m.node.assign(mesh.vertices.size(), 0);
   FoldRepair r;
   r.before = count_fold_overs(m);
   if (r.before == 0) return r;
+  if (reference_normals) {  // first against the reference, then against the neighbours
+    Replayer guided(m, reference_normals);
+    guided.unfold_all();
+    r.flips += guided.stats().unfold_flips;
+  }
   Replayer replayer(m);
   replayer.unfold_all();
   r.after = count_fold_overs(m);
-  r.flips = replayer.stats().unfold_flips;
+  r.flips += replayer.stats().unfold_flips;
   for (std::size_t t = 0; t < m.triangles(); ++t) mesh.triangles[t] = {m.vertex[3 * t], m.vertex[3 * t + 1], m.vertex[3 * t + 2]};
   return r;
 }
