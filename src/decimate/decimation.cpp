@@ -8,10 +8,6 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include "crust/brick_iteration.hpp"
 #include "crust/error.hpp"
@@ -138,48 +134,37 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
 
     // About 80 bytes per point of a brick in flight: neighbours, outputs.
     const BrickPlan plan = plan_bricks(budget / 4, 80, threads);
-    const std::vector<GridBrick> bricks = current->bricks(plan.max_points);
-    const std::size_t chunk = static_cast<std::size_t>(plan.concurrency) * 4;
-    std::vector<BrickOutput> outputs;
-    tbb::task_arena arena(plan.concurrency);
     std::vector<Merge> merges;
     std::vector<GraphNode> parents;
     std::vector<LevelPoint> points;
     std::uint64_t merged_pairs = 0;
     double nn_distance_sum = 0;
-    for (std::size_t c0 = 0; c0 < bricks.size(); c0 += chunk) {
-      const std::size_t c1 = std::min(bricks.size(), c0 + chunk);
-      outputs.assign(c1 - c0, {});
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const auto& range) {
-          for (std::size_t b = range.begin(); b != range.end(); ++b) {
-            outputs[b - c0] = decimate_brick(*current, bricks[b], node, origin0, first_level);
+    for_each_brick_in_order<BrickOutput>(
+        *current, plan, [&](const GridBrick& b) { return decimate_brick(*current, b, node, origin0, first_level); },
+        [&](std::span<BrickOutput> outputs) {
+          // In brick order: parents numbered, merges and nodes appended, the level written.
+          merges.clear();
+          parents.clear();
+          points.clear();
+          for (BrickOutput& o : outputs) {
+            nn_distance_sum += o.nn_distance_sum;
+            for (std::size_t m = 0; m < o.merges.size(); ++m) {
+              Merge merge = o.merges[m];
+              merge.parent = next_id + merges.size();
+              merges.push_back(merge);
+              parents.push_back(o.parents[m]);
+              const Vec3& p = o.parent_positions[m];
+              points.push_back({p.x, p.y, p.z, merge.parent});
+            }
+            points.insert(points.end(), o.carried.begin(), o.carried.end());
           }
-        }, tbb::simple_partitioner());
-      });
-      // In brick order: parents numbered, merges and nodes appended, the level written.
-      merges.clear();
-      parents.clear();
-      points.clear();
-      for (BrickOutput& o : outputs) {
-        nn_distance_sum += o.nn_distance_sum;
-        for (std::size_t m = 0; m < o.merges.size(); ++m) {
-          Merge merge = o.merges[m];
-          merge.parent = next_id + merges.size();
-          merges.push_back(merge);
-          parents.push_back(o.parents[m]);
-          const Vec3& p = o.parent_positions[m];
-          points.push_back({p.x, p.y, p.z, merge.parent});
-        }
-        points.insert(points.end(), o.carried.begin(), o.carried.end());
-      }
-      graph.append(merges);
-      nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
-      next_points.write_at(points.data(), points.size() * sizeof(LevelPoint), written * sizeof(LevelPoint));
-      written += points.size();
-      next_id += merges.size();
-      merged_pairs += merges.size();
-    }
+          graph.append(merges);
+          nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
+          next_points.write_at(points.data(), points.size() * sizeof(LevelPoint), written * sizeof(LevelPoint));
+          written += points.size();
+          next_id += merges.size();
+          merged_pairs += merges.size();
+        });
     graph.end_iteration();
     next_points.close();
     ++result.iterations;

@@ -4,10 +4,6 @@
 #include <system_error>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 #include "crust/brick_iteration.hpp"
 #include "crust/error.hpp"
@@ -29,29 +25,22 @@ DiskGrid transform_grid(const DiskGrid& grid, const fs::path& dir, const GridPar
   {
     io::PositionedFile out(level_file);
     const BrickPlan plan = plan_bricks(resolve_memory_budget(params.memory_budget) / 4, bytes_per_point + 32, threads);
-    const std::vector<GridBrick> bricks = grid.bricks(plan.max_points);
-    const std::size_t chunk = static_cast<std::size_t>(plan.concurrency) * 4;
-    std::vector<std::vector<grid::LevelPoint>> outputs;
-    tbb::task_arena arena(plan.concurrency);
     std::uint64_t written = 0;
-    for (std::size_t c0 = 0; c0 < bricks.size(); c0 += chunk) {
-      const std::size_t c1 = std::min(bricks.size(), c0 + chunk);
-      outputs.assign(c1 - c0, {});
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const auto& range) {
-          for (std::size_t b = range.begin(); b != range.end(); ++b) {
-            auto& o = outputs[b - c0];
-            for (std::size_t r = bricks[b].first; r < bricks[b].last; ++r) {
-              if (const std::optional<Vec3> p = step(r)) o.push_back({p->x, p->y, p->z, grid.record(r).index});
-            }
+    for_each_brick_in_order<std::vector<grid::LevelPoint>>(
+        grid, plan,
+        [&](const GridBrick& b) {
+          std::vector<grid::LevelPoint> kept;
+          for (std::size_t r = b.first; r < b.last; ++r) {
+            if (const std::optional<Vec3> p = step(r)) kept.push_back({p->x, p->y, p->z, grid.record(r).index});
           }
-        }, tbb::simple_partitioner());
-      });
-      for (const auto& o : outputs) {
-        out.write_at(o.data(), o.size() * sizeof(grid::LevelPoint), written * sizeof(grid::LevelPoint));
-        written += o.size();
-      }
-    }
+          return kept;
+        },
+        [&](std::span<std::vector<grid::LevelPoint>> outputs) {
+          for (const auto& o : outputs) {
+            out.write_at(o.data(), o.size() * sizeof(grid::LevelPoint), written * sizeof(grid::LevelPoint));
+            written += o.size();
+          }
+        });
     out.close();
   }
   GridParams same = params;
