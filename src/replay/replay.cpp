@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,11 +75,17 @@ class Replayer {
     std::uint32_t second = kNoCorner;  // and one on this boundary edge too (pb in the gap)
   };
   Plane2 tangent_plane(std::uint32_t v);
-  int inversions_if_moved(std::uint32_t v, const Plane2& plane, const Vec3& p);
+  int inversions_if_moved(const Plane2& plane, const Vec3& p);
   Location locate(std::uint32_t v, const Plane2& plane, const Vec3& pb);
   std::uint32_t grow_triangle(std::uint32_t e, std::uint32_t w);
-  std::uint32_t split_triangle(std::uint32_t c0, std::uint32_t w);
-  void legalize(std::uint32_t w, const Plane2& plane, std::uint32_t first_corner);
+  void split_triangle(std::uint32_t c0, std::uint32_t w);
+  void legalize(std::uint32_t w, const Plane2& plane);
+  /// The triangles (w, x, y) and (z, y, x) of the edge facing corner c (w at c, z across);
+  /// none at a boundary or when they do not match.
+  struct Quad {
+    std::uint32_t w, x, y, z;
+  };
+  std::optional<Quad> quad(std::uint32_t c) const;
   bool try_flip(std::uint32_t c, const Plane2& plane);
   bool force_flip(std::uint32_t c, const Plane2& plane);
   void flip(std::uint32_t c);
@@ -204,14 +211,12 @@ std::uint32_t Replayer::grow_triangle(std::uint32_t e, std::uint32_t w) {
   return n + 2;
 }
 
-/// Splits the triangle of corner c0 (at v) into three around the new vertex w; returns the
-/// corner at w of the first new triangle (the three are c2, a2, b2 in the code below).
-std::uint32_t Replayer::split_triangle(std::uint32_t c0, std::uint32_t w) {
-  const std::uint32_t t = c0 / 3;
-  const std::uint32_t c[3] = {3 * t + (c0 % 3), CornerMesh::next(c0), CornerMesh::prev(c0)};
+/// Splits the triangle of corner c0 (at v) into three around the new vertex w.
+void Replayer::split_triangle(std::uint32_t c0, std::uint32_t w) {
+  const std::uint32_t c[3] = {c0, CornerMesh::next(c0), CornerMesh::prev(c0)};
   const std::uint32_t v = m_.vertex[c[0]], x = m_.vertex[c[1]], y = m_.vertex[c[2]];
-  const std::uint32_t e0 = m_.opposite[c[0]], e1 = m_.opposite[c[1]], e2 = m_.opposite[c[2]];
-  (void)e2;  // (v, x) stays with the reused triangle
+  // Edge (v, x) stays with the reused triangle and keeps its link.
+  const std::uint32_t e0 = m_.opposite[c[0]], e1 = m_.opposite[c[1]];
   const auto a = static_cast<std::uint32_t>(m_.vertex.size());  // triangle (x, y, w)
   const std::uint32_t b = a + 3;                                 // triangle (y, v, w)
   m_.vertex.insert(m_.vertex.end(), {x, y, w, y, v, w});
@@ -224,8 +229,6 @@ std::uint32_t Replayer::split_triangle(std::uint32_t c0, std::uint32_t w) {
   link(b + 2, e1);      // edge (y, v)
   if (m_.vertex_corner[y] == c[2]) m_.vertex_corner[y] = a + 1;
   m_.vertex_corner[w] = c[2];
-  (void)v;
-  return c[2];
 }
 
 bool Replayer::has_edge(std::uint32_t a, std::uint32_t b) {
@@ -239,13 +242,18 @@ bool Replayer::has_edge(std::uint32_t a, std::uint32_t b) {
 /// Flips the edge facing corner c (at the new vertex w) when the other triangle's apex z
 /// lies in the circumcircle of (w, x, y) in the tangent plane, the quad is convex, the edge
 /// (w, z) does not exist yet, and both new triangles face the plane's normal.
-bool Replayer::try_flip(std::uint32_t c, const Plane2& plane) {
+std::optional<Replayer::Quad> Replayer::quad(std::uint32_t c) const {
   const std::uint32_t o = m_.opposite[c];
-  if (o == kNoCorner) return false;
-  const std::uint32_t c1 = CornerMesh::next(c), c2 = CornerMesh::prev(c);
-  const std::uint32_t o1 = CornerMesh::next(o), o2 = CornerMesh::prev(o);
-  const std::uint32_t w = m_.vertex[c], x = m_.vertex[c1], y = m_.vertex[c2], z = m_.vertex[o];
-  if (z == w || m_.vertex[o1] != y || m_.vertex[o2] != x) return false;
+  if (o == kNoCorner) return std::nullopt;
+  const Quad q{m_.vertex[c], m_.vertex[CornerMesh::next(c)], m_.vertex[CornerMesh::prev(c)], m_.vertex[o]};
+  if (q.z == q.w || m_.vertex[CornerMesh::next(o)] != q.y || m_.vertex[CornerMesh::prev(o)] != q.x) return std::nullopt;
+  return q;
+}
+
+bool Replayer::try_flip(std::uint32_t c, const Plane2& plane) {
+  const std::optional<Quad> q = quad(c);
+  if (!q) return false;
+  const auto [w, x, y, z] = *q;
   const auto pw = plane.at(m_.pos(w)), px = plane.at(m_.pos(x)), py = plane.at(m_.pos(y)), pz = plane.at(m_.pos(z));
   const bool sliver = orient(pw, px, py) <= 0;
   if (!sliver && incircle(pw, px, py, pz) <= 0) return false;
@@ -275,10 +283,9 @@ void Replayer::flip(std::uint32_t c) {
   if (m_.vertex_corner[y] == c2) m_.vertex_corner[y] = o1;
 }
 
-void Replayer::legalize(std::uint32_t w, const Plane2& plane, std::uint32_t first_corner) {
+void Replayer::legalize(std::uint32_t w, const Plane2& plane) {
   stack_.clear();
   m_.star(w, stack_);
-  (void)first_corner;
   for (std::size_t guard = 0; !stack_.empty() && guard < 256; ++guard) {
     const std::uint32_t c = stack_.back();
     stack_.pop_back();
@@ -293,7 +300,7 @@ void Replayer::legalize(std::uint32_t w, const Plane2& plane, std::uint32_t firs
 }
 
 /// Star triangles of v that would face backwards (in v's tangent plane) with v at p.
-int Replayer::inversions_if_moved(std::uint32_t v, const Plane2& plane, const Vec3& p) {
+int Replayer::inversions_if_moved(const Plane2& plane, const Vec3& p) {
   int bad = 0;
   const auto at = plane.at(p);
   for (const std::uint32_t c : star_) {
@@ -301,7 +308,6 @@ int Replayer::inversions_if_moved(std::uint32_t v, const Plane2& plane, const Ve
     const auto y = plane.at(m_.pos(m_.vertex[CornerMesh::prev(c)]));
     bad += orient(at, x, y) <= 0 ? 1 : 0;
   }
-  (void)v;
   return bad;
 }
 
@@ -311,7 +317,7 @@ void Replayer::split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32
   {
     const Plane2 before = tangent_plane(v);
     if (star_.empty()) return;
-    if (inversions_if_moved(v, before, pa) > 0 && inversions_if_moved(v, before, pb) == 0) {
+    if (inversions_if_moved(before, pa) > 0 && inversions_if_moved(before, pb) == 0) {
       std::swap(pa, pb);
       std::swap(node_a, node_b);
       ++stats_.swapped_children;
@@ -326,21 +332,19 @@ void Replayer::split(std::uint32_t v, std::uint32_t node_a, Vec3 pa, std::uint32
   m_.position.push_back({static_cast<float>(pb.x), static_cast<float>(pb.y), static_cast<float>(pb.z)});
   m_.node.push_back(node_b);
   m_.vertex_corner.push_back(kNoCorner);
-  std::uint32_t cw = kNoCorner;
   if (!at.boundary) {
-    cw = split_triangle(at.corner, w);
+    split_triangle(at.corner, w);
   } else {
-    cw = grow_triangle(at.corner, w);
+    const std::uint32_t first = grow_triangle(at.corner, w);  // its corner at w
     if (at.second != kNoCorner) {
       // Two triangles meeting at v: (u2, v, w) then (v, u1, w), sharing the edge (v, w).
-      const std::uint32_t first = cw;  // corner at w of (u2, v, w)
       grow_triangle(at.second, w);
       link(CornerMesh::next(first), static_cast<std::uint32_t>(m_.vertex.size()) - 2);
     }
   }
   Plane2 at_w = plane;
   at_w.o = pb;
-  legalize(w, at_w, cw);
+  legalize(w, at_w);
   unfold(w, at_w);
   unfold(v, at_w);
   ++stats_.splits;
@@ -366,12 +370,9 @@ void Replayer::unfold(std::uint32_t u, const Plane2& plane) {
 /// Flips the edge facing corner c when both new triangles face the plane's normal and the new
 /// edge does not exist yet.
 bool Replayer::force_flip(std::uint32_t c, const Plane2& plane) {
-  const std::uint32_t o = m_.opposite[c];
-  if (o == kNoCorner) return false;
-  const std::uint32_t c1 = CornerMesh::next(c), c2 = CornerMesh::prev(c);
-  const std::uint32_t o1 = CornerMesh::next(o), o2 = CornerMesh::prev(o);
-  const std::uint32_t w = m_.vertex[c], x = m_.vertex[c1], y = m_.vertex[c2], z = m_.vertex[o];
-  if (z == w || m_.vertex[o1] != y || m_.vertex[o2] != x) return false;
+  const std::optional<Quad> q = quad(c);
+  if (!q) return false;
+  const auto [w, x, y, z] = *q;
   const Vec3 n1 = cross(m_.pos(x) - m_.pos(w), m_.pos(z) - m_.pos(w));
   const Vec3 n2 = cross(m_.pos(y) - m_.pos(z), m_.pos(w) - m_.pos(z));
   if (dot(n1, plane.n) <= 0 || dot(n2, plane.n) <= 0 || has_edge(w, z)) return false;
@@ -436,10 +437,8 @@ int Replayer::folds_near(std::uint32_t c) {
 }
 
 bool Replayer::flip_if_fewer_folds(std::uint32_t c) {
-  const std::uint32_t o = m_.opposite[c];
-  if (o == kNoCorner) return false;
-  const std::uint32_t w = m_.vertex[c], z = m_.vertex[o];
-  if (z == w || has_edge(w, z)) return false;
+  const std::optional<Quad> q = quad(c);
+  if (!q || has_edge(q->w, q->z)) return false;
   const int before = folds_near(c);
   flip(c);  // the new edge faces next(c) now
   if (folds_near(CornerMesh::next(c)) < before) {
