@@ -1,7 +1,6 @@
 // The reconstruction pipeline.
 #include "crust/pipeline.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <vector>
@@ -247,9 +246,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     }
   }
   PointCloud cloud;
-  const bool denoised = config.denoise.method != DenoiseMethod::none &&
-                        std::find(config.preprocess.order.begin(), config.preprocess.order.end(), "denoise") !=
-                            config.preprocess.order.end();
+  const bool denoised = report.stage("denoise") != nullptr;  // what preprocess() ran
   if (!denoised) {
     StageTimer stage(report, "exact");
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
