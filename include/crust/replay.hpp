@@ -17,12 +17,22 @@
 
 namespace crust {
 
+/// How the replay runs in parallel: regions of consecutive vertices along a Morton curve,
+/// each replayed by one task; splits that reach outside their region are retried in regions
+/// 8 and 64 times bigger, then sequentially. Internal tuning, not a config key: the result
+/// depends on these (the regions), never on the number of threads.
+struct ReplayParams {
+  std::uint32_t cell_vertices = 16384;          // vertices per region in the first round
+  std::uint32_t parallel_min_vertices = 65536;  // levels with fewer vertices run sequentially
+};
+
 /// `reduced`: the reconstruction of the decimated points, vertex_input_index = merge graph
 /// node of each vertex. Returns the mesh of the original points: vertex_input_index = file
 /// index (through `grid`, the first grid), positions relative to grid.origin(). Adds the
 /// stage "replay" (splits, flips, sector misses, fold-overs left, leaves missing because
-/// their reduced point was not in the mesh).
-Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report);
+/// their reduced point was not in the mesh, splits retried and done sequentially).
+Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report,
+                   const ReplayParams& params = {});
 
 struct FoldRepair {
   std::uint64_t before = 0, after = 0, flips = 0;  // fold-overs before and after, edge flips made

@@ -214,6 +214,8 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect) {
   PrivateMemorySampler sampler;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,  // every stage, not only the core
+                            static_cast<std::size_t>(effective_threads(config)));
   report.input = input.string();
   report.output = output.string();
   if (!is_supported_mesh_format(output))

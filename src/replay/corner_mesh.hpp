@@ -1,25 +1,32 @@
-// Internal: the mesh during the replay, as a corner table in flat arrays (about 64 bytes per
-// vertex): for corner c of triangle c / 3, vertex[c] and opposite[c], the corner across the
-// edge facing c (kNone on a boundary); one corner per vertex; positions as float32 relative
-// to an origin. Triangles keep the orientation they were given.
+// Internal: the mesh during the replay, as a corner table in flat arrays (56 bytes per vertex
+// when the positions are the merge graph's): for corner c of triangle c / 3, vertex[c] and
+// opposite[c], the corner across the edge facing c (kNoCorner on a boundary); one corner per
+// vertex; positions as float32 relative to an origin, either per vertex or, during the replay,
+// those of each vertex's merge graph node (nodes.bin, mapped). Triangles keep the orientation
+// they were given. Slots can be holes (preassigned, unused): a vertex with node kNoNode, a
+// triangle with vertex kNoVertex; reorder_spatially drops them.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "crust/merge_graph.hpp"
 #include "crust/types.hpp"
 
 namespace crust::replay {
 
 inline constexpr std::uint32_t kNoCorner = 0xffffffffu;
+inline constexpr std::uint32_t kNoVertex = 0xffffffffu;  // a hole in the triangle slots
+inline constexpr std::uint32_t kNoNode = 0xffffffffu;    // a hole in the vertex slots
 
 struct Float3 {
   float x, y, z;
 };
 
 struct CornerMesh {
-  std::vector<Float3> position;            // per vertex
+  std::vector<Float3> position;            // per vertex, unless `nodes` is set
+  const GraphNode* nodes = nullptr;        // else the position of vertex v is nodes[node[v]]
   std::vector<std::uint32_t> node;         // per vertex: the merge graph node it stands for
   std::vector<std::uint32_t> vertex_corner;  // per vertex: one of its corners
   std::vector<std::uint32_t> vertex;       // per corner
@@ -27,8 +34,16 @@ struct CornerMesh {
 
   static std::uint32_t next(std::uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
   static std::uint32_t prev(std::uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
+  std::size_t vertices() const { return node.size(); }
   std::size_t triangles() const { return vertex.size() / 3; }
-  Vec3 pos(std::uint32_t v) const { return {position[v].x, position[v].y, position[v].z}; }
+  bool hole(std::uint32_t t) const { return vertex[3 * t] == kNoVertex; }
+  Vec3 pos(std::uint32_t v) const {
+    if (nodes) {
+      const GraphNode& g = nodes[node[v]];
+      return {g.x, g.y, g.z};
+    }
+    return {position[v].x, position[v].y, position[v].z};
+  }
 
   /// The corner at the same vertex in the next triangle across the edge (v, vertex[next(c)]),
   /// or kNoCorner at a boundary.
@@ -47,12 +62,22 @@ struct CornerMesh {
   Vec3 triangle_normal(std::uint32_t t) const;  // not normalised (twice the area)
 };
 
-/// Renumbers vertices along a Morton curve of their positions and triangles by their first
-/// vertex, so that neighbours sit close in memory (the replay appends vertices and triangles
-/// in creation order, which scatters them). Capacities are not kept: reserve again.
-void reorder_spatially(CornerMesh& m);
+/// Renumbers vertices along a Morton curve of their positions and triangles by their smallest
+/// vertex, so that neighbours sit close in memory (the replay creates vertices and triangles
+/// in merge order, which scatters them), and drops the holes. The new arrays are reserved for
+/// `vertex_capacity` vertices and `triangle_capacity` triangles. Returns, per vertex i > 0,
+/// the Morton level at which it starts a new cell (cells of side 2^(level - 1) grid units; 0:
+/// the same code as vertex i - 1), for morton_cells.
+std::vector<std::uint8_t> reorder_spatially(CornerMesh& m, std::size_t vertex_capacity = 0, std::size_t triangle_capacity = 0);
 
-/// Builds the corner table of a consistently oriented mesh; edges with more than two
+/// Morton cells of the mesh reorder_spatially left, from the levels it returned: each cell
+/// is a contiguous range of vertices. Returns, for `levels` nested levels (each 8 times
+/// coarser than the one before), the first vertex of every cell and, last, the vertex count;
+/// the finest level has about `cell_vertices` vertices per cell (at least 1 cell).
+std::vector<std::vector<std::uint32_t>> morton_cells(const std::vector<std::uint8_t>& cell_levels,
+                                                     std::uint32_t cell_vertices, int levels);
+
+/// Builds the corner table of a consistently oriented mesh (node 0 for every vertex); edges with more than two
 /// triangles or with clashing orientation are left unlinked (treated as boundaries).
 CornerMesh build_corner_mesh(const Mesh& mesh);
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include "crust/decimation.hpp"
 #include "crust/disk_grid.hpp"
 #include "crust/inspect.hpp"
@@ -34,7 +36,8 @@ struct Replayed {
   std::size_t reduced_folds = 0;  // fold-overs of the reduced reconstruction
 };
 
-Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target, const test::TempDir& dir) {
+Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target, const test::TempDir& dir,
+                             const ReplayParams& params = {}) {
   Replayed out;
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
   const Config config;
@@ -44,7 +47,7 @@ Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target
   out.reduced = d.reduced.positions.size();
   const Mesh reduced = reconstruct_points(d.reduced, config, out.report, "reduced");
   out.reduced_folds = count_fold_overs(reduced);
-  out.mesh = replay_merges(reduced, d, grid, out.report);
+  out.mesh = replay_merges(reduced, d, grid, out.report, params);
   return out;
 }
 
@@ -74,7 +77,7 @@ TEST(Replay, SphereOf200kFrom10kIsAClosedGenus0SurfaceThroughEveryPoint) {
   EXPECT_EQ(t.genus(), 0);
   EXPECT_EQ(count_fold_overs(r.mesh), 0u);
   EXPECT_EQ(r.report.count("replay", "fold_overs"), 0.0);
-  EXPECT_LE(r.report.count("replay", "bytes_per_vertex"), 72.0);
+  EXPECT_LE(r.report.count("replay", "bytes_per_vertex"), 64.0);
   // Every triangle stays close to the sphere (spacing ~0.005 here).
   EXPECT_LT(test::worst_centroid_distance(r.mesh, [](const Vec3& p) { return test::distance_to_sphere(p, {}, 1.0); }),
             2e-3);
@@ -113,6 +116,58 @@ TEST(Replay, OpenTerrainKeepsItsSingleBoundaryLoop) {
   // The reduced terrain's ragged boundary (after boundary filtering) keeps a few inverted
   // triangles through the replay: at most 1 in 10,000.
   EXPECT_LE(count_fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
+}
+
+// Small regions, so that every level runs in parallel and many splits reach outside their
+// region (retried in bigger ones, then sequentially).
+constexpr ReplayParams kSmallRegions{.cell_vertices = 256, .parallel_min_vertices = 0};
+
+TEST(Replay, InParallelRegionsTheSphereIsClosedAndTheSameOnOneOrTwoThreads) {
+  test::TempDir dir("replay_parallel");
+  const std::vector<Vec3> points = test::sphere_uniform(100000, 1.0, {}, 17);
+  const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
+  const Config config;
+  Report report;
+  const DecimationResult d = decimate(grid, dir.path(), 5000, config.decimate, config.grid, 2, report);
+  const Mesh reduced = reconstruct_points(d.reduced, config, report, "reduced");
+  std::vector<Mesh> meshes;
+  for (const int threads : {1, 2}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    Report r;
+    meshes.push_back(replay_merges(reduced, d, grid, r, kSmallRegions));
+    EXPECT_GT(r.count("replay", "splits_retried"), 0.0) << "the regions are small: some splits reach outside";
+    EXPECT_LT(r.count("replay", "splits_sequential"), r.count("replay", "splits_retried"));
+    EXPECT_LE(r.count("replay", "bytes_per_vertex"), 64.0);
+  }
+  expect_every_point_a_vertex(meshes[0], points, 2.0);
+  const Topology t = analyze_topology(meshes[0]);
+  test::expect_closed_oriented_manifold(t, 2);
+  EXPECT_EQ(t.genus(), 0);
+  EXPECT_EQ(count_fold_overs(meshes[0]), 0u);
+  // The result depends on the regions only: the same mesh, vertex for vertex.
+  EXPECT_EQ(meshes[0].vertex_input_index, meshes[1].vertex_input_index);
+  EXPECT_TRUE(meshes[0].triangles == meshes[1].triangles);
+}
+
+TEST(Replay, InParallelRegionsTheTorusAndTheTerrainKeepTheirTopology) {
+  {
+    test::TempDir dir("replay_parallel_torus");
+    const std::vector<Vec3> points = test::torus(60000, 2.0, 0.7, 6);
+    const Replayed r = decimate_and_replay(points, 5000, dir, kSmallRegions);
+    expect_every_point_a_vertex(r.mesh, points, 5.4);
+    const Topology t = analyze_topology(r.mesh);
+    test::expect_closed_oriented_manifold(t, 0);
+    EXPECT_EQ(t.genus(), 1);
+    EXPECT_EQ(count_fold_overs(r.mesh), 0u);
+  }
+  {
+    test::TempDir dir("replay_parallel_terrain");
+    const std::vector<Vec3> points = test::terrain(60000, 3);
+    const Replayed r = decimate_and_replay(points, 4000, dir, kSmallRegions);
+    expect_every_point_a_vertex(r.mesh, points, 2.5);
+    test::expect_open_oriented_manifold(analyze_topology(r.mesh), 1);
+    EXPECT_LE(count_fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
+  }
 }
 
 TEST(Replay, TheFileJobInterpolatesEveryInputPointExactly) {
