@@ -30,6 +30,7 @@ struct HoleFillingStats {
   std::size_t partly_filled = 0;     // not closed: no valid ear remained (maybe none was added)
   std::size_t left_open = 0;         // larger than max_hole_edges (boundaries: shape improvement only)
   std::size_t triangles_added = 0;
+  std::size_t patch_filled = 0;      // of the filled: closed by re-triangulating the patch around
 };
 
 /// Fills holes of up to params.max_hole_edges edges in place (counted both as edges and as

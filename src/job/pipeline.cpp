@@ -14,6 +14,7 @@
 #include "crust/decimation.hpp"
 #include "crust/preprocess.hpp"
 #include "crust/replay.hpp"
+#include "mesh/patch_retriangulation.hpp"
 #include "crust/disk_grid.hpp"
 #include "crust/error.hpp"
 #include "crust/inspect.hpp"
@@ -161,9 +162,13 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   std::size_t flipped = 0;
   for (std::size_t t = 0; t < before.size(); ++t) flipped += dot(before[t], after[t]) < 0 ? 1 : 0;
   const FoldRepair repair = repair_fold_overs(mesh, &vertex_normals);
+  // What flips cannot mend (a vertex moved beyond its neighbours): the patch around is
+  // re-triangulated in the plane of the denoised surface.
+  const std::size_t left = repair.after > 0 ? unfold_by_patches(mesh.vertices, mesh.triangles, &vertex_normals) : 0;
   stage.count("flipped_triangles", static_cast<double>(flipped));
   stage.count("fold_overs", static_cast<double>(repair.before));
-  stage.count("fold_overs_left", static_cast<double>(repair.after));
+  stage.count("fold_overs_after_flips", static_cast<double>(repair.after));
+  stage.count("fold_overs_left", static_cast<double>(left));
   stage.count("repair_flips", static_cast<double>(repair.flips));
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "crust/hole_filling.hpp"
+#include "mesh/patch_retriangulation.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
 
@@ -196,6 +197,48 @@ double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<
   return *quartile > 0 ? perimeter / *quartile : 0;
 }
 
+/// Holes that ear cutting left open (at a sharp corner both diagonals of the last quad may
+/// exist already): the triangles around such a hole, 1 to 3 rings, are re-triangulated
+/// together with it in the plane of their summed normals.
+void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                      std::vector<Triangle>& triangles, std::size_t max_edges, HoleFillingStats& stats) {
+  VertexTriangles vt = vertex_triangles(triangles, points.size());
+  for (const detail::TracedLoop& loop : detail::trace_loops(points, normals, triangles, vt)) {
+    if (loop.vertices.size() > max_edges ||
+        length_in_local_edges(points, triangles, vt, loop.vertices) > static_cast<double>(max_edges)) {
+      continue;
+    }
+    std::vector<FaceId> patch;
+    for (const PointId v : loop.vertices) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
+    for (int rings = 1; rings <= 3; ++rings) {
+      std::sort(patch.begin(), patch.end());
+      patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+      Vec3 normal{0, 0, 0};
+      for (const FaceId f : patch) normal += detail::triangle_normal(points[triangles[f][0]], points[triangles[f][1]], points[triangles[f][2]]);
+      const std::optional<std::vector<Triangle>> r = retriangulate_patch(points, triangles, vt, patch, normal);
+      if (r && r->size() > patch.size()) {
+        for (std::size_t i = 0; i < r->size(); ++i) {
+          if (i < patch.size()) {
+            triangles[patch[i]] = (*r)[i];
+          } else {
+            triangles.push_back((*r)[i]);
+          }
+        }
+        stats.triangles_added += r->size() - patch.size();
+        --stats.partly_filled;
+        ++stats.filled;
+        ++stats.patch_filled;
+        vt = vertex_triangles(triangles, points.size());
+        break;
+      }
+      const std::size_t before = patch.size();  // one ring more
+      for (std::size_t i = 0; i < before; ++i) {
+        for (const PointId v : triangles[patch[i]]) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
+      }
+    }
+  }
+}
+
 // With `improve_boundaries` (9.3 proper), loops are holes when both their edge count and
 // their length in local edges are at most max_edges, and the other loops get the shape
 // improvement; without (9.1's triangle holes), only the edge count decides and other loops
@@ -222,6 +265,7 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     stats.triangles_added += cut.triangles_added;
     if (hole) ++(cut.closed ? stats.filled : stats.partly_filled);
   }
+  if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, stats);
   return stats;
 }
 

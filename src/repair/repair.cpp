@@ -39,6 +39,7 @@ void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats&
   stage.count(p + "holes", static_cast<double>(h.holes));
   stage.count(p + "filled", static_cast<double>(h.filled));
   stage.count(p + "partly_filled", static_cast<double>(h.partly_filled));
+  stage.count(p + "patch_filled", static_cast<double>(h.patch_filled));
   stage.count(p + "left_open", static_cast<double>(h.left_open));
   stage.count(p + "triangles_added", static_cast<double>(h.triangles_added));
 }

@@ -108,13 +108,11 @@ TEST(NormalDenoising, TranslatedBackTheMeshGoesThroughTheNoisyPoints) {
   const double flipped = report.count("translate_back", "flipped_triangles");
   EXPECT_GE(flipped, 0.0);
   EXPECT_LT(flipped, 0.01 * static_cast<double>(mesh.triangles.size())) << "very few flip when moved back";
-  // Moving 20k vertices back by 20% of their spacing folds 172 triangles; the repair flips all
-  // but a few away (measured: 4 left of 40k triangles; the issue asks for none: open).
-  const double folds = report.count("translate_back", "fold_overs");
-  const double left = report.count("translate_back", "fold_overs_left");
-  EXPECT_EQ(static_cast<double>(test::count_fold_overs(mesh)), left);
-  EXPECT_LE(left, 0.05 * folds);
-  EXPECT_LE(left, 3e-4 * static_cast<double>(mesh.triangles.size()));
+  // Moving 20k vertices back by 20% of their spacing folds 172 triangles; flips mend most,
+  // re-triangulated patches the rest.
+  EXPECT_GT(report.count("translate_back", "fold_overs"), report.count("translate_back", "fold_overs_after_flips"));
+  EXPECT_EQ(report.count("translate_back", "fold_overs_left"), 0.0);
+  EXPECT_EQ(test::count_fold_overs(mesh), 0u);
 }
 
 TEST(LaplaceDenoising, ShrinkageIsSmallAndMoreIterationsClusterWithAWarning) {
@@ -185,13 +183,11 @@ TEST(TranslateBack, ACubeWithSharpEdgesGoesThroughItsOriginalPoints) {
   Report report;
   const Mesh mesh = denoised_and_translated_back(cube, dir, report);
   EXPECT_EQ(mesh.vertices.size(), cube.size());
-  // One oriented piece; the issue asks for a closed one, which the reconstruction of the
-  // denoised cube does not give yet (one hole of 4 edges at a corner, measured; 2 holes
-  // without denoising): open.
-  const Topology t = analyze_topology(mesh);
-  EXPECT_EQ(t.nonmanifold_edges + t.inconsistent_edges + t.duplicate_triangles, 0u);
-  EXPECT_EQ(t.components, 1u);
-  EXPECT_LE(t.boundary_edges, 8u);
+  // A closed oriented manifold of genus 0 (the hole ear cutting leaves at a corner, where
+  // both diagonals of its last quad exist, is closed by re-triangulating the patch around).
+  test::expect_closed_oriented_manifold(analyze_topology(mesh), 2);
+  EXPECT_EQ(report.count("translate_back", "fold_overs_left"), 0.0);
+  EXPECT_EQ(test::count_fold_overs(mesh), 0u);
   for (const Vec3& v : mesh.vertices) {  // every vertex on the cube's surface, as sampled
     const Vec3 p = mesh.origin + v;
     EXPECT_NEAR(std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}), 1.0, 1e-12);

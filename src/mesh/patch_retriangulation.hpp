@@ -1,0 +1,44 @@
+// Internal: re-triangulating a patch of a mesh in a plane. Where vertices moved (translation
+// back, thesis 7.2.2) or a hole sits where ear cutting cannot close it (a sharp corner), the
+// triangles around are replaced by the constrained Delaunay triangulation (CGAL, exact
+// predicates) of the patch's vertices projected onto a plane, bounded by the patch's outer
+// loop: a triangulation with every vertex kept and every triangle facing the plane's normal.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "crust/types.hpp"
+#include "crust/vertex_triangles.hpp"
+
+namespace crust {
+
+/// The triangles within `rings` vertex rings of triangle t (rings = 1: those sharing a vertex
+/// with t), sorted.
+std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, const VertexTriangles& vt, FaceId t,
+                                     int rings);
+
+/// The new triangles of `patch` (indices into `triangles`, a consistently oriented mesh with
+/// its vertex rows `vt`), or nothing when the patch cannot be re-triangulated in the plane
+/// with normal `normal`: its boundary (the edges shared with the rest of the mesh) must be
+/// one loop that projects onto a simple polygon turning counter-clockwise about the normal,
+/// with every other patch vertex inside and no two vertices on one point. Holes of the mesh
+/// inside the patch are filled. Every vertex inside the loop has all its triangles in the
+/// patch, and no new edge exists in the mesh outside the patch, so the result replaces the
+/// patch without a non-manifold edge.
+std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>& points,
+                                                         const std::vector<Triangle>& triangles,
+                                                         const VertexTriangles& vt, const std::vector<FaceId>& patch,
+                                                         const Vec3& normal);
+
+/// Triangles whose normal turns against the summed unit normals of their edge neighbours.
+std::vector<FaceId> folded_triangles(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                     const VertexTriangles& vt);
+
+/// Replaces folded triangles by re-triangulated patches around them (1 to 3 rings), in the
+/// plane of the summed `plane_normals` of the patch's vertices (e.g. of the surface before
+/// the vertices moved; null: the patch's area-weighted normal). Returns the fold-overs left.
+std::size_t unfold_by_patches(const std::vector<Vec3>& points, std::vector<Triangle>& triangles,
+                              const std::vector<Vec3>* plane_normals);
+
+}  // namespace crust
