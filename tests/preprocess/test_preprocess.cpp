@@ -142,6 +142,14 @@ TEST(LaplaceDenoising, ShrinkageIsSmallAndMoreIterationsClusterWithAWarning) {
   const double shrink = 1 - mean_radius(grid_points(once));
   EXPECT_GT(shrink, 0.0) << "Laplace moves points to the inside of a convex surface";
   EXPECT_LT(shrink, 0.005) << "k = 20 on 20k points: the centroid lies within a fraction of the spacing";
+  {  // no two points land on one spot (they would be merged and lose their vertex)
+    std::vector<Vec3> moved = grid_points(once);
+    std::sort(moved.begin(), moved.end(), [](const Vec3& a, const Vec3& b) {
+      return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+    });
+    EXPECT_EQ(std::adjacent_find(moved.begin(), moved.end(), [](const Vec3& a, const Vec3& b) { return a == b; }),
+              moved.end());
+  }
 
   DenoiseParams three = one;
   three.iterations = 3;
