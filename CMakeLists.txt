@@ -63,6 +63,13 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(crust PRIVATE CLI11::CLI11)
 endif()
 
+# --- the peers of the comparison (tools/compare/run) ---------------------------
+option(CRUST_BUILD_COMPARE "Build the CGAL peer runners of tools/compare" ON)
+if(CRUST_BUILD_COMPARE)
+  include(CGAL_Eigen3_support)
+  add_subdirectory(tools/compare)
+endif()
+
 # --- tests -------------------------------------------------------------------
 if(CRUST_BUILD_TESTS)
   enable_testing()

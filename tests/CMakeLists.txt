@@ -13,4 +13,8 @@ target_compile_definitions(crust_tests PRIVATE
   CRUST_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   CRUST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(crust_tests crust)
+if(CRUST_BUILD_COMPARE)  # the peer runners of tools/compare, tested in tests/compare
+  target_compile_definitions(crust_tests PRIVATE CRUST_COMPARE_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(crust_tests compare_afsr compare_scale_space compare_poisson)
+endif()
 gtest_discover_tests(crust_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -26,10 +26,15 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+  return run_program(CRUST_CLI_PATH, args, cwd);
+}
+
+CliResult run_program(const std::filesystem::path& program, const std::vector<std::string>& args,
+                      const std::filesystem::path& cwd) {
   const TempDir capture("cli-capture");
   std::string command;
   if (!cwd.empty()) command.append("cd ").append(shell_quote(cwd.string())).append(" && ");
-  command += shell_quote(CRUST_CLI_PATH);
+  command += shell_quote(program.string());
   for (const auto& a : args) command.append(1, ' ').append(shell_quote(a));
   command.append(" </dev/null >").append(shell_quote((capture / "stdout").string()));
   command.append(" 2>").append(shell_quote((capture / "stderr").string()));

@@ -17,6 +17,9 @@ struct CliResult {
 /// when given. Stdout and stderr go to files in a private TempDir, so the directories the
 /// test inspects see nothing but what the CLI itself writes.
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
+/// The same for any program (e.g. the peer runners of tools/compare).
+CliResult run_program(const std::filesystem::path& program, const std::vector<std::string>& args,
+                      const std::filesystem::path& cwd = {});
 
 /// The whole content of a file (empty when it cannot be read).
 std::string read_text(const std::filesystem::path& path);

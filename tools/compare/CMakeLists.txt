@@ -1,0 +1,10 @@
+# The peers of tools/compare/run: small runners around CGAL's reconstructors, reading the
+# same point files as crust (its readers) and writing PLY (its writer).
+foreach(peer afsr scale_space poisson)
+  add_executable(compare_${peer} ${peer}.cpp)
+  target_link_libraries(compare_${peer} PRIVATE crust_core CGAL::CGAL Eigen3::Eigen)
+  if(TARGET CGAL::Eigen3_support)
+    target_link_libraries(compare_${peer} PRIVATE CGAL::Eigen3_support)
+  endif()
+  set_target_properties(compare_${peer} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
