@@ -15,22 +15,6 @@
 
 namespace crust::replay {
 
-void CornerMesh::star(std::uint32_t v, std::vector<std::uint32_t>& out) const {
-  out.clear();
-  const std::uint32_t start = vertex_corner[v];
-  if (start == kNoCorner) return;
-  std::uint32_t c = start;
-  do {
-    out.push_back(c);
-    c = swing(c);
-  } while (c != kNoCorner && c != start && out.size() < 4096);
-  if (c == start) return;
-  // Open fan: prepend the corners the other way round.
-  std::vector<std::uint32_t> back;
-  for (c = swing_back(start); c != kNoCorner && back.size() < 4096; c = swing_back(c)) back.push_back(c);
-  out.insert(out.begin(), back.rbegin(), back.rend());
-}
-
 Vec3 CornerMesh::triangle_normal(std::uint32_t t) const {
   const Vec3 a = pos(vertex[3 * t]), b = pos(vertex[3 * t + 1]), c = pos(vertex[3 * t + 2]);
   return cross(b - a, c - a);

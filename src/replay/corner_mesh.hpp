@@ -56,9 +56,6 @@ struct CornerMesh {
     const std::uint32_t o = opposite[next(c)];
     return o == kNoCorner ? kNoCorner : next(o);
   }
-  /// The corners of vertex v, in swing order (a boundary vertex: from one boundary edge to
-  /// the other).
-  void star(std::uint32_t v, std::vector<std::uint32_t>& out) const;
   Vec3 triangle_normal(std::uint32_t t) const;  // not normalised (twice the area)
 };
 

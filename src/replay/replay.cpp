@@ -95,47 +95,41 @@ class IterationReplay {
   }
   /// Every cell's splits in parallel, each confined to its cell.
   std::vector<PendingSplit> first_round(const std::vector<std::uint32_t>& starts) {
-    const std::size_t cells = starts.size() - 1;
-    std::vector<std::vector<PendingSplit>> deferred(cells);
-    std::vector<SplitStats> stats(cells);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const Region cell{starts[i], starts[i + 1], n_ + rank_[i], n_ + rank_[i + 1]};
-        VertexSplitter s(m_);
-        for (std::uint32_t v = cell.lo, k = rank_[i]; v < cell.hi; ++v) {
-          if (!merge_of(v)) continue;
-          if (!split(s, {v, k}, &cell)) deferred[i].push_back({v, k});
-          ++k;
-        }
-        stats[i] = s.stats();
+    return in_cells(starts, [&](const Region& cell, VertexSplitter& s, std::vector<PendingSplit>& deferred) {
+      for (std::uint32_t v = cell.lo, k = cell.new_lo - n_; v < cell.hi; ++v) {
+        if (!merge_of(v)) continue;
+        if (!split(s, {v, k}, &cell)) deferred.push_back({v, k});
+        ++k;
       }
     });
-    return gather(deferred, stats);
   }
   /// The splits that reached outside their cell, again in parallel in bigger cells.
   std::vector<PendingSplit> retry(const std::vector<std::uint32_t>& starts, const std::vector<PendingSplit>& pending) {
+    return in_cells(starts, [&](const Region& cell, VertexSplitter& s, std::vector<PendingSplit>& deferred) {
+      const auto by_vertex = [](const PendingSplit& p, std::uint32_t v) { return p.v < v; };
+      const auto begin = std::lower_bound(pending.begin(), pending.end(), cell.lo, by_vertex);
+      const auto end = std::lower_bound(begin, pending.end(), cell.hi, by_vertex);
+      for (auto p = begin; p != end; ++p) {
+        if (!split(s, *p, &cell)) deferred.push_back(*p);
+      }
+    });
+  }
+  /// Runs `cell_splits(region, splitter, deferred)` for every cell in parallel; returns the
+  /// deferred splits in cell order and adds up the statistics.
+  template <class CellSplits>
+  std::vector<PendingSplit> in_cells(const std::vector<std::uint32_t>& starts, const CellSplits& cell_splits) {
     const std::size_t cells = starts.size() - 1;
     std::vector<std::vector<PendingSplit>> deferred(cells);
     std::vector<SplitStats> stats(cells);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const auto by_vertex = [](const PendingSplit& p, std::uint32_t v) { return p.v < v; };
-        const auto begin = std::lower_bound(pending.begin(), pending.end(), starts[i], by_vertex);
-        const auto end = std::lower_bound(begin, pending.end(), starts[i + 1], by_vertex);
-        if (begin == end) continue;
-        const Region cell = region(starts[i], starts[i + 1]);
         VertexSplitter s(m_);
-        for (auto p = begin; p != end; ++p) {
-          if (!split(s, *p, &cell)) deferred[i].push_back(*p);
-        }
+        cell_splits(region(starts[i], starts[i + 1]), s, deferred[i]);
         stats[i] = s.stats();
       }
     });
-    return gather(deferred, stats);
-  }
-  std::vector<PendingSplit> gather(const std::vector<std::vector<PendingSplit>>& deferred, const std::vector<SplitStats>& stats) {
     std::vector<PendingSplit> out;
-    for (std::size_t i = 0; i < deferred.size(); ++i) {
+    for (std::size_t i = 0; i < cells; ++i) {
       out.insert(out.end(), deferred[i].begin(), deferred[i].end());
       stats_ += stats[i];
     }

@@ -89,22 +89,16 @@ void VertexSplitter::star(std::uint32_t v, std::vector<std::uint32_t>& out) cons
   const std::uint32_t start = m_.vertex_corner[v];
   if (start == kNoCorner) return;
   need(start / 3);
-  std::uint32_t c = start;
-  do {
+  for (std::uint32_t c = start; out.size() < 4096;) {
     out.push_back(c);
-    const std::uint32_t o = m_.opposite[CornerMesh::prev(c)];
-    if (o == kNoCorner) break;
-    c = CornerMesh::prev(o);
+    c = m_.swing(c);  // reads the links of a checked triangle only
+    if (c == kNoCorner) break;
     if (c == start) return;
     need(c / 3);
-  } while (out.size() < 4096);
+  }
   // Open fan: prepend the corners the other way round.
   std::size_t back = 0;
-  for (c = start; out.size() < 8192;) {
-    const std::uint32_t o = m_.opposite[CornerMesh::next(c)];
-    if (o == kNoCorner) break;
-    c = CornerMesh::next(o);
-    if (c == start) break;
+  for (std::uint32_t c = m_.swing_back(start); c != kNoCorner && c != start && out.size() < 8192; c = m_.swing_back(c)) {
     need(c / 3);
     out.push_back(c);
     ++back;
