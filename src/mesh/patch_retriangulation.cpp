@@ -37,8 +37,36 @@ bool has_half_edge(const Triangle& t, PointId a, PointId b) {
   return false;
 }
 
+/// Whether a triangle outside the (sorted) patch has the edge (a, b).
+bool edge_outside_patch(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+                        const std::vector<FaceId>& patch, PointId a, PointId b) {
+  for (const FaceId g : vt.of(a)) {
+    if (!std::binary_search(patch.begin(), patch.end(), g) && contains(triangles[g], b)) return true;
+  }
+  return false;
+}
+
 Vec3 triangle_normal_of(const std::vector<Vec3>& p, const Triangle& t) {
   return cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
+}
+
+/// Whether triangle t faces against the summed unit normals of its edge neighbours, found
+/// among `candidates(a)` for each of its vertices a.
+template <class Candidates>
+bool folded_among(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, FaceId t,
+                  const Candidates& candidates) {
+  const Triangle& tr = triangles[t];
+  Vec3 around{0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const PointId a = tr[k], b = tr[(k + 1) % 3];
+    for (const FaceId g : candidates(a)) {
+      if (g != t && contains(triangles[g], a) && contains(triangles[g], b)) {
+        const Vec3 ng = triangle_normal_of(points, triangles[g]);
+        if (norm(ng) > 0) around += normalized(ng);
+      }
+    }
+  }
+  return dot(triangle_normal_of(points, tr), around) < 0;
 }
 
 /// Triangles inside the constrained loop: odd nesting level, counted from the infinite face.
@@ -70,18 +98,27 @@ void mark_nesting(Cdt& cdt) {
 
 }  // namespace
 
+std::vector<FaceId> triangles_at(const VertexTriangles& vt, std::vector<PointId> vertices) {
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::vector<FaceId> patch;
+  for (const PointId v : vertices) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
+  std::sort(patch.begin(), patch.end());
+  patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+  return patch;
+}
+
+std::vector<FaceId> grow_patch(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+                               const std::vector<FaceId>& patch) {
+  std::vector<PointId> vertices;
+  for (const FaceId f : patch) vertices.insert(vertices.end(), triangles[f].begin(), triangles[f].end());
+  return triangles_at(vt, std::move(vertices));
+}
+
 std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, const VertexTriangles& vt, FaceId t,
                                      int rings) {
   std::vector<FaceId> patch{t};
-  for (int r = 0; r < rings; ++r) {
-    std::vector<PointId> vertices;
-    for (const FaceId f : patch) vertices.insert(vertices.end(), triangles[f].begin(), triangles[f].end());
-    std::sort(vertices.begin(), vertices.end());
-    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    for (const PointId v : vertices) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
-    std::sort(patch.begin(), patch.end());
-    patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
-  }
+  for (int r = 0; r < rings; ++r) patch = grow_patch(triangles, vt, patch);
   return patch;
 }
 
@@ -168,9 +205,7 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
       const PointId a = t[k], b = t[(k + 1) % 3];
       if (!outer_next.contains(a) || !outer_next.contains(b)) continue;
       if (outer_next.at(a) == b || outer_next.at(b) == a) continue;
-      for (const FaceId g : vt.of(a)) {
-        if (!in_patch(g) && contains(triangles[g], b)) return std::nullopt;
-      }
+      if (edge_outside_patch(triangles, vt, patch, a, b)) return std::nullopt;
     }
   }
   return out;
@@ -180,18 +215,7 @@ std::vector<FaceId> folded_triangles(const std::vector<Vec3>& points, const std:
                                      const VertexTriangles& vt) {
   std::vector<FaceId> folded;
   for (FaceId t = 0; t < triangles.size(); ++t) {
-    const Triangle& tr = triangles[t];
-    Vec3 around{0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      const PointId a = tr[k], b = tr[(k + 1) % 3];
-      for (const FaceId g : vt.of(a)) {
-        if (g != t && contains(triangles[g], b)) {
-          const Vec3 ng = triangle_normal_of(points, triangles[g]);
-          if (norm(ng) > 0) around += normalized(ng);
-        }
-      }
-    }
-    if (dot(triangle_normal_of(points, tr), around) < 0) folded.push_back(t);
+    if (folded_among(points, triangles, t, [&](PointId a) { return vt.of(a); })) folded.push_back(t);
   }
   return folded;
 }
@@ -204,24 +228,14 @@ std::size_t folds_among(const std::vector<Vec3>& points, const std::vector<Trian
                         const VertexTriangles& vt, const std::vector<FaceId>& patch, const std::vector<FaceId>& region) {
   std::size_t folds = 0;
   std::vector<FaceId> near;
-  for (const FaceId t : region) {
-    const Triangle& tr = triangles[t];
-    Vec3 around{0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      const PointId a = tr[k], b = tr[(k + 1) % 3];
-      near.assign(vt.of(a).begin(), vt.of(a).end());
-      near.insert(near.end(), patch.begin(), patch.end());
-      std::sort(near.begin(), near.end());
-      near.erase(std::unique(near.begin(), near.end()), near.end());
-      for (const FaceId g : near) {
-        if (g != t && contains(triangles[g], a) && contains(triangles[g], b)) {
-          const Vec3 ng = triangle_normal_of(points, triangles[g]);
-          if (norm(ng) > 0) around += normalized(ng);
-        }
-      }
-    }
-    folds += dot(triangle_normal_of(points, tr), around) < 0 ? 1 : 0;
-  }
+  const auto candidates = [&](PointId a) -> const std::vector<FaceId>& {
+    near.assign(vt.of(a).begin(), vt.of(a).end());
+    near.insert(near.end(), patch.begin(), patch.end());
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    return near;
+  };
+  for (const FaceId t : region) folds += folded_among(points, triangles, t, candidates) ? 1 : 0;
   return folds;
 }
 
@@ -231,10 +245,7 @@ bool edge_exists(const std::vector<Triangle>& triangles, const VertexTriangles& 
   for (const FaceId g : patch) {
     if (contains(triangles[g], a) && contains(triangles[g], b)) return true;
   }
-  for (const FaceId g : vt.of(a)) {
-    if (!std::binary_search(patch.begin(), patch.end(), g) && contains(triangles[g], b)) return true;
-  }
-  return false;
+  return edge_outside_patch(triangles, vt, patch, a, b);
 }
 
 /// Flips edges inside the patch while a flip leaves fewer folded triangles in `region`.

@@ -13,6 +13,11 @@
 
 namespace crust {
 
+/// The triangles with a vertex among `vertices`, sorted.
+std::vector<FaceId> triangles_at(const VertexTriangles& vt, std::vector<PointId> vertices);
+/// The patch and every triangle sharing a vertex with it (one vertex ring more), sorted.
+std::vector<FaceId> grow_patch(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+                               const std::vector<FaceId>& patch);
 /// The triangles within `rings` vertex rings of triangle t (rings = 1: those sharing a vertex
 /// with t), sorted.
 std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, const VertexTriangles& vt, FaceId t,

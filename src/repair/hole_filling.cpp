@@ -197,6 +197,13 @@ double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<
   return *quartile > 0 ? perimeter / *quartile : 0;
 }
 
+/// A loop of at most max_edges edges and, `by_length`, at most max_edges local edges long.
+bool is_hole(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+             const std::vector<PointId>& loop, std::size_t max_edges, bool by_length) {
+  return loop.size() <= max_edges &&
+         (!by_length || length_in_local_edges(points, triangles, vt, loop) <= static_cast<double>(max_edges));
+}
+
 /// Holes that ear cutting left open (at a sharp corner both diagonals of the last quad may
 /// exist already): the triangles around such a hole, 1 to 3 rings, are re-triangulated
 /// together with it in the plane of their summed normals.
@@ -204,15 +211,9 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
                       std::vector<Triangle>& triangles, std::size_t max_edges, HoleFillingStats& stats) {
   VertexTriangles vt = vertex_triangles(triangles, points.size());
   for (const detail::TracedLoop& loop : detail::trace_loops(points, normals, triangles, vt)) {
-    if (loop.vertices.size() > max_edges ||
-        length_in_local_edges(points, triangles, vt, loop.vertices) > static_cast<double>(max_edges)) {
-      continue;
-    }
-    std::vector<FaceId> patch;
-    for (const PointId v : loop.vertices) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
-    for (int rings = 1; rings <= 3; ++rings) {
-      std::sort(patch.begin(), patch.end());
-      patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+    if (!is_hole(points, triangles, vt, loop.vertices, max_edges, true)) continue;
+    std::vector<FaceId> patch = triangles_at(vt, loop.vertices);
+    for (int rings = 1; rings <= 3; ++rings, patch = grow_patch(triangles, vt, patch)) {
       Vec3 normal{0, 0, 0};
       for (const FaceId f : patch) normal += detail::triangle_normal(points[triangles[f][0]], points[triangles[f][1]], points[triangles[f][2]]);
       const std::optional<std::vector<Triangle>> r = retriangulate_patch(points, triangles, vt, patch, normal);
@@ -230,10 +231,6 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
         ++stats.patch_filled;
         vt = vertex_triangles(triangles, points.size());
         break;
-      }
-      const std::size_t before = patch.size();  // one ring more
-      for (std::size_t i = 0; i < before; ++i) {
-        for (const PointId v : triangles[patch[i]]) patch.insert(patch.end(), vt.of(v).begin(), vt.of(v).end());
       }
     }
   }
@@ -253,9 +250,8 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   HoleFillingStats stats;
   stats.holes = loops.size();
   for (const detail::TracedLoop& loop : loops) {
-    const bool hole = loop.vertices.size() <= max_edges &&
-                      (!improve_boundaries ||  // the triangle holes of 9.1 are filled whatever their size
-                       length_in_local_edges(points, triangles, vt, loop.vertices) <= static_cast<double>(max_edges));
+    // The triangle holes of 9.1 (no improve_boundaries) are holes whatever their length.
+    const bool hole = is_hole(points, triangles, vt, loop.vertices, max_edges, improve_boundaries);
     if (!hole) {
       ++stats.left_open;
       if (!improve_boundaries) continue;
