@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "crust/error.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_sources.hpp"
@@ -41,6 +43,16 @@ class ElementReader {
   void read_faces(const PlyPlan& plan, std::vector<Triangle>& out);
   void read_fixed_vertices(const PlyPlan& plan, PointSink& out);
   void skip_element(const PlyElement& e);
+  /// After the last element: lines that follow in an ASCII file are ignored, with a warning
+  /// (the header's count may be too small).
+  void warn_trailing(const PlyElement& last) const {
+    if constexpr (!Source::kBinary) {
+      if (!src_.rest_is_blank()) {
+        spdlog::warn("{}: the lines after {} are ignored: the header declares {} {} and they end there",
+                     file_, src_.where(), last.count, plural(last));
+      }
+    }
+  }
 
  private:
   [[noreturn]] void truncated(const PlyElement& e, std::uint64_t k) const {
@@ -81,6 +93,7 @@ void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out) {
   std::vector<int> role(e.properties.size(), -1);
   for (int c = 0; c < 3; ++c) role[static_cast<std::size_t>(plan.xyz[c])] = c;
   for (std::uint64_t k = 0; k < e.count; ++k) {
+    if (!src_.begin_record(e)) truncated(e, k);
     std::array<double, 3> c{};
     for (std::size_t i = 0; i < role.size(); ++i) {
       const PlyProperty& p = e.properties[i];
@@ -88,6 +101,7 @@ void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out) {
                                    : skip_property(p);
       if (!ok) truncated(e, k);
     }
+    src_.end_record();
     out.add({c[0], c[1], c[2]});
   }
 }
@@ -118,11 +132,13 @@ void ElementReader<Source>::read_faces(const PlyPlan& plan, std::vector<Triangle
   const auto list = static_cast<std::size_t>(plan.face_list);
   out.reserve(std::min<std::uint64_t>(e.count, src_.remaining() / 4));
   for (std::uint64_t k = 0; k < e.count; ++k) {
+    if (!src_.begin_record(e)) truncated(e, k);
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
       const bool ok = i == list ? read_polygon(e.properties[i], plan.vertex->count, k)
                                 : skip_property(e.properties[i]);
       if (!ok) truncated(e, k);
     }
+    src_.end_record();
     fan_triangulate(polygon_, out);
   }
 }
@@ -160,9 +176,11 @@ void ElementReader<Source>::skip_element(const PlyElement& e) {
     }
   }
   for (std::uint64_t k = 0; k < e.count; ++k) {
+    if (!src_.begin_record(e)) truncated(e, k);
     for (const PlyProperty& p : e.properties) {
       if (!skip_property(p)) truncated(e, k);
     }
+    src_.end_record();
   }
 }
 
@@ -201,7 +219,7 @@ void read_elements(const std::string& file, const PlyHeader& header, const PlyPl
   bool vertices_done = false;
   bool faces_done = plan.face == nullptr;
   for (const PlyElement& e : header.elements) {
-    if (vertices_done && faces_done) break;  // nothing wanted follows
+    if (vertices_done && faces_done) return;  // nothing wanted follows
     if (&e == plan.vertex) {
       reader.read_vertices(plan, vertices);
       vertices_done = true;
@@ -212,6 +230,7 @@ void read_elements(const std::string& file, const PlyHeader& header, const PlyPl
       reader.skip_element(e);
     }
   }
+  reader.warn_trailing(header.elements.back());
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 //   bool skip(PlyType, uint64_t n)   skips n scalars; false at the end of the data
 //   uint64_t skip_records(size, n)   (binary only) skips up to n fixed-size records
 //   std::string where()              the current position, for messages
-// and, binary only, take(n) / decode(p, type) for records of fixed size.
+//   bool begin_record(const PlyElement&)  before each record; false at the end of the data
+//   void end_record()                after each record
+// and, binary only, take(n) / decode(p, type) for records of fixed size. An ASCII record is
+// one line: its values must be exactly those the header's properties declare.
 #pragma once
 
 #include <algorithm>
@@ -55,6 +58,8 @@ class BinarySource {
   }
   std::size_t remaining() const { return data_.size() - pos_; }
   std::string where() const { return "byte offset " + std::to_string(pos_); }
+  bool begin_record(const PlyElement&) { return true; }
+  void end_record() {}
 
   /// The next `n` bytes (and steps over them), or nullptr when fewer are left.
   const char* take(std::size_t n) {
@@ -102,6 +107,24 @@ class AsciiSource {
   AsciiSource(const std::string& file, std::string_view body, std::size_t header_lines)
       : file_(file), size_(body.size()), lines_(body, header_lines + 1), fields_({}, kWhitespace) {}
 
+  /// The next non-blank line holds the next record of `e` (an element without properties
+  /// takes no line). False at the end of the data.
+  bool begin_record(const PlyElement& e) {
+    element_ = &e;
+    taken_ = 0;
+    if (e.properties.empty()) return true;
+    do {
+      if (!lines_.next(line_)) return false;
+      fields_ = Fields(line_, kWhitespace);
+    } while (fields_.count() == 0);
+    return true;
+  }
+  /// Values left on the line are an error.
+  void end_record() {
+    std::string_view extra;
+    if (fields_.next(extra)) wrong_count(true);
+  }
+
   /// A float property gives the float nearest to the text, as the binary encodings would.
   bool value(PlyType type, double& v) {
     std::string_view token;
@@ -124,21 +147,45 @@ class AsciiSource {
   }
   std::size_t remaining() const { return size_; }  // an upper bound is enough
   std::string where() const { return "line " + std::to_string(lines_.line_number()); }
+  bool rest_is_blank() const { return lines_.rest_is_blank(); }
 
  private:
+  /// The record's next value. A line that ends early is the truncation of the file when it
+  /// is the last line and has no line end, a wrong number of values otherwise.
   bool next(std::string_view& token) {
-    while (!fields_.next(token)) {
-      std::string_view line;
-      if (!lines_.next(line)) return false;
-      fields_ = Fields(line, kWhitespace);
+    if (fields_.next(token)) {
+      ++taken_;
+      return true;
     }
-    return true;
+    if (!lines_.terminated()) return false;
+    wrong_count(false);
+  }
+  /// "line 57: 4 values, the header declares 3 properties per vertex".
+  [[noreturn]] void wrong_count(bool too_many) const {
+    const PlyElement& e = *element_;
+    const std::string what = e.name == "vertex" ? "vertex" : "'" + e.name + "' element";
+    const std::size_t n = e.properties.size();
+    const std::string declared = std::to_string(n) + (n == 1 ? " property" : " properties");
+    std::string needs = "the header declares " + declared + " per " + what;
+    if (e.has_lists()) {
+      needs = (too_many ? "the header's " + declared + " per " + what + " take " +
+                              std::to_string(taken_) + " here"
+                        : "too few for the header's " + declared + " per " + what) +
+              " (a list takes its count and that many values)";
+    }
+    const std::size_t found = fields_.count();
+    throw input_error(file_, "line " + std::to_string(lines_.line_number()) + ": " +
+                                 std::to_string(found) + (found == 1 ? " value, " : " values, ") +
+                                 needs);
   }
 
   const std::string& file_;
   std::size_t size_;
   LineReader lines_;
+  std::string_view line_;
   Fields fields_;
+  const PlyElement* element_ = nullptr;
+  std::size_t taken_ = 0;  // values of the current record read so far
 };
 
 }  // namespace crust::io

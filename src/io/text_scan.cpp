@@ -42,6 +42,11 @@ bool LineReader::next(std::string_view& line) {
   return true;
 }
 
+bool LineReader::rest_is_blank() const {
+  return pos_ >= data_.size() ||
+         data_.find_first_not_of(" \t\v\f\r\n", pos_) == std::string_view::npos;
+}
+
 bool Fields::next(std::string_view& field) {
   const std::size_t begin = line_.find_first_not_of(seps_, pos_);
   if (begin == std::string_view::npos) {
@@ -53,6 +58,13 @@ bool Fields::next(std::string_view& field) {
   field = line_.substr(begin, end - begin);
   pos_ = end;
   return true;
+}
+
+std::size_t Fields::count() const {
+  Fields all(line_, seps_);
+  std::size_t n = 0;
+  for (std::string_view f; all.next(f);) ++n;
+  return n;
 }
 
 std::string_view trim(std::string_view line) {

@@ -26,6 +26,10 @@ class LineReader {
   bool next(std::string_view& line);
   /// Number of the line last returned by next() (1-based).
   std::size_t line_number() const { return line_number_; }
+  /// False when the line last returned is the file's last one and has no line end.
+  bool terminated() const { return pos_ <= data_.size(); }
+  /// True when every line after the one last returned is blank (whitespace only).
+  bool rest_is_blank() const;
 
  private:
   std::string_view data_;
@@ -38,6 +42,8 @@ class Fields {
  public:
   Fields(std::string_view line, std::string_view separators) : line_(line), seps_(separators) {}
   bool next(std::string_view& field);
+  /// How many fields the whole line holds (wherever next() is).
+  std::size_t count() const;
 
  private:
   std::string_view line_;

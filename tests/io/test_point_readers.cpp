@@ -268,6 +268,55 @@ TEST_F(PlyErrors, AsciiBadNumberNamesTheLine) {
   EXPECT_TRUE(test::io::contains(message, "'five'"));
 }
 
+/// An ASCII PLY of `lines` vertex lines under a header declaring x y z for each of them.
+PlyBuilder ascii_xyz_header(std::size_t vertices) {
+  PlyBuilder ply("ascii");
+  ply.line("element vertex " + std::to_string(vertices))
+      .line("property float x")
+      .line("property float y")
+      .line("property float z");
+  return ply;
+}
+
+TEST_F(PlyErrors, AsciiExtraOrMissingValueNamesItsOwnLine) {
+  const PlyBuilder ply = ascii_xyz_header(4);
+  struct Case {
+    std::string body;
+    std::size_t line;  // of the body
+    std::string count;
+  };
+  for (const Case& c : {Case{"1 2 3\n4 5 6 7\n8 9 10\n11 12 13\n", 2, "4 values"},
+                        Case{"1 2 3\n4 5 6\n8 9\n11 12 13\n", 3, "2 values"}}) {
+    const std::string message = message_for(ply.bytes() + c.body);
+    EXPECT_TRUE(test::io::contains(message, "bad.ply"));
+    EXPECT_TRUE(test::io::contains(message, "line " + std::to_string(ply.header_lines() + c.line) + ": " +
+                                                c.count + ", the header declares 3 properties per vertex"));
+  }
+}
+
+TEST_F(PlyErrors, AsciiListCountSaysHowManyValuesTheLineHolds) {
+  PlyBuilder ply("ascii");
+  ply.line("element range_grid 2").line("property list uchar int vertex_indices");
+  const PlyBuilder vertices = ascii_xyz_header(2);
+  const std::string header = ply.bytes();
+  const std::string lists = header.substr(0, header.find("end_header")) +
+                            vertices.bytes().substr(vertices.bytes().find("element vertex"));
+  const std::size_t header_lines = ply.header_lines() + 4;
+  // Well formed: lists of 2 and 0 items, then the two vertices.
+  write_file(dir_ / "good.ply", lists + "2 5 6\n0\n1 2 3\n4 5 6\n");
+  EXPECT_EQ(read_points(dir_ / "good.ply").positions, (Points{Vec3{1, 2, 3}, Vec3{4, 5, 6}}));
+  // The second list says 1 item and holds 2: the error names that line, not a vertex line.
+  const std::string message = message_for(lists + "2 5 6\n1 7 8\n1 2 3\n4 5 6\n");
+  EXPECT_TRUE(test::io::contains(message, "line " + std::to_string(header_lines + 2) + ": 3 values"));
+  EXPECT_TRUE(test::io::contains(message, "'range_grid' element take 2 here"));
+}
+
+TEST_F(PlyErrors, AsciiBlankLinesBetweenRecordsAreSkipped) {
+  const PlyBuilder ply = ascii_xyz_header(2);
+  write_file(dir_ / "blank.ply", ply.bytes() + "1 2 3\n\n  \r\n4 5 6\n\n");
+  EXPECT_EQ(read_points(dir_ / "blank.ply").positions, (Points{Vec3{1, 2, 3}, Vec3{4, 5, 6}}));
+}
+
 TEST_F(PlyErrors, FaceIndexListLengthMustBeSane) {
   PlyBuilder ply("binary_little_endian");
   ply.line("element range_grid 1").line("property list char int vertex_indices");
