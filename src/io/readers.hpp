@@ -36,9 +36,9 @@ void read_text_points(const std::string& file, std::string_view data, bool pts,
                       PointSink& points);
 
 /// ASPRS LAS 1.0-1.4, uncompressed, point data record formats 0-10 (las_reader.cpp): the
-/// scaled and offset X, Y, Z of every record. Throws crust::Error (input) for a non-LAS
-/// file, an unsupported format, a record length below the format's minimum and truncated
-/// point data.
+/// scaled and offset X, Y, Z of every record. Throws crust::Error (input) naming the file and
+/// the header field for a non-LAS file and for any header field out of range
+/// (parse_las_header, las_header.hpp), and for truncated point data.
 void read_las(const std::string& file, std::string_view data, PointSink& points);
 
 /// Draco (.drc, draco_io.cpp): the position of every point and, with `faces`, the

@@ -4,88 +4,32 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include "crust/point_io.hpp"
 #include "io_test_support.hpp"
+#include "support/las_file.hpp"
 
 namespace crust {
 namespace {
 
 using test::TempDir;
-using test::io::append_binary;
 using test::io::contains;
 using test::io::error_message;
 using test::io::write_file;
 
-struct Record {
-  std::int32_t x, y, z;
-};
-
-/// Builds a LAS file: a 1.2 (227 bytes) or 1.4 (375 bytes) public header, then the records.
-struct LasSpec {
-  int minor = 2;
-  unsigned format = 0;
-  std::size_t record_length = 20;
-  std::vector<Record> records;
-  std::uint32_t legacy_count = kNone;  // kNone: records.size() (0 for 1.4)
-  std::uint64_t count64 = kNone;       // kNone: records.size()
-  Vec3 scale{0.001, 0.001, 0.001};
-  Vec3 offset{500000, 5000000, 0};
-  std::string signature = "LASF";
-};
-
-template <class T>
-void put(std::string& bytes, std::size_t pos, T v) {
-  std::string tmp;
-  append_binary(tmp, v, false);
-  bytes.replace(pos, tmp.size(), tmp);
-}
-
-std::string las_bytes(const LasSpec& s) {
-  const std::size_t header = s.minor >= 4 ? 375 : 227;
-  std::string b(header, '\0');
-  b.replace(0, 4, s.signature);
-  put<std::uint8_t>(b, 24, 1);
-  put<std::uint8_t>(b, 25, static_cast<std::uint8_t>(s.minor));
-  put<std::uint16_t>(b, 94, static_cast<std::uint16_t>(header));
-  put<std::uint32_t>(b, 96, static_cast<std::uint32_t>(header));
-  put<std::uint8_t>(b, 104, static_cast<std::uint8_t>(s.format));
-  put<std::uint16_t>(b, 105, static_cast<std::uint16_t>(s.record_length));
-  const auto n = static_cast<std::uint32_t>(s.records.size());
-  put<std::uint32_t>(b, 107, s.legacy_count != kNone ? s.legacy_count : (s.minor >= 4 ? 0 : n));
-  for (int i = 0; i < 3; ++i) {
-    put<double>(b, 131 + 8 * static_cast<std::size_t>(i), s.scale[i]);
-    put<double>(b, 155 + 8 * static_cast<std::size_t>(i), s.offset[i]);
-  }
-  if (s.minor >= 4) put<std::uint64_t>(b, 247, s.count64 != kNone ? s.count64 : n);
-  for (const Record& r : s.records) {
-    std::string rec(s.record_length, '\x5a');  // attributes and extra bytes: filler
-    put(rec, 0, r.x);
-    put(rec, 4, r.y);
-    put(rec, 8, r.z);
-    b += rec;
-  }
-  return b;
-}
+using test::LasSpec;
+using Record = test::LasRecord;
 
 const std::vector<Record> kRecords{{0, 0, 0}, {1234, -5678, 91011}, {-2147483647, 2147483647, -1}};
 
-std::vector<Vec3> expected(const LasSpec& s) {
-  std::vector<Vec3> out;
-  for (const Record& r : s.records) {
-    out.push_back({r.x * s.scale.x + s.offset.x, r.y * s.scale.y + s.offset.y,
-                   r.z * s.scale.z + s.offset.z});
-  }
-  return out;
-}
-
 PointCloud read_spec(const TempDir& dir, const LasSpec& spec, const std::string& name = "p.las") {
-  write_file(dir / name, las_bytes(spec));
+  write_file(dir / name, test::las_bytes(spec));
   return read_points(dir / name);
 }
 
 void expect_cloud(const PointCloud& cloud, const LasSpec& spec) {
-  EXPECT_EQ(cloud.positions, expected(spec));
+  EXPECT_EQ(cloud.positions, test::las_positions(spec));
   EXPECT_EQ(cloud.points_in_file, spec.records.size());
   EXPECT_EQ(cloud.dropped_nonfinite, 0u);
   ASSERT_EQ(cloud.input_index.size(), spec.records.size());
@@ -166,7 +110,7 @@ TEST(LasReader, RecordLengthBelowFormatMinimum) {
 TEST(LasReader, TruncatedPointData) {
   TempDir dir("las");
   LasSpec spec{.format = 0, .record_length = 20, .records = kRecords};
-  std::string bytes = las_bytes(spec);
+  std::string bytes = test::las_bytes(spec);
   bytes.resize(bytes.size() - 1);
   write_file(dir / "t.las", bytes);
   std::string msg = error_message([&] { read_points(dir / "t.las"); });
@@ -175,18 +119,73 @@ TEST(LasReader, TruncatedPointData) {
 
   LasSpec big{.minor = 4, .format = 6, .record_length = 30, .records = kRecords,
               .count64 = 5'000'000'000ull};
-  write_file(dir / "t.las", las_bytes(big));
+  write_file(dir / "t.las", test::las_bytes(big));
   msg = error_message([&] { read_points(dir / "t.las"); });
   EXPECT_TRUE(contains(msg, "header announces 5000000000 points, file holds 3 at byte offset 375"));
 
-  write_file(dir / "t.las", las_bytes(spec).substr(0, 100));
+  write_file(dir / "t.las", test::las_bytes(spec).substr(0, 100));
   msg = error_message([&] { read_points(dir / "t.las"); });
   EXPECT_TRUE(contains(msg, "truncated"));
 }
 
+/// The message of reading `spec` as p.las, which must fail.
+std::string las_error(const LasSpec& spec) {
+  TempDir dir("las");
+  return error_message([&] { read_spec(dir, spec); });
+}
+
+TEST(LasReader, VersionOutside10To14NamesTheField) {
+  for (const auto& [major, minor] : std::vector<std::pair<int, int>>{{1, 5}, {2, 0}, {0, 9}}) {
+    const std::string msg = las_error(LasSpec{.major = major, .minor = minor, .records = kRecords});
+    EXPECT_TRUE(contains(msg, "p.las"));
+    EXPECT_TRUE(contains(msg, "field 'version' (" + std::to_string(major) + "." + std::to_string(minor) +
+                                  "): supported versions are 1.0-1.4"));
+  }
+  for (int minor = 0; minor <= 4; ++minor) {  // every supported version reads
+    TempDir dir("las");
+    LasSpec spec{.minor = minor, .records = kRecords};
+    expect_cloud(read_spec(dir, spec), spec);
+  }
+}
+
+TEST(LasReader, PointDataOffsetInsideTheHeaderNamesTheField) {
+  const std::string msg = las_error(LasSpec{.records = kRecords, .point_offset = 100});
+  EXPECT_TRUE(contains(msg, "p.las"));
+  EXPECT_TRUE(contains(msg, "field 'offset to point data' (100): inside the 227-byte public header"));
+}
+
+TEST(LasReader, ZeroOrNonFiniteScaleAndNonFiniteOffsetNameTheField) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    Vec3 scale, offset;
+    std::string field;
+  };
+  for (const Case& c : {Case{{0.01, 0, 0.01}, {0, 0, 0}, "field 'Y scale factor' (0)"},
+                        Case{{inf, 0.01, 0.01}, {0, 0, 0}, "field 'X scale factor' (inf)"},
+                        Case{{0.01, 0.01, nan}, {0, 0, 0}, "field 'Z scale factor' (nan)"},
+                        Case{{0.01, 0.01, 0.01}, {0, -inf, 0}, "field 'Y offset' (-inf)"}}) {
+    const std::string msg = las_error(LasSpec{.records = kRecords, .scale = c.scale, .offset = c.offset});
+    EXPECT_TRUE(contains(msg, "p.las"));
+    EXPECT_TRUE(contains(msg, c.field));
+  }
+}
+
+TEST(LasReader, HeaderSizeBelowTheVersionsMinimumNamesTheField) {
+  LasSpec spec{.minor = 4, .format = 6, .record_length = 30, .records = kRecords};
+  std::string bytes = test::las_bytes(spec);
+  bytes[94] = static_cast<char>(227 & 0xff);  // a 1.4 header claiming the 1.2 size
+  bytes[95] = 0;
+  TempDir dir("las");
+  write_file(dir / "h.las", bytes);
+  const std::string msg = error_message([&] { read_points(dir / "h.las"); });
+  EXPECT_TRUE(contains(msg, "h.las"));
+  EXPECT_TRUE(contains(msg, "field 'header size' (227): LAS 1.4 needs at least 375 bytes"));
+}
+
 TEST(LasReader, LazIsRejected) {
   TempDir dir("las");
-  write_file(dir / "p.laz", las_bytes(LasSpec{.records = kRecords}));
+  write_file(dir / "p.laz", test::las_bytes(LasSpec{.records = kRecords}));
   const std::string msg = error_message([&] { read_points(dir / "p.laz"); });
   EXPECT_TRUE(contains(msg, "p.laz"));
   EXPECT_TRUE(contains(msg, "LAZ (compressed LAS) is not supported: decompress it to .las first"));
