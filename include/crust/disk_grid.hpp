@@ -48,14 +48,17 @@ class DiskGrid {
   /// `points_per_cell`), pass 3 writes every record to its cell's slot of the point file
   /// (a counting sort). Private memory: the cell counts and the directory, checked against
   /// the budget. Records keep the source's input_index. `workdir` must exist. Throws
-  /// crust::Error (resource) naming `workdir`, or the stream's input errors.
+  /// crust::Error (resource) naming `workdir`, or the stream's input errors, or (input)
+  /// naming `source` when points lie beyond the float32 range of the records relative to
+  /// the bounding-box centre.
   static DiskGrid build(const Scan& scan, const std::filesystem::path& workdir,
-                        const GridParams& params = {});
+                        const GridParams& params = {}, const std::string& source = "the points");
+  /// The stream's path is the `source` of the messages.
   static DiskGrid build(PointStream& stream, const std::filesystem::path& workdir,
                         const GridParams& params = {});
   /// From points in memory; record indices are cloud.input_index (or 0..n-1 when empty).
   static DiskGrid build(const PointCloud& cloud, const std::filesystem::path& workdir,
-                        const GridParams& params = {});
+                        const GridParams& params = {}, const std::string& source = "the points");
   /// Opens a grid built earlier in `workdir` (points.bin + cells.vdb). Throws crust::Error
   /// (input) naming the file that is missing or does not match.
   static DiskGrid open(const std::filesystem::path& workdir);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "grid/cell_table.hpp"
 #include "grid/grid_layout.hpp"
 #include "io/positioned_file.hpp"
+#include "io/text_scan.hpp"
 
 namespace crust {
 
@@ -66,6 +68,40 @@ double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, cons
   return cell;
 }
 
+/// Whether `p` - `origin` fits the float32 coordinates of a record (NaN does not).
+bool fits_float(const Vec3& p, const Vec3& origin) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::fabs(p[a] - origin[a]) <= kMax)) return false;
+  }
+  return true;
+}
+
+/// Records store coordinates relative to the centre as float32: points beyond that range
+/// are an input error naming how many they are, the first, and the point with the largest
+/// coordinate (usually a stray point that stretched the bounding box).
+void check_float_range(const DiskGrid::Scan& scan, const SourceSummary& s, const Vec3& origin,
+                       const std::string& source) {
+  if (s.count == 0 || (fits_float(s.bounds.min, origin) && fits_float(s.bounds.max, origin))) return;
+  std::uint64_t beyond = 0, first = 0, largest = 0;
+  double largest_abs = -1;
+  scan([&](const PointBatch& batch) {
+    for (std::size_t i = 0; i < batch.positions.size(); ++i) {
+      const Vec3& p = batch.positions[i];
+      const double a = std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z)));
+      if (a > largest_abs) largest_abs = a, largest = batch.input_index[i];
+      if (fits_float(p, origin)) continue;
+      if (beyond++ == 0) first = batch.input_index[i];
+    }
+  });
+  throw input_error(source, std::to_string(beyond) + " of " + std::to_string(s.count) +
+                                " points have coordinates that exceed the float32 range (about 3.4e38) "
+                                "relative to the bounding-box centre; the first is point " +
+                                std::to_string(first) + " (0-based, in file order); the largest "
+                                "coordinate, " + io::number_text(largest_abs) + " in magnitude, is point " +
+                                std::to_string(largest) + "'s: remove such stray points");
+}
+
 void check_workdir(const fs::path& workdir) {
   std::error_code ec;
   if (!fs::is_directory(workdir, ec)) {
@@ -79,7 +115,8 @@ constexpr std::uint64_t kBuildBytesPerCell = 96;
 
 }  // namespace
 
-DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridParams& params) {
+DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridParams& params,
+                         const std::string& source) {
   check_workdir(workdir);
   auto impl = std::make_unique<Impl>();
   const auto t0 = std::chrono::steady_clock::now();
@@ -88,6 +125,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
   spdlog::debug("grid: pass 1 (bounds) done at {:.3f} s", since());
   const std::uint64_t n = summary.count;
   impl->origin = summary.bounds.centre();
+  check_float_range(scan, summary, impl->origin, source);
   impl->layout = grid::make_layout(summary.bounds, impl->origin,
                                    choose_cell_size(scan, summary, impl->origin, params));
   const Layout& layout = impl->layout;
@@ -161,11 +199,12 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
 }
 
 DiskGrid DiskGrid::build(PointStream& stream, const fs::path& workdir, const GridParams& params) {
-  return build([&](const PointStream::Visitor& visit) { stream.scan(visit); }, workdir, params);
+  return build([&](const PointStream::Visitor& visit) { stream.scan(visit); }, workdir, params,
+               stream.path().string());
 }
 
 DiskGrid DiskGrid::build(const PointCloud& cloud, const fs::path& workdir,
-                         const GridParams& params) {
+                         const GridParams& params, const std::string& source) {
   const std::size_t n = cloud.positions.size();
   const bool indexed = cloud.input_index.size() == n;
   return build(
@@ -184,7 +223,7 @@ DiskGrid DiskGrid::build(const PointCloud& cloud, const fs::path& workdir,
           visit(PointBatch{std::span(cloud.positions).subspan(first, count), ids});
         }
       },
-      workdir, params);
+      workdir, params, source);
 }
 
 }  // namespace crust

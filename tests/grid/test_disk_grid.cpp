@@ -163,6 +163,24 @@ TEST(DiskGrid, IdenticalAndFlatClouds) {
   }
 }
 
+TEST(DiskGrid, PointsBeyondFloatRangeOfTheCentreAreAnInputErrorNamingThem) {
+  test::TempDir dir("disk_grid_overflow");
+  PointCloud cloud = random_cloud(1000, 7);
+  cloud.positions[400] = {1e300, 0, 0};  // the centre is now near 5e299: every point is too far
+  cloud.positions[700] = {0, -2e299, 5};
+  try {
+    (void)DiskGrid::build(cloud, dir.path(), {}, "scan.xyz");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(e.kind(), Error::Kind::input) << message;
+    for (const char* part : {"scan.xyz: ", "1000 of 1000 points", "float32 range", "bounding-box centre",
+                             "the first is point 0", "1e+300 in magnitude, is point 400's"})
+      EXPECT_NE(message.find(part), std::string::npos) << part << " missing: " << message;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "nothing is written before the check";
+}
+
 TEST(DiskGrid, BadWorkdirThrowsNamingIt) {
   test::TempDir dir("disk_grid_bad");
   const auto missing = dir / "missing";
@@ -193,7 +211,7 @@ TEST(CliGrid, BuildsTheGridFilesAndReportsTheCells) {
   const auto r = test::run_cli({"grid", (dir / "s.xyz").string(), "--workdir", (dir / "work").string(), "--report",
                                 (dir / "g.json").string(), "--set", "grid.points_per_cell=8"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(dir / "work"), (std::vector<std::string>{"cells.vdb", "points.bin"}));
+  EXPECT_EQ(test::dir_entries(dir / "work"), (std::vector<std::string>{"cells.vdb", "crust.lock", "points.bin"}));
   EXPECT_EQ(std::filesystem::file_size(dir / "work/points.bin"), 5000u * sizeof(GridRecord));
   const std::string report = test::read_text(dir / "g.json");
   EXPECT_NE(report.find("\"name\": \"grid\""), std::string::npos) << report;
