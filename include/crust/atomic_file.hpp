@@ -2,13 +2,20 @@
 // also when the process is interrupted (the temporary is registered with interrupt.hpp).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace crust {
 
 class AtomicOutput {
  public:
-  /// Chooses a temporary path in the directory of `target` (same file system).
+  /// Creates an empty temporary beside `target` (same file system), so that an output that
+  /// cannot be written fails here, before any work. Temporaries of `target` left by dead
+  /// processes (killed with SIGKILL) are removed. Throws crust::Error (resource) naming
+  /// `target` when the temporary cannot be created.
   explicit AtomicOutput(std::filesystem::path target);
   ~AtomicOutput();  // removes the temporary when commit() was not reached
   AtomicOutput(const AtomicOutput&) = delete;
@@ -25,5 +32,24 @@ class AtomicOutput {
   bool committed_ = false;
   int slot_ = -1;  // registration for removal on Ctrl-C (crust/interrupt.hpp)
 };
+
+/// The outputs of one run (the mesh, the report): each is written to its temporary, then
+/// all are renamed into place by commit(), with interrupts held off, so that either every
+/// output exists or none was changed.
+class OutputSet {
+ public:
+  /// Adds an output (its temporary is created at once: see AtomicOutput).
+  AtomicOutput& add(const std::filesystem::path& target);
+  /// Renames every output into place; afterwards an interrupt exits with `exit_status`
+  /// (see set_interrupt_exit_status) when it is >= 0.
+  void commit(int exit_status = -1);
+
+ private:
+  std::vector<std::unique_ptr<AtomicOutput>> outputs_;
+};
+
+/// Throws crust::Error (resource) naming `dir`, the bytes needed and the bytes free when the
+/// file system of `dir` has fewer than `bytes` available to this user for `what`.
+void check_free_space(const std::filesystem::path& dir, std::uint64_t bytes, const std::string& what);
 
 }  // namespace crust

@@ -8,7 +8,8 @@ namespace crust {
 
 class Error : public std::runtime_error {
  public:
-  enum class Kind { config, input, geometry, resource, usage };
+  // busy: a resource another run holds (its work directory).
+  enum class Kind { config, input, geometry, resource, usage, busy };
   Error(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
 

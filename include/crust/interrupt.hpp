@@ -1,16 +1,44 @@
-// Clean stops on Ctrl-C / SIGTERM: temporaries of unfinished outputs are removed and the
-// process exits with 128 + signal, leaving no half-written result.
+// Clean stops on Ctrl-C, SIGTERM and SIGHUP: everything a run registered for cleanup (the
+// temporaries of unfinished outputs, the work directory with every file its stages made) is
+// removed and the process exits with 128 + signal, leaving no half-written result. Once the
+// run's outputs are in place, an interrupt exits with the status the run set (0).
+//
+// The signals are blocked in every thread and taken by one watcher thread (sigwait), so the
+// cleanup runs as ordinary code, after any commit of outputs that is in progress.
 #pragma once
+
+#include <filesystem>
 
 namespace crust {
 
-/// Installs the SIGINT/SIGTERM handlers (once; the CLI calls it at start).
+/// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and in every thread it creates
+/// afterwards, and starts the watcher thread. Call once, at the start of main, before any
+/// other thread exists.
 void install_interrupt_handlers();
 
-/// While registered, `path` is unlinked if the process is interrupted (with `directory`:
-/// removed with rmdir after all files, so it goes when it is empty by then). Returns a slot
-/// to release, or -1 when every slot is taken (then the path is simply not cleaned).
-int register_temporary(const char* path, bool directory = false);
-void release_temporary(int slot);
+enum class Cleanup {
+  file,      // unlink the path
+  tree,      // remove the directory and everything in it
+  contents,  // remove everything in the directory, keep the directory
+};
+
+/// While registered, `path` is cleaned up as `how` says if the process is interrupted.
+/// Returns a slot for release_cleanup().
+int register_cleanup(const std::filesystem::path& path, Cleanup how);
+void release_cleanup(int slot);
+
+/// Holds interrupts off while it lives (they wait until it is destroyed): for renaming a
+/// run's outputs into place together.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+
+/// The exit status of an interrupt from now on (e.g. 0 once every output is in place);
+/// -1 restores the default, 128 + signal. Call it while an InterruptGuard is held.
+void set_interrupt_exit_status(int status);
 
 }  // namespace crust

@@ -22,6 +22,11 @@ struct JobItem {
 /// written with a trailing '/') receives `{stem}.ply`.
 std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir);
 
+/// job_items() of a job file, checked before any work: no output, report, log or work
+/// directory of the job lands on one of its inputs or on the job file, and no two outputs
+/// are one file (path_checks.hpp). Errors name the job file.
+std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, const Config& config);
+
 /// Runs every item one after another; a failed item is logged and the others go on; an
 /// item whose output is newer than its input is skipped unless `force`. Logs a summary
 /// table (input, status, points, triangles, seconds, peak memory, output size).

@@ -17,10 +17,14 @@ namespace crust {
 /// are dropped (counted in the report); vertex_input_index maps vertices to file indices.
 Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source);
 
-/// Reads INPUT, reconstructs and writes OUTPUT (atomically). Fills `report`; with
-/// `inspect`, also its inspection of the result (crust inspect's figures, with the input).
+/// Reads INPUT, reconstructs and writes OUTPUT. Fills `report`; with `inspect`, also its
+/// inspection of the result (crust inspect's figures, with the input); with a
+/// `report_path`, writes the report there as JSON. Every output is created as a temporary
+/// before the work (an unwritable path fails at once) and all are renamed into place together
+/// at the end: after a failure or an interrupt none of them was changed.
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
-                      const Config& config, Report& report, bool inspect = false);
+                      const Config& config, Report& report, bool inspect = false,
+                      const std::filesystem::path& report_path = {});
 
 /// Streams INPUT into its disk-backed grid in `workdir` (`crust grid`; created when
 /// missing, kept): the points file and the cell directory. With knn_k > 0, then queries the
@@ -28,6 +32,9 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
 /// "knn": queries per second, mean distance to the k-th neighbour). Fills `report`.
 void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
                      Report& report, std::size_t knn_k = 0);
+
+/// Where a run writing `output` keeps its work files: run.workdir, or beside the output.
+std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config);
 
 /// The worker count a config asks for (0 = all hardware threads).
 int effective_threads(const Config& config);

@@ -1,23 +1,32 @@
-// The job's work directory: where the disk-backed grid (and later stages' files) live while
-// an input is processed. Removed at the end, also when the run fails or is interrupted,
-// unless the user keeps it.
+// The run's work directory: where the disk-backed grid and every later stage's files live
+// while an input is processed. Owned by one run at a time (an exclusive lock on its
+// `crust.lock`, which names the owner), removed at the end, also when the run fails or is
+// interrupted (SIGINT, SIGTERM, SIGHUP), unless the user keeps it.
 #pragma once
 
 #include <filesystem>
-#include <set>
-#include <vector>
 
 namespace crust {
 
 /// Next to the output: `<output dir>/<output stem>.crust-work`.
 std::filesystem::path default_work_directory(const std::filesystem::path& output);
 
+/// The file that marks a directory as crust's and holds the lock.
+inline constexpr const char* kWorkLockFile = "crust.lock";
+
 class WorkDirectory {
  public:
-  /// Creates `path` (and its parents) when missing. Throws crust::Error (resource).
+  /// Takes `path` for this run:
+  /// - missing: created (with its parents);
+  /// - empty: used (and emptied again at the end);
+  /// - crust's (it holds crust.lock) and locked by a running process: Error (busy) naming
+  ///   that process;
+  /// - crust's and unlocked (left by a killed run or kept): stale, its contents removed;
+  /// - anything else (files crust did not create, not a directory): Error (resource), the
+  ///   directory untouched.
   WorkDirectory(std::filesystem::path path, bool keep);
-  /// Unless kept: removes the directory when this object created it, otherwise only the
-  /// entries that appeared in it since.
+  /// Unless kept: removes the directory when this run created it, otherwise its contents.
+  /// The lock is released last.
   ~WorkDirectory();
   WorkDirectory(const WorkDirectory&) = delete;
   WorkDirectory& operator=(const WorkDirectory&) = delete;
@@ -25,11 +34,14 @@ class WorkDirectory {
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  void lock_or_throw(bool had_lock_file);
+  void clean() const;
+
   std::filesystem::path path_;
   bool keep_;
   bool created_ = false;
-  std::set<std::filesystem::path> existing_;  // entries before we started
-  std::vector<int> slots_;                    // interrupt registrations
+  int lock_fd_ = -1;
+  int slot_ = -1;  // registration for cleanup on an interrupt
 };
 
 }  // namespace crust

@@ -159,10 +159,15 @@ using MeshWriter = void (*)(BlockWriter&, const std::string& file, Mesh&, const 
 struct MeshFormat {
   std::string_view extension;
   MeshWriter write;
+  double bytes_per_vertex;  // an upper estimate for a surface mesh (about 2 triangles per vertex)
 };
 
-constexpr std::array<MeshFormat, 4> kFormats{
-    {{".ply", reading<write_ply>}, {".off", reading<write_off>}, {".obj", reading<write_obj>}, {".drc", write_draco}}};
+// PLY: 24 B position + 4 B index + 2 x 13 B triangles; OFF/OBJ: about 3 x 25 digits per vertex
+// and 2 x 30 per triangle; Draco at 14 bits: measured 2-4 B per vertex.
+constexpr std::array<MeshFormat, 4> kFormats{{{".ply", reading<write_ply>, 56},
+                                              {".off", reading<write_off>, 150},
+                                              {".obj", reading<write_obj>, 150},
+                                              {".drc", write_draco, 8}}};
 
 const MeshFormat* find_format(const std::filesystem::path& path) {
   const std::string ext = io::lowercase_extension(path);
@@ -193,17 +198,34 @@ bool is_supported_mesh_format(const std::filesystem::path& path) {
   return find_format(path) != nullptr;
 }
 
+std::string supported_mesh_formats() {
+  std::string list;
+  for (const MeshFormat& f : kFormats) list += (list.empty() ? "" : ", ") + std::string(f.extension);
+  return list;
+}
+
+std::uint64_t estimated_mesh_bytes(const std::filesystem::path& path, std::uint64_t vertices) {
+  const MeshFormat* format = find_format(path);
+  return format ? static_cast<std::uint64_t>(format->bytes_per_vertex * static_cast<double>(vertices)) + 4096 : 0;
+}
+
 namespace {
 
-void write_any(const std::filesystem::path& path, Mesh& mesh, const OutputParams& params, bool release) {
+const MeshFormat& format_or_throw(const std::filesystem::path& path) {
   const MeshFormat* format = find_format(path);
   if (!format) {
     throw input_error(path.string(), "unsupported output format '" + io::lowercase_extension(path) +
-                                         "' (supported: .ply, .off, .obj, .drc)");
+                                         "' (supported: " + supported_mesh_formats() + ")");
   }
+  return *format;
+}
+
+/// Writes `mesh` in the format of `path` into `temp` (the temporary of an AtomicOutput).
+void write_into(const std::filesystem::path& path, const std::filesystem::path& temp, Mesh& mesh,
+                const OutputParams& params, bool release) {
+  const MeshFormat* format = &format_or_throw(path);
   check_indices(path, mesh);
-  AtomicOutput output(path);
-  std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
+  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
   if (!out) {
     throw resource_error(path.string() + ": cannot create the output file (" +
                          std::strerror(errno) + ")");
@@ -216,18 +238,32 @@ void write_any(const std::filesystem::path& path, Mesh& mesh, const OutputParams
     throw resource_error(path.string() + ": writing failed (" + std::strerror(errno) +
                          "); is the disk full?");
   }
-  output.commit();
 }
 
 }  // namespace
 
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const OutputParams& params) {
-  write_any(path, const_cast<Mesh&>(mesh), params, false);  // release = false: only read
+  format_or_throw(path);
+  AtomicOutput output(path);
+  write_into(path, output.temp_path(), const_cast<Mesh&>(mesh), params, false);  // release = false: only read
+  output.commit();
 }
 
 void write_mesh(const std::filesystem::path& path, Mesh&& mesh, const OutputParams& params) {
-  write_any(path, mesh, params, true);
+  format_or_throw(path);
+  AtomicOutput output(path);
+  write_into(path, output.temp_path(), mesh, params, true);
   mesh = {};
+  output.commit();
+}
+
+void write_mesh(const AtomicOutput& output, Mesh&& mesh, const OutputParams& params) {
+  write_into(output.target(), output.temp_path(), mesh, params, true);
+  mesh = {};
+}
+
+void write_mesh(const AtomicOutput& output, const Mesh& mesh, const OutputParams& params) {
+  write_into(output.target(), output.temp_path(), const_cast<Mesh&>(mesh), params, false);
 }
 
 }  // namespace crust

@@ -1,57 +1,105 @@
-// Signal-safe removal of registered temporaries: fixed slots, unlink() and _exit() only.
+// The watcher thread of interrupt.hpp: it waits for SIGINT, SIGTERM or SIGHUP, removes what
+// is registered (under the same mutex that commits outputs), and exits.
 #include "crust/interrupt.hpp"
 
-#include <array>
-#include <atomic>
 #include <csignal>
 #include <cstring>
+#include <map>
+#include <mutex>
+#include <pthread.h>
+#include <system_error>
+#include <thread>
 #include <unistd.h>
 
 namespace crust {
 namespace {
 
-constexpr int kSlots = 32;
-constexpr std::size_t kPathMax = 4096;
-std::array<std::atomic<bool>, kSlots> claimed{};  // the slot belongs to a caller
-std::array<std::atomic<bool>, kSlots> armed{};    // and its path is complete
-std::array<std::atomic<bool>, kSlots> is_directory{};
-std::array<std::array<char, kPathMax>, kSlots> paths{};
+namespace fs = std::filesystem;
 
-extern "C" void on_signal(int sig) {
-  for (int i = 0; i < kSlots; ++i)
-    if (armed[i].load() && !is_directory[i].load()) ::unlink(paths[i].data());
-  for (int i = kSlots - 1; i >= 0; --i)  // inner directories were registered later
-    if (armed[i].load() && is_directory[i].load()) ::rmdir(paths[i].data());
-  ::_exit(128 + sig);
+struct Registered {
+  fs::path path;
+  Cleanup how;
+};
+
+// Recursive: a commit under InterruptGuard releases its temporaries' registrations.
+std::recursive_mutex& registry_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+std::map<int, Registered>& registry() {
+  static std::map<int, Registered> r;
+  return r;
+}
+int next_slot = 0;
+int exit_status_after_commit = -1;
+
+void clean(const Registered& r) {
+  std::error_code ec;
+  switch (r.how) {
+    case Cleanup::file: fs::remove(r.path, ec); break;
+    case Cleanup::tree: fs::remove_all(r.path, ec); break;
+    case Cleanup::contents:
+      for (const auto& entry : fs::directory_iterator(r.path, ec)) fs::remove_all(entry.path(), ec);
+      break;
+  }
+}
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+[[noreturn]] void stop(int sig) {
+  std::unique_lock lock(registry_mutex());  // waits for a commit of outputs in progress
+  // Workers go on while we clean: a second pass takes what they created meanwhile.
+  for (int pass = 0; pass < 2; ++pass)
+    for (auto it = registry().rbegin(); it != registry().rend(); ++it) clean(it->second);
+  const int status = exit_status_after_commit >= 0 ? exit_status_after_commit : 128 + sig;
+  const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+  char line[160];
+  const int n = std::snprintf(line, sizeof line, "crust: stopped by %s%s\n", name,
+                              status == 0 ? " after the outputs were written" : "; temporaries removed");
+  if (n > 0 && ::write(STDERR_FILENO, line, static_cast<std::size_t>(n)) < 0) {
+  }
+  ::_exit(status);
 }
 
 }  // namespace
 
 void install_interrupt_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const sigset_t set = stop_signals();
+    ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      int sig = 0;
+      while (::sigwait(&set, &sig) != 0) {
+      }
+      stop(sig);
+    }).detach();
+  });
 }
 
-int register_temporary(const char* path, bool directory) {
-  if (std::strlen(path) >= kPathMax) return -1;
-  for (int i = 0; i < kSlots; ++i) {
-    bool expected = false;
-    if (!claimed[i].compare_exchange_strong(expected, true)) continue;
-    std::strcpy(paths[i].data(), path);
-    is_directory[i] = directory;
-    armed[i] = true;
-    return i;
-  }
-  return -1;
+int register_cleanup(const fs::path& path, Cleanup how) {
+  const std::lock_guard lock(registry_mutex());
+  const int slot = next_slot++;
+  registry().emplace(slot, Registered{path, how});
+  return slot;
 }
 
-void release_temporary(int slot) {
+void release_cleanup(int slot) {
   if (slot < 0) return;
-  armed[slot] = false;
-  claimed[slot] = false;
+  const std::lock_guard lock(registry_mutex());
+  registry().erase(slot);
 }
+
+InterruptGuard::InterruptGuard() { registry_mutex().lock(); }
+InterruptGuard::~InterruptGuard() { registry_mutex().unlock(); }
+
+void set_interrupt_exit_status(int status) { exit_status_after_commit = status; }
 
 }  // namespace crust

@@ -1,14 +1,20 @@
 // The reconstruction pipeline.
 #include "crust/pipeline.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include "crust/atomic_file.hpp"
 #include "crust/brick_iteration.hpp"
 #include "crust/crust_core.hpp"
 #include "crust/decimation.hpp"
@@ -172,11 +178,52 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   stage.count("repair_flips", static_cast<double>(repair.flips));
 }
 
-std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
-  return config.run.workdir.empty() ? default_work_directory(output) : std::filesystem::path(config.run.workdir);
+/// The mesh into its output's temporary; counts: what was written (after decimation and replay).
+void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report) {
+  StageTimer stage(report, "write");
+  const auto vertices = static_cast<double>(mesh.vertices.size());
+  const auto triangles = static_cast<double>(mesh.triangles.size());
+  if (keep_mesh) {
+    write_mesh(output, mesh, config.output);
+  } else {
+    write_mesh(output, std::move(mesh), config.output);  // freed early: a lower peak
+  }
+  stage.count("vertices", vertices);
+  stage.count("triangles", triangles);
+  for (auto& [key, value] : report.summary) {
+    if (key == "vertices") value = vertices;
+    if (key == "triangles") value = triangles;
+  }
+}
+
+/// crust inspect's figures of the result, with the exact input points.
+void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report) {
+  StageTimer stage(report, "inspect");
+  PointCloud cloud;
+  InspectOptions options;
+  stream.scan([&](const PointBatch& batch) {
+    cloud.positions.insert(cloud.positions.end(), batch.positions.begin(), batch.positions.end());
+  });
+  options.input_points = &cloud.positions;
+  const Inspection result = inspect_mesh(mesh, options);
+  report.inspection_json = inspection_json(result);
+  stage.count("boundary_loops", static_cast<double>(result.topology.boundary_loops));
+  stage.count("nonmanifold_edges", static_cast<double>(result.topology.nonmanifold_edges));
+  stage.count("components", static_cast<double>(result.topology.components));
+}
+
+void write_text_file(const AtomicOutput& output, const std::string& text) {
+  std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out) throw resource_error(output.target().string() + ": cannot write the report (" + std::strerror(errno) + ")");
 }
 
 }  // namespace
+
+std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
+  return config.run.workdir.empty() ? default_work_directory(output) : std::filesystem::path(config.run.workdir);
+}
 
 int effective_threads(const Config& config) {
   return config.run.threads > 0 ? config.run.threads : static_cast<int>(tbb::info::default_concurrency());
@@ -217,24 +264,33 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 }
 
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
-                      const Config& config, Report& report, bool inspect) {
+                      const Config& config, Report& report, bool inspect, const std::filesystem::path& report_path) {
   PrivateMemorySampler sampler;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,  // every stage, not only the core
                             static_cast<std::size_t>(effective_threads(config)));
   report.input = input.string();
   report.output = output.string();
   if (!is_supported_mesh_format(output))
-    throw Error(Error::Kind::usage, output.string() + ": unsupported output format (use .ply, .off or .drc)");
+    throw Error(Error::Kind::usage,
+                output.string() + ": unsupported output format (supported: " + supported_mesh_formats() + ")");
   const std::filesystem::path output_dir = output.parent_path();
   if (!output_dir.empty() && !std::filesystem::is_directory(output_dir))  // fail before the work, not after
     throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
   PointStream stream(input);  // input errors before anything is created
+  // Every output gets its temporary now: one that cannot be written fails before the work;
+  // all of them are renamed into place together at the end, or none.
+  OutputSet outputs;
+  const AtomicOutput& mesh_output = outputs.add(output);
+  const AtomicOutput* report_output = report_path.empty() ? nullptr : &outputs.add(report_path);
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
   Mesh mesh;
+  bool denoised = false;
   {
     const DiskGrid input_grid = grid_stage(stream, work.path(), config, report);
+    check_free_space(output_dir, estimated_mesh_bytes(output, input_grid.size()), output.string());
     const std::optional<DiskGrid> preprocessed =
         preprocess(input_grid, work.path(), config, effective_threads(config), report);
+    denoised = report.stage("denoise") != nullptr;  // what preprocess() ran
     const DiskGrid& grid = preprocessed ? *preprocessed : input_grid;
     const std::uint64_t target = decimation_target(config, grid.size());
     if (config.decimate.enabled && grid.size() > target) {
@@ -252,45 +308,21 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
       mesh = reconstruct_points(load_cloud(grid, stream, config, report), config, report, input.string());
     }
   }
-  PointCloud cloud;
-  const bool denoised = report.stage("denoise") != nullptr;  // what preprocess() ran
   if (!denoised) {
     StageTimer stage(report, "exact");
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
   } else if (config.denoise.translate_back) {
     translate_back(mesh, stream, report);
   }
-  {
-    StageTimer stage(report, "write");  // counts: what was written (after decimation and replay)
-    const auto vertices = static_cast<double>(mesh.vertices.size());
-    const auto triangles = static_cast<double>(mesh.triangles.size());
-    if (inspect) {
-      write_mesh(output, mesh, config.output);
-    } else {
-      write_mesh(output, std::move(mesh), config.output);  // freed early: a lower peak
-    }
-    stage.count("vertices", vertices);
-    stage.count("triangles", triangles);
-    for (auto& [key, value] : report.summary) {
-      if (key == "vertices") value = vertices;
-      if (key == "triangles") value = triangles;
-    }
-  }
+  write_stage(mesh_output, mesh, inspect, config, report);
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();
-  if (inspect) {  // after the peaks: the figures describe the result, not the run
-    StageTimer stage(report, "inspect");
-    InspectOptions options;
-    stream.scan([&](const PointBatch& batch) {  // the exact input points
-      cloud.positions.insert(cloud.positions.end(), batch.positions.begin(), batch.positions.end());
-    });
-    options.input_points = &cloud.positions;
-    const Inspection result = inspect_mesh(mesh, options);
-    report.inspection_json = inspection_json(result);
-    stage.count("boundary_loops", static_cast<double>(result.topology.boundary_loops));
-    stage.count("nonmanifold_edges", static_cast<double>(result.topology.nonmanifold_edges));
-    stage.count("components", static_cast<double>(result.topology.components));
-  }
+  if (inspect) inspect_stage(mesh, stream, report);  // after the peaks: the figures describe the result
+  if (report_output) write_text_file(*report_output, report.to_json());
+  outputs.commit(0);  // from here an interrupt changes nothing: exit 0
+  // Test hook (tests/job/test_data_safety.cpp): hold the finished run to interrupt it here.
+  if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_AFTER_COMMIT_MS"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(pause)));
 }
 
 void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
@@ -299,9 +331,7 @@ void build_grid_file(const std::filesystem::path& input, const std::filesystem::
   report.input = input.string();
   report.output = workdir.string();
   PointStream stream(input);
-  std::error_code ec;
-  std::filesystem::create_directories(workdir, ec);
-  if (ec) throw resource_error(workdir.string() + ": cannot create the work directory (" + ec.message() + ")");
+  const WorkDirectory work(workdir, true);  // kept: the grid is what `crust grid` is for
   const DiskGrid grid = grid_stage(stream, workdir, config, report);
   if (knn_k > 0) knn_stage(grid, knn_k, config, report);
   report.peak_rss_bytes = peak_rss_bytes();

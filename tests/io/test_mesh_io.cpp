@@ -234,7 +234,7 @@ TEST(AtomicOutput, TemporaryBesideTargetIsRemovedWithoutCommit) {
     AtomicOutput other(dir / "result.ply");
     EXPECT_NE(other.temp_path(), out.temp_path());
     write_file(out.temp_path(), "partial");
-    EXPECT_EQ(test::io::entries(dir.path()).size(), 1u);
+    EXPECT_EQ(test::io::entries(dir.path()).size(), 2u) << "each temporary exists from the start";
   }
   EXPECT_TRUE(test::io::entries(dir.path()).empty());
 }
@@ -250,12 +250,16 @@ TEST(AtomicOutput, CommitMovesTheTemporaryOntoTheTarget) {
   EXPECT_EQ(test::io::read_file(dir / "result.txt"), "complete");
 }
 
-TEST(AtomicOutput, CommitWithoutTemporaryThrowsResourceError) {
+TEST(AtomicOutput, AnUnwritableTargetFailsAtConstructionBeforeAnyWork) {
   TempDir dir("io");
-  AtomicOutput out(dir / "never_written.txt");
-  const std::string message = error_message([&] { out.commit(); }, Error::Kind::resource);
-  EXPECT_TRUE(test::io::contains(message, "never_written.txt"));
-  EXPECT_TRUE(test::io::entries(dir.path()).empty());
+  const std::string message =
+      error_message([&] { AtomicOutput out(dir / "missing" / "never_written.txt"); }, Error::Kind::resource);
+  EXPECT_TRUE(test::io::contains(message, "never_written.txt: cannot write the output here"));
+  std::filesystem::create_directory(dir / "is_a_directory");
+  const std::string is_dir =
+      error_message([&] { AtomicOutput out(dir / "is_a_directory"); }, Error::Kind::resource);
+  EXPECT_TRUE(test::io::contains(is_dir, "is a directory"));
+  EXPECT_EQ(test::io::entries(dir.path()).size(), 1u) << "only the directory";
 }
 
 }  // namespace

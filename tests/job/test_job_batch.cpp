@@ -85,20 +85,11 @@ TEST(CliBatch, APatternMatchingNothingIsAnError) {
 TEST(CliInterrupt, CtrlCStopsCleanlyWithoutOutput) {
   test::TempDir dir("interrupt");
   test::write_xyz(dir / "big.xyz", test::sphere_uniform(800000, 1.0, {}, 8));  // runs ~6 s here
-  const std::string out = (dir / "big.ply").string();
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl(CRUST_CLI_PATH, CRUST_CLI_PATH, "-q", "reconstruct", (dir / "big.xyz").c_str(), out.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const int pid = test::start_cli({"-q", "reconstruct", (dir / "big.xyz").string(), (dir / "big.ply").string()});
+  ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  EXPECT_EQ(test::wait_cli(pid), 128 + SIGINT);
   EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"big.xyz"})) << "no output, no temporary";
 }
 

@@ -1,5 +1,5 @@
 // The work directory of reconstruct/run: next to the output by default, removed at the end
-// (also after a failure) unless kept; a given directory keeps what was in it before.
+// (also after a failure) unless kept (tests/job/test_data_safety.cpp: locks, stale and foreign ones).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -32,21 +32,9 @@ TEST(WorkDirectory, KeepWorkdirLeavesTheGridWhichOpensAgain) {
   const auto r = test::run_cli({"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "-q",
                                 "--keep-workdir"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(dir / "s.crust-work"), (Names{"cells.vdb", "points.bin"}));
+  EXPECT_EQ(test::dir_entries(dir / "s.crust-work"), (Names{"cells.vdb", "crust.lock", "points.bin"}));
   const DiskGrid g = DiskGrid::open(dir / "s.crust-work");
   EXPECT_EQ(g.size(), 3000u);
-}
-
-TEST(WorkDirectory, AGivenDirectoryKeepsWhatWasThereBefore) {
-  test::TempDir dir("workdir_given");
-  test::write_xyz(dir / "s.xyz", test::sphere_uniform(3000, 1.0, {}, 3));
-  fs::create_directories(dir / "scratch");
-  test::write_text(dir / "scratch/mine.txt", "not ours");
-  const auto r = test::run_cli({"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "-q",
-                                "--workdir", (dir / "scratch").string()});
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(dir / "scratch"), Names{"mine.txt"});
-  EXPECT_EQ(test::read_text(dir / "scratch/mine.txt"), "not ours");
 }
 
 TEST(WorkDirectory, AFailedRunRemovesItToo) {

@@ -1,10 +1,14 @@
 #include "support/cli.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
+#include <fcntl.h>
 #include <fstream>
 #include <iterator>
 #include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 
 #include "crust/error.hpp"
 #include "support/test_data.hpp"
@@ -44,6 +48,41 @@ CliResult run_program(const std::filesystem::path& program, const std::vector<st
   result.out = read_text(capture / "stdout");
   result.err = read_text(capture / "stderr");
   return result;
+}
+
+int start_cli(const std::vector<std::string>& args, const std::filesystem::path& log,
+              const std::vector<std::string>& env) {
+  std::vector<std::string> argv_text{CRUST_CLI_PATH};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  for (const auto& e : env) ::putenv(const_cast<char*>(e.c_str()));
+  const int in = ::open("/dev/null", O_RDONLY);
+  const int out = ::open(log.empty() ? "/dev/null" : log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ::dup2(in, 0);
+  ::dup2(out, 1);
+  ::dup2(out, 2);
+  ::execv(CRUST_CLI_PATH, argv.data());
+  ::_exit(127);
+}
+
+int wait_cli(int pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) < 0) return -1000;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+bool wait_for_path(const std::filesystem::path& path, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  std::error_code ec;
+  while (!std::filesystem::exists(path, ec)) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
 }
 
 std::string read_text(const std::filesystem::path& path) {

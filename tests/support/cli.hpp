@@ -21,6 +21,16 @@ CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::p
 CliResult run_program(const std::filesystem::path& program, const std::vector<std::string>& args,
                       const std::filesystem::path& cwd = {});
 
+/// Starts `crust ARGS...` in the background (stdin from /dev/null, stdout and stderr to
+/// `log`, or to /dev/null when empty), with the environment variables `env` ("NAME=value")
+/// added. Returns its process id.
+int start_cli(const std::vector<std::string>& args, const std::filesystem::path& log = {},
+              const std::vector<std::string>& env = {});
+/// Waits for a process of start_cli(): its exit status, or -N when signal N ended it.
+int wait_cli(int pid);
+/// Polls until `path` exists (true) or `seconds` have passed (false).
+bool wait_for_path(const std::filesystem::path& path, double seconds);
+
 /// The whole content of a file (empty when it cannot be read).
 std::string read_text(const std::filesystem::path& path);
 /// Writes `text` to `path`, replacing it. Throws crust::Error (resource).

@@ -16,6 +16,7 @@
 #include "crust/inspect.hpp"
 #include "crust/job.hpp"
 #include "crust/mesh_io.hpp"
+#include "crust/path_checks.hpp"
 #include "crust/pipeline.hpp"
 #include "crust/point_io.hpp"
 #include "progress_display.hpp"
@@ -40,11 +41,18 @@ crust::Config load_config(const ReconstructArgs& a) {
   return config;
 }
 
-int run_reconstruct(const ReconstructArgs& a) {
-  const crust::Config config = load_config(a);
+/// Before any work: reconstruct writes neither onto what it reads nor into its work directory.
+void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& config, const std::string& log_file) {
+  crust::RunPaths paths;
+  paths.reads = {{"input", a.input}, {"config", a.config_file}};
+  paths.writes = {{"output", a.output}, {"report", a.report}, {"log", log_file}};
+  paths.work_directories = {crust::work_directory_for(a.output, config)};
+  crust::check_run_paths(paths);
+}
+
+int run_reconstruct(const ReconstructArgs& a, const crust::Config& config) {
   crust::Report report;
-  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty() && !a.no_inspect);
-  if (!a.report.empty()) report.write_json(a.report);
+  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty() && !a.no_inspect, a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
                report.count("write", "triangles"), report.stage_table());
   return 0;
@@ -128,7 +136,7 @@ int main(int argc, char** argv) {
   ReconstructArgs rec;
   auto* reconstruct = app.add_subcommand("reconstruct", "reconstruct a mesh from a point file");
   reconstruct->add_option("INPUT", rec.input, "point file (.ply .xyz .pts .txt .csv .off .obj .drc)")->required();
-  reconstruct->add_option("OUTPUT", rec.output, "mesh file; format from the extension (.ply .off .drc)")->required();
+  reconstruct->add_option("OUTPUT", rec.output, "mesh file; format from the extension (.ply .off .obj .drc)")->required();
   reconstruct->add_option("-c,--config", rec.config_file, "TOML configuration file");
   reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
   reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
@@ -182,11 +190,23 @@ int main(int argc, char** argv) {
   spdlog::set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
 
   try {
-    crust::Config job_config;
+    crust::Config job_config, rec_config;
     if (*run) {
       job_config = load_config(job);
       if (log_file.empty() && !job_config.job.log.empty())
         log_file = (std::filesystem::path(job.config_file).parent_path() / job_config.job.log).string();
+      else if (!log_file.empty())
+        job_config.job.log = std::filesystem::absolute(log_file).string();  // checked with the job's paths
+      crust::checked_job_items(job.config_file, job_config);  // before the log is opened
+    }
+    if (*reconstruct) {
+      rec_config = load_config(rec);
+      check_reconstruct_paths(rec, rec_config, log_file);
+    }
+    if (*grid) {
+      crust::check_run_paths({{{"input", grid_args.input}, {"config", grid_args.config_file}},
+                              {{"report", grid_args.report}, {"log", log_file}},
+                              {workdir}});
     }
     if (!log_file.empty()) {
       auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file);
@@ -211,7 +231,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) return crust::run_job(job.config_file, job_config, force) == 0 ? 0 : 1;
-    return run_reconstruct(rec);
+    return run_reconstruct(rec, rec_config);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());
     return e.kind() == crust::Error::Kind::usage ? 2 : 1;

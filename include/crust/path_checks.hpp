@@ -1,0 +1,31 @@
+// Before any work: a run never writes where it reads. Paths are compared by file identity
+// (device and inode, std::filesystem::equivalent) when both exist, otherwise after resolving
+// `.`, `..` and symbolic links, so `./a/../a/scan.ply`, symlinks and hard links are caught.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace crust {
+
+struct RunPath {
+  std::string role;  // what the run does with it: "input", "config", "output", "report", "log"
+  std::filesystem::path path;
+};
+
+struct RunPaths {
+  std::vector<RunPath> reads;                        // inputs, config and job files
+  std::vector<RunPath> writes;                       // outputs, reports, the log
+  std::vector<std::filesystem::path> work_directories;  // removed at the end
+};
+
+/// Throws crust::Error (config) naming both paths when a written path is a read one, when
+/// two written paths are the same file, or when a read or written path lies inside a work
+/// directory (which is emptied at the end). Empty paths are ignored.
+void check_run_paths(const RunPaths& paths);
+
+/// True when `a` and `b` name the same file (see above).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+}  // namespace crust
