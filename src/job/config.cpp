@@ -2,6 +2,7 @@
 #include "crust/config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -50,7 +51,9 @@ KeyDecl real_key(std::string name, Get get, double lo, double hi, std::string de
   KeyDecl k{std::move(name), std::move(desc), range, {}, {}};
   k.set = [get, lo, hi, range, key = k.name](Config& c, const toml::node& n, const std::string& where) {
     const auto v = n.value<double>();
-    if (!v || !(n.is_number()) || *v < lo || *v > hi) bad_value(where, key, range);
+    if (!v || !(n.is_number())) bad_value(where, key, range);
+    if (!std::isfinite(*v)) bad_value(where, key, range + ", not " + fmt_double(*v));  // nan, inf
+    if (!(*v >= lo && *v <= hi)) bad_value(where, key, range);
     get(c) = *v;
   };
   k.show = [get](const Config& c) { return fmt_double(get(const_cast<Config&>(c))); };

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <toml++/toml.h>
+#include <vector>
 
 #include "crust/config.hpp"
 #include "crust/error.hpp"
@@ -86,6 +88,40 @@ TEST(Config, WrongTypesAndRangesAreErrorsThatNameTheKeyAndTheRange) {
   msg = error_of([&] { apply_override("nonsense", config); });
   EXPECT_NE(msg.find("key=value"), std::string::npos) << msg;
   EXPECT_EQ(config_as_toml(config), config_as_toml(Config{})) << "failed overrides change nothing";
+}
+
+/// The keys whose default is a floating-point number.
+std::vector<std::string> float_keys() {
+  const toml::table defaults = toml::parse(defaults_as_toml());
+  std::vector<std::string> keys;
+  for (const std::string& key : config_keys()) {
+    const auto* node = defaults.at_path(key).node();
+    if (node && node->is_floating_point()) keys.push_back(key);
+  }
+  return keys;
+}
+
+TEST(Config, NanAndInfinitiesAreErrorsNamingTheKeyForEveryFloatKey) {
+  const std::vector<std::string> keys = float_keys();
+  EXPECT_GE(keys.size(), 2u) << "the float keys are found from the defaults";
+  for (const std::string& key : keys) {
+    for (const std::string value : {"nan", "-nan", "inf", "+inf", "-inf"}) {
+      SCOPED_TRACE(key + "=" + value);
+      Config config;
+      const std::string msg = error_of([&] { apply_override(key + "=" + value, config); });
+      EXPECT_NE(msg.find("--set " + key + ": key '" + key + "' must be a number in ["), std::string::npos) << msg;
+      const std::string shown = value.find("nan") != std::string::npos ? "nan" : value.substr(value[0] == '+');
+      EXPECT_NE(msg.find(shown, msg.find("], not ")), std::string::npos) << msg;
+      EXPECT_EQ(config_as_toml(config), config_as_toml(Config{})) << "a rejected value changes nothing";
+    }
+  }
+  test::TempDir dir("config");
+  const auto path = dir / "nan.toml";
+  std::ofstream(path) << "[crust]\ntheta_deg = nan\n";
+  Config config;
+  const std::string msg = error_of([&] { load_config_file(path, config); });
+  EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'crust.theta_deg' must be a number in [0.0, 90.0], not nan"), std::string::npos) << msg;
 }
 
 TEST(Config, MalformedTomlNamesTheFileAndLine) {
