@@ -95,6 +95,17 @@ TEST(CliInspect, BadFilesExitOne) {
   EXPECT_TRUE(has(bad_ref.err, "broken.off")) << bad_ref.err;
 }
 
+TEST(CliInspect, AnUnusableReferenceIsNamedInTheError) {
+  const Files files;
+  write_mesh(files.path("tetra.off"), test::tetrahedron());
+  write_text(files.path("empty.off"), "OFF\n0 0 0\n");  // valid, but nothing to measure against
+  const auto r = run_cli({"inspect", files.path("tetra.off"), "--ref", files.path("empty.off")});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(has(r.err, files.path("empty.off"))) << r.err;
+  EXPECT_TRUE(has(r.err, files.path("tetra.off"))) << r.err;
+  EXPECT_TRUE(has(r.err, "empty or zero-size bounding box")) << r.err;
+}
+
 TEST(CliInspect, UsageErrorsExitTwo) {
   EXPECT_EQ(run_cli({"inspect"}).status, 2);
   EXPECT_EQ(run_cli({"inspect", "mesh.ply", "--samples", "0"}).status, 2);

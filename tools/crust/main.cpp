@@ -99,7 +99,13 @@ int run_inspect(const InspectArgs& a) {
   }
   Reference reference;
   if (!a.reference.empty()) load_reference(a.reference, reference, options);
-  const crust::Inspection inspection = crust::inspect_mesh(mesh, options);
+  crust::Inspection inspection;
+  try {
+    inspection = crust::inspect_mesh(mesh, options);
+  } catch (const crust::Error& e) {  // the measures know no file names: say which files
+    const std::string files = a.reference.empty() ? a.mesh : a.mesh + " (reference " + a.reference + ")";
+    throw crust::Error(e.kind(), files + ": " + e.what());
+  }
   std::cout << (a.json ? crust::inspection_json(inspection) : crust::inspection_text(inspection));
   return 0;
 }
