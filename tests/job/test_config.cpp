@@ -63,13 +63,19 @@ TEST(Config, FileValuesAndOverrides) {
   EXPECT_EQ(config.crust.normals, NormalMethod::average);
 }
 
-TEST(Config, UnknownKeyNamesTheFileAndSuggestsTheNearestKey) {
+/// The error of loading a config file NAME holding `text`; it must name the file.
+std::string load_error(const std::string& name, const std::string& text) {
   test::TempDir dir("config");
-  const auto path = dir / "typo.toml";
-  std::ofstream(path) << "[crust]\ntheta_dg = 30\n";
+  const auto path = dir / name;
+  std::ofstream(path) << text;
   Config config;
   const std::string msg = error_of([&] { load_config_file(path, config); });
   EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  return msg;
+}
+
+TEST(Config, UnknownKeyNamesTheFileAndSuggestsTheNearestKey) {
+  const std::string msg = load_error("typo.toml", "[crust]\ntheta_dg = 30\n");
   EXPECT_NE(msg.find("crust.theta_dg"), std::string::npos) << msg;
   EXPECT_NE(msg.find("did you mean 'crust.theta_deg'"), std::string::npos) << msg;
 }
@@ -115,12 +121,7 @@ TEST(Config, NanAndInfinitiesAreErrorsNamingTheKeyForEveryFloatKey) {
       EXPECT_EQ(config_as_toml(config), config_as_toml(Config{})) << "a rejected value changes nothing";
     }
   }
-  test::TempDir dir("config");
-  const auto path = dir / "nan.toml";
-  std::ofstream(path) << "[crust]\ntheta_deg = nan\n";
-  Config config;
-  const std::string msg = error_of([&] { load_config_file(path, config); });
-  EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  const std::string msg = load_error("nan.toml", "[crust]\ntheta_deg = nan\n");
   EXPECT_NE(msg.find("'crust.theta_deg' must be a number in [0.0, 90.0], not nan"), std::string::npos) << msg;
 }
 
