@@ -15,6 +15,7 @@
 #include "crust/mesh_io.hpp"
 #include "crust/mesh_topology.hpp"
 #include "support/cli.hpp"
+#include "support/cli_checks.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"
 
@@ -22,61 +23,15 @@ namespace crust {
 namespace {
 
 namespace fs = std::filesystem;
+using test::error_lines;
+using test::expect_bad_input;
+using test::expect_failure;
+using test::has;
 using test::read_text;
 using test::run_cli;
+using test::Sandbox;
+using test::Strings;
 using test::write_text;
-using Strings = std::vector<std::string>;
-
-/// A scratch directory with in/ for the inputs and out/ for everything the CLI writes.
-struct Sandbox {
-  test::TempDir dir{"cli"};
-  fs::path in = dir / "in";
-  fs::path out = dir / "out";
-  Sandbox() {
-    fs::create_directory(in);
-    fs::create_directory(out);
-  }
-  std::string input(const std::string& name) const { return (in / name).string(); }
-  std::string output(const std::string& name) const { return (out / name).string(); }
-};
-
-bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
-
-/// The lines the CLI logged at level error.
-Strings error_lines(const std::string& log) {
-  Strings lines;
-  std::istringstream in(log);
-  for (std::string line; std::getline(in, line);)
-    if (has(line, " error ")) lines.push_back(line);
-  return lines;
-}
-
-/// A failed run: the exit status, the message (for status 1: exactly one error line) holding
-/// every needle, and nothing at all (no output, no temporary) in `out_dir`.
-void expect_failure(const test::CliResult& r, int status, const Strings& needles, const fs::path& out_dir) {
-  EXPECT_EQ(r.status, status) << r.err;
-  std::string message = r.err;
-  if (status == 1) {
-    const Strings errors = error_lines(r.err);
-    ASSERT_EQ(errors.size(), 1u) << "expected one error line:\n" << r.err;
-    message = errors[0];
-  }
-  for (const auto& n : needles) EXPECT_TRUE(has(message, n)) << "message lacks '" << n << "':\n" << r.err;
-  EXPECT_EQ(test::dir_entries(out_dir), Strings{}) << "a failed run left files in " << out_dir;
-}
-
-/// Writes in/NAME (unless `content` is nullopt), runs `reconstruct in/NAME out/mesh.ply EXTRA...`
-/// and expects exit 1 with a message naming the file and holding every needle.
-void expect_bad_input(const std::string& name, const std::optional<std::string>& content, Strings needles,
-                      const Strings& extra = {}) {
-  SCOPED_TRACE(name);
-  const Sandbox box;
-  if (content) write_text(box.in / name, *content);
-  Strings args{"reconstruct", box.input(name), box.output("mesh.ply")};
-  args.insert(args.end(), extra.begin(), extra.end());
-  needles.push_back(name);
-  expect_failure(run_cli(args), 1, needles, box.out);
-}
 
 /// The lines of an XYZ file as write_xyz() writes them (shortest round-trip, exact).
 Strings xyz_lines(const std::vector<Vec3>& points, const fs::path& scratch) {
