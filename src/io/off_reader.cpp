@@ -34,6 +34,8 @@ class OffParser {
   void header();
   void counts(Fields fields);
   Vec3 vertex(std::string_view line);
+  static bool is_face_line(std::string_view line);
+  void warn_extra_vertices(const PointSink& log) const;
   void face(std::string_view line, std::vector<Triangle>& out);
 
   const std::string& file_;
@@ -51,6 +53,7 @@ void OffParser::run(PointSink& vertices, Faces faces) {
     if (!next_line(line)) truncated(nv_, true, k);
     vertices.add(vertex(line));
   }
+  warn_extra_vertices(vertices);
   if (!faces) return;
   faces->reserve(std::min<std::uint64_t>(nf_, max_records_));
   for (std::uint64_t k = 0; k < nf_; ++k) {
@@ -119,6 +122,31 @@ Vec3 OffParser::vertex(std::string_view line) {
     }
   }
   return {c[0], c[1], c[2]};
+}
+
+/// "n i0 ... i(n-1)" with n >= 3 and integer indices (a colour may follow).
+bool OffParser::is_face_line(std::string_view line) {
+  Fields fields(line, kWhitespace);
+  std::string_view token;
+  std::uint64_t n = 0, index = 0;
+  if (!fields.next(token) || !parse_uint(token, n) || n < 3) return false;
+  for (std::uint64_t j = 0; j < n; ++j) {
+    if (!fields.next(token) || !parse_uint(token, index)) return false;
+  }
+  return true;
+}
+
+/// Vertex lines after the nv the counts line declares (up to the first face line) are
+/// not read: a warning gives both numbers.
+void OffParser::warn_extra_vertices(const PointSink& log) const {
+  OffParser ahead = *this;  // reads on without moving this parser
+  std::uint64_t found = nv_;
+  for (std::string_view line; ahead.next_line(line) && !is_face_line(line);) ++found;
+  if (found > nv_) {
+    log.warn(file_ + ": the OFF counts line declares " + std::to_string(nv_) + " vertices, but " +
+             std::to_string(found) + " vertex lines follow it; only the first " + std::to_string(nv_) +
+             " are read (is the counts line right?)");
+  }
 }
 
 void OffParser::face(std::string_view line, std::vector<Triangle>& out) {

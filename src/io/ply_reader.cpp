@@ -7,8 +7,6 @@
 #include <utility>
 #include <vector>
 
-#include <spdlog/spdlog.h>
-
 #include "crust/error.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_sources.hpp"
@@ -45,11 +43,11 @@ class ElementReader {
   void skip_element(const PlyElement& e);
   /// After the last element: lines that follow in an ASCII file are ignored, with a warning
   /// (the header's count may be too small).
-  void warn_trailing(const PlyElement& last) const {
+  void warn_trailing(const PlyElement& last, const PointSink& log) const {
     if constexpr (!Source::kBinary) {
       if (!src_.rest_is_blank()) {
-        spdlog::warn("{}: the lines after {} are ignored: the header declares {} {} and they end there",
-                     file_, src_.where(), last.count, plural(last));
+        log.warn(file_ + ": the lines after " + src_.where() + " are ignored: the header declares " +
+                 std::to_string(last.count) + " " + plural(last) + " and they end there");
       }
     }
   }
@@ -230,7 +228,7 @@ void read_elements(const std::string& file, const PlyHeader& header, const PlyPl
       reader.skip_element(e);
     }
   }
-  reader.warn_trailing(header.elements.back());
+  reader.warn_trailing(header.elements.back(), vertices);
 }
 
 }  // namespace

@@ -7,8 +7,11 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
+
+#include <spdlog/spdlog.h>
 
 #include "crust/types.hpp"
 
@@ -39,6 +42,12 @@ class PointSink {
     if (flush_ && !buffer_.empty()) flush();
   }
   std::uint64_t count() const { return flushed_ + buffer_.size(); }
+  /// A reader's warning about the file; logged unless the warnings are off (a source read
+  /// in several passes warns on the first only).
+  void warn(const std::string& message) const {
+    if (warnings_) spdlog::warn("{}", message);
+  }
+  void set_warnings(bool on) { warnings_ = on; }
   std::vector<Vec3> take() { return std::move(buffer_); }
 
  private:
@@ -53,6 +62,7 @@ class PointSink {
   std::size_t batch_ = std::numeric_limits<std::size_t>::max();
   std::vector<Vec3> buffer_;
   std::uint64_t flushed_ = 0;
+  bool warnings_ = true;
 };
 
 }  // namespace crust::io

@@ -81,6 +81,7 @@ struct PointStream::Impl {
   io::FileBuffer file;
   std::uint64_t records = 0;
   std::uint64_t dropped = 0;
+  std::uint64_t scans = 0;  // the readers' warnings are logged on the first scan only
 };
 
 PointStream::PointStream(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
@@ -116,6 +117,7 @@ void PointStream::scan(const Visitor& visit) {
         if (!kept.empty()) visit(PointBatch{kept, index});
       },
       kBatchSize);
+  sink.set_warnings(impl_->scans++ == 0);
   impl_->read(impl_->path.string(), impl_->file.view(), sink);
   sink.finish();
   impl_->records = record;
