@@ -115,8 +115,8 @@ class AsciiSource {
     if (e.properties.empty()) return true;
     do {
       if (!lines_.next(line_)) return false;
-      fields_ = Fields(line_, kWhitespace);
-    } while (fields_.count() == 0);
+    } while (line_.find_first_not_of(kWhitespace) == std::string_view::npos);
+    fields_ = Fields(line_, kWhitespace);
     return true;
   }
   /// Values left on the line are an error.
