@@ -41,15 +41,13 @@ class ElementReader {
   void read_faces(const PlyPlan& plan, std::vector<Triangle>& out);
   void read_fixed_vertices(const PlyPlan& plan, PointSink& out);
   void skip_element(const PlyElement& e);
-  /// After the last element: lines that follow in an ASCII file are ignored, with a warning
-  /// (the header's count may be too small).
+  /// After the last element (`last`: the last one with records): data that follow are
+  /// ignored, with a warning (the header's count may be too small).
   void warn_trailing(const PlyElement& last, const PointSink& log) const {
-    if constexpr (!Source::kBinary) {
-      if (!src_.rest_is_blank()) {
-        log.warn(file_ + ": the lines after " + src_.where() + " are ignored: the header declares " +
-                 std::to_string(last.count) + " " + plural(last) + " and they end there");
-      }
-    }
+    if (src_.rest_is_blank()) return;
+    const std::string what = Source::kBinary ? " bytes after " : " lines after ";
+    log.warn(file_ + ": the" + what + src_.where() + " are ignored: the header declares " +
+             std::to_string(last.count) + " " + plural(last) + " and they end there");
   }
 
  private:
@@ -216,8 +214,11 @@ void read_elements(const std::string& file, const PlyHeader& header, const PlyPl
   ElementReader<Source> reader(file, std::move(source));
   bool vertices_done = false;
   bool faces_done = plan.face == nullptr;
+  const PlyElement* last = &header.elements.front();  // the last one with records
   for (const PlyElement& e : header.elements) {
+    if (e.count == 0) continue;
     if (vertices_done && faces_done) return;  // nothing wanted follows
+    last = &e;
     if (&e == plan.vertex) {
       reader.read_vertices(plan, vertices);
       vertices_done = true;
@@ -228,7 +229,7 @@ void read_elements(const std::string& file, const PlyHeader& header, const PlyPl
       reader.skip_element(e);
     }
   }
-  reader.warn_trailing(header.elements.back(), vertices);
+  reader.warn_trailing(*last, vertices);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 //   bool skip(PlyType, uint64_t n)   skips n scalars; false at the end of the data
 //   uint64_t skip_records(size, n)   (binary only) skips up to n fixed-size records
 //   std::string where()              the current position, for messages
+//   bool rest_is_blank()             nothing (ASCII: only blank lines) follows
 //   bool begin_record(const PlyElement&)  before each record; false at the end of the data
 //   void end_record()                after each record
 // and, binary only, take(n) / decode(p, type) for records of fixed size. An ASCII record is
@@ -58,6 +59,7 @@ class BinarySource {
   }
   std::size_t remaining() const { return data_.size() - pos_; }
   std::string where() const { return "byte offset " + std::to_string(pos_); }
+  bool rest_is_blank() const { return remaining() == 0; }
   bool begin_record(const PlyElement&) { return true; }
   void end_record() {}
 

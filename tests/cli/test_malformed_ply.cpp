@@ -117,5 +117,35 @@ TEST(MalformedPly, BinaryHeaderCountingMoreVerticesThanTheDataHold) {
                     std::to_string(kPoints)});
 }
 
+/// Runs `reconstruct in/NAME out/mesh.ply` on `bytes`, which must succeed; its warning lines.
+Strings warnings_of_success(const std::string& name, const std::string& bytes) {
+  const test::Sandbox box;
+  test::write_text(box.in / name, bytes);
+  const auto r = test::run_cli({"reconstruct", box.input(name), box.output("mesh.ply")});
+  EXPECT_EQ(r.status, 0) << r.err;
+  return test::warning_lines(r.err);
+}
+
+TEST(MalformedPly, BinaryHeaderCountingFewerVerticesThanTheDataHoldWarns) {
+  std::string bytes = binary_ply(kPoints);
+  EXPECT_EQ(warnings_of_success("exact.ply", bytes), Strings{}) << "a well-formed file reads without warnings";
+  const std::string declared = "element vertex " + std::to_string(kPoints) + "\n";
+  const std::string lie = "element vertex " + std::to_string(kBad) + "\n";
+  bytes.replace(bytes.find(declared), declared.size(), lie);
+  const Strings warnings = warnings_of_success("fewer.ply", bytes);
+  ASSERT_EQ(warnings.size(), 1u);
+  for (const std::string& part : {std::string("fewer.ply: the bytes after byte offset "),
+                                  "are ignored: the header declares " + std::to_string(kBad) + " vertices"})
+    EXPECT_TRUE(test::has(warnings[0], part)) << part << " missing: " << warnings[0];
+}
+
+TEST(MalformedPly, AsciiLinesBeyondTheDeclaredCountWarnAlsoBeforeAnEmptyFaceElement) {
+  std::string text = ascii_ply(kBad, sphere_lines(kPoints));
+  text.replace(text.find("end_header"), 0, "element face 0\nproperty list uchar int vertex_indices\n");
+  const Strings warnings = warnings_of_success("faces.ply", text);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(test::has(warnings[0], "declares " + std::to_string(kBad) + " vertices")) << warnings[0];
+}
+
 }  // namespace
 }  // namespace crust
