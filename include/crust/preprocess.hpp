@@ -19,12 +19,28 @@ namespace crust {
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
                          const GridParams& grid_params, int threads, Report& report);
 
+/// Local outliers (methods local and automatic): a point whose mean distance to its k nearest
+/// neighbours is above local_ratio times the median of theirs. Stage "outliers". nullopt when
+/// every point is kept (no new grid is written).
+std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
+                                              const OutlierParams& params, const GridParams& grid_params, int threads,
+                                              Report& report);
+
 /// Laplace (7.2.1, eq. 16: each point to the centroid of itself and its k nearest
 /// neighbours) or normal denoising (7.2.2: onto the tangent plane through the centroid of the
 /// k nearest neighbours, along the smallest-eigenvalue direction of their covariance, eq.
 /// 17); neighbours found afresh in every iteration. Stage "denoise". Returns the new grid.
 DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
                  const GridParams& grid_params, int threads, Report& report);
+
+/// The automatic denoising (the default): stage "analyse" measures the noise on a sample
+/// (noise_analysis.hpp); a clean input is left as it is (nullopt: no point moved); a noisy one
+/// is jet-denoised (each point onto the quadric of its k nearest neighbours, points whose own
+/// fit is clean staying), iteration after iteration until the median residual is below
+/// target_residual (at most `iterations`, 0 = 4). Stage "denoise" then. Every decision is logged.
+std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
+                                     const DenoiseParams& params, const GridParams& grid_params, int threads,
+                                     Report& report);
 
 /// The steps of config.preprocess.order that are switched on, in order, starting from
 /// `grid`; empty when none is. Directories `workdir`/pre-*.

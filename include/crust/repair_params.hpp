@@ -13,6 +13,9 @@ struct RepairParams {
   double boundary_c_se = 5.0;
   int max_hole_edges = 50;      // 9.3: larger holes are boundaries (shape improvement only)
   EarEvaluation ear_evaluation = EarEvaluation::neighbour_angle;  // 9.3, Fig. 9.19
+  // Components with fewer vertices, beside one at least 10 times larger, are stray clusters
+  // and removed (0 = keep every component).
+  int stray_component_vertices = 32;
 };
 
 }  // namespace crust

@@ -203,10 +203,12 @@ const std::vector<KeyDecl>& declarations() {
                       "the preprocessing steps in their order: \"outliers\", \"denoise\" (the thesis notes they may be "
                       "swapped); a step runs when its method is not \"none\""),
       enum_key<OutlierMethod>("outliers.method", [](Config& c) -> OutlierMethod& { return c.outliers.method; },
-               {{"none", OutlierMethod::none}, {"statistical", OutlierMethod::statistical},
-                {"radius", OutlierMethod::radius}},
-               "outlier removal: statistical (mean distance to the k nearest neighbours), radius (few neighbours "
-               "within a radius), or none"),
+               {{"auto", OutlierMethod::automatic}, {"none", OutlierMethod::none},
+                {"statistical", OutlierMethod::statistical}, {"radius", OutlierMethod::radius},
+                {"local", OutlierMethod::local}},
+               "outlier removal: auto (= local: removes only points far from the points around them; clean input "
+               "keeps every point), statistical (mean distance to the k nearest neighbours against the global mean), "
+               "radius (few neighbours within a radius), local (that distance against the neighbours' own), or none"),
       int_key("outliers.k", [](Config& c) -> std::size_t& { return c.outliers.k; }, 1, 1000,
               "statistical: neighbours of the mean distance"),
       real_key("outliers.std_ratio", [](Config& c) -> double& { return c.outliers.std_ratio; }, 0.0, 100.0,
@@ -215,14 +217,26 @@ const std::vector<KeyDecl>& declarations() {
                "radius: the search radius; 0 = 4 x the mean nearest-neighbour distance"),
       int_key("outliers.min_neighbours", [](Config& c) -> std::size_t& { return c.outliers.min_neighbours; }, 1, 1000,
               "radius: a point with fewer neighbours within the radius is an outlier"),
+      real_key("outliers.local_ratio", [](Config& c) -> double& { return c.outliers.local_ratio; }, 1.0, 1e6,
+               "local, auto: a point is an outlier when its mean distance to its k nearest neighbours is more than "
+               "this many times the median of theirs (stray points score 50-100, clean vertices at most about 11)"),
       enum_key<DenoiseMethod>("denoise.method", [](Config& c) -> DenoiseMethod& { return c.denoise.method; },
-               {{"none", DenoiseMethod::none}, {"laplace", DenoiseMethod::laplace}, {"normal", DenoiseMethod::normal}},
-               "point denoising: laplace (7.2.1), normal (7.2.2, PCA of the neighbours), or none"),
+               {{"auto", DenoiseMethod::automatic}, {"none", DenoiseMethod::none}, {"laplace", DenoiseMethod::laplace},
+                {"normal", DenoiseMethod::normal}, {"jet", DenoiseMethod::jet}},
+               "point denoising: auto (measure the noise on a sample; clean input is left as it is, noisy input is "
+               "jet-denoised until its residual is below denoise.target_residual), laplace (7.2.1), normal (7.2.2, "
+               "onto the PCA plane of the neighbours), jet (onto the quadric fitted to the neighbours), or none"),
       int_key("denoise.k", [](Config& c) -> std::size_t& { return c.denoise.k; }, 3, 1000,
               "nearest neighbours of the denoising"),
       int_key("denoise.iterations", [](Config& c) -> int& { return c.denoise.iterations; }, 0, 100,
-              "denoising iterations; 0 = the method's default (laplace 1, normal 2); more Laplace iterations "
-              "cluster the points (a warning says so)"),
+              "denoising iterations; 0 = the method's default (laplace 1, normal 2, jet 2, auto at most 4); more "
+              "Laplace iterations cluster the points (a warning says so)"),
+      real_key("denoise.noisy_residual", [](Config& c) -> double& { return c.denoise.noisy_residual; }, 0.0, 10.0,
+               "auto: the input is noisy when the median residual of local quadric fits, relative to the point "
+               "spacing, is above this (clean scans and meshes' vertices: 0.01-0.07, raw merged range scans and "
+               "noisy samples 0.14-0.35)"),
+      real_key("denoise.target_residual", [](Config& c) -> double& { return c.denoise.target_residual; }, 0.0, 10.0,
+               "auto: denoise until the median residual is below this; points whose own residual is below it stay"),
       bool_key("denoise.translate_back", [](Config& c) -> bool& { return c.denoise.translate_back; },
                "after reconstruction and repair, move every vertex back to its input point (7.2.2), so the mesh "
                "interpolates the raw scan"),
@@ -272,6 +286,10 @@ const std::vector<KeyDecl>& declarations() {
                "boundary filter: extra edge factor for triangles along the surface (9.2)"),
       int_key("repair.max_hole_edges", [](Config& c) -> int& { return c.repair.max_hole_edges; }, 3, 100000,
               "holes with up to this many edges are filled; larger ones are boundaries (9.3)"),
+      int_key("repair.stray_component_vertices",
+              [](Config& c) -> int& { return c.repair.stray_component_vertices; }, 0, 1000000,
+              "components with fewer vertices, in a mesh with one at least 10 times larger, are stray clusters and "
+              "removed (their points are counted as stray in the report); 0 keeps every component"),
       enum_key<EarEvaluation>("repair.ear_evaluation",
                [](Config& c) -> EarEvaluation& { return c.repair.ear_evaluation; },
                {{"neighbour_angle", EarEvaluation::neighbour_angle}, {"angle", EarEvaluation::angle},
@@ -368,6 +386,7 @@ std::string render(const Config& config, bool with_descriptions) {
 void load_config_file(const std::filesystem::path& path, Config& config) {
   const std::string where = path.string();
   if (!std::filesystem::exists(path)) throw config_error(where + ": config file not found");
+  if (std::filesystem::is_directory(path)) throw config_error(where + ": is a directory, not a config file (TOML)");
   toml::table table;
   try {
     table = toml::parse_file(where);

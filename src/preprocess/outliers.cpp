@@ -1,4 +1,6 @@
-// Outlier removal: statistical (mean distance to the k nearest neighbours) or radius-based.
+// Outlier removal: statistical (mean distance to the k nearest neighbours), radius-based, or
+// local (that distance relative to the neighbours' own: the automatic default).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -6,6 +8,7 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
 
 #include "crust/preprocess.hpp"
 #include "preprocess/transform_grid.hpp"
@@ -28,7 +31,64 @@ double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k) 
   return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
+/// Record r's mean neighbour distance over the median of its k neighbours' own (`d`): about 1
+/// inside any region however sparse, large for a point far from the points around it.
+double local_density_ratio(const DiskGrid& g, const std::vector<float>& d, std::size_t r, std::size_t k) {
+  const std::vector<std::size_t> nn = g.knn(g.position(g.record(r)), k + 1);
+  std::vector<float> around;
+  for (const std::size_t s : nn)
+    if (s != r) around.push_back(d[s]);
+  if (around.empty()) return 0;
+  std::nth_element(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2), around.end());
+  const double median = around[around.size() / 2];
+  return median > 0 ? d[r] / median : (d[r] > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+}
+
 }  // namespace
+
+std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
+                                              const OutlierParams& params, const GridParams& grid_params, int threads,
+                                              Report& report) {
+  StageTimer stage(report, "outliers");
+  const std::size_t n = grid.size();
+  // Pass 1: every point's mean neighbour distance (4 bytes per point).
+  std::vector<float> d(n);
+  pre::visit_grid(grid, grid_params, threads, (params.k + 1) * 24,
+                  [&](std::size_t r) { d[r] = static_cast<float>(mean_neighbour_distance(grid, r, params.k)); });
+  // Pass 2 only over the candidates: a point local_ratio times as far from its neighbours as
+  // they are from theirs is at least local_ratio times the 0.1% quantile of all distances.
+  std::vector<float> sorted(d);
+  const std::size_t at = sorted.size() / 1000;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
+  const double floor = sorted.empty() ? 0.0 : params.local_ratio * sorted[at];
+  sorted = {};
+  std::vector<std::size_t> candidates;
+  for (std::size_t r = 0; r < n; ++r)
+    if (d[r] > floor) candidates.push_back(r);
+  std::vector<char> outlier(n, 0);
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
+    const std::size_t r = candidates[i];
+    outlier[r] = local_density_ratio(grid, d, r, params.k) > params.local_ratio ? 1 : 0;
+  });
+  const auto removed = static_cast<std::size_t>(std::count(outlier.begin(), outlier.end(), 1));
+  stage.count("local_ratio", params.local_ratio);
+  stage.count("candidates", static_cast<double>(candidates.size()));
+  stage.count("points_before", static_cast<double>(n));
+  stage.count("removed", static_cast<double>(removed));
+  spdlog::info("outliers: {} of {} points are more than {} times as far from their neighbours as those are from "
+               "theirs{}",
+               removed, n, params.local_ratio, removed ? ": removed" : ": every point kept");
+  if (removed == 0) {
+    stage.count("points", static_cast<double>(n));
+    return std::nullopt;
+  }
+  DiskGrid out = pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
+    if (outlier[r]) return std::nullopt;
+    return grid.position(grid.record(r));
+  });
+  stage.count("points", static_cast<double>(out.size()));
+  return out;
+}
 
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
                          const GridParams& grid_params, int threads, Report& report) {
@@ -36,6 +96,12 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
   const std::size_t n = grid.size();
   std::atomic<std::size_t> removed{0};
   DiskGrid out = [&] {
+    if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
+      std::optional<DiskGrid> kept = remove_local_outliers(grid, dir, params, grid_params, threads, report);
+      if (kept) return std::move(*kept);
+      return pre::transform_grid(grid, dir, grid_params, threads, 0,
+                                 [&](std::size_t r) -> std::optional<Vec3> { return grid.position(grid.record(r)); });
+    }
     if (params.method == OutlierMethod::statistical) {
       // Pass 1: every point's mean neighbour distance (4 bytes per point), its mean and sigma.
       std::vector<float> d(n);

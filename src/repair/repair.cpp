@@ -4,6 +4,7 @@
 #include "crust/boundary_filter.hpp"
 #include "crust/fan_filter.hpp"
 #include "crust/hole_filling.hpp"
+#include "crust/stray_components.hpp"
 #include "crust/vertex_triangles.hpp"
 
 #include <functional>
@@ -73,6 +74,15 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
     StageTimer stage(report, "hole_filling");
     record_holes(stage, "", fill_holes(points, normals, triangles, params));
     boundary(stage);
+  }
+  if (params.stray_component_vertices > 0) {
+    StageTimer stage(report, "stray_components");
+    const StrayComponentStats s = remove_stray_components(triangles, points.size(),
+                                                          static_cast<std::size_t>(params.stray_component_vertices));
+    stage.count("components", static_cast<double>(s.components));
+    stage.count("removed", static_cast<double>(s.removed));
+    stage.count("stray_points", static_cast<double>(s.vertices));
+    stage.count("triangles_removed", static_cast<double>(s.triangles));
   }
 }
 

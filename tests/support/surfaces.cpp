@@ -96,8 +96,20 @@ std::vector<Vec3> torus(std::size_t n, double R, double r, std::uint64_t seed) {
   return points;
 }
 
+std::vector<Vec3> with_noise(std::vector<Vec3> points, double sigma, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (Vec3& p : points) p += Vec3{gaussian(rng), gaussian(rng), gaussian(rng)} * sigma;
+  return points;
+}
+
 double distance_to_sphere(const Vec3& p, const Vec3& centre, double radius) {
   return std::abs(norm(p - centre) - radius);
+}
+
+double rms_distance_to_sphere(const std::vector<Vec3>& points, const Vec3& centre, double radius) {
+  double s = 0;
+  for (const Vec3& p : points) s += std::pow(distance_to_sphere(p, centre, radius), 2);
+  return points.empty() ? 0.0 : std::sqrt(s / static_cast<double>(points.size()));
 }
 
 double distance_to_torus(const Vec3& p, double R, double r) {

@@ -34,6 +34,12 @@ std::vector<Vec3> ellipsoid(std::size_t n, double a, double b, double c, std::ui
 /// (R + r cos v) / (R + r).
 std::vector<Vec3> torus(std::size_t n, double R, double r, std::uint64_t seed = 1);
 
+/// The points with Gaussian noise of standard deviation `sigma` added to each coordinate.
+std::vector<Vec3> with_noise(std::vector<Vec3> points, double sigma, std::uint64_t seed);
+
+/// Root mean square of distance_to_sphere over the points.
+double rms_distance_to_sphere(const std::vector<Vec3>& points, const Vec3& centre, double radius);
+
 /// Unsigned distance from p to the sphere.
 double distance_to_sphere(const Vec3& p, const Vec3& centre, double radius);
 /// Unsigned distance from p to the torus of torus() (centre at the origin, axis z).
