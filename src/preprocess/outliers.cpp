@@ -7,6 +7,7 @@
 #include <mutex>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
@@ -44,12 +45,36 @@ double local_density_ratio(const DiskGrid& g, const std::vector<float>& d, std::
   return median > 0 ? d[r] / median : (d[r] > 0 ? std::numeric_limits<double>::infinity() : 0.0);
 }
 
+constexpr double kScatteredDistance = 8.0;
+
+/// The k nearest neighbours of r (and r) spread in all three directions: the smallest
+/// eigenvalue of their covariance holds over 5% of the variance (a surface: near 0).
+bool is_volumetric(const DiskGrid& g, std::size_t r, std::size_t k) {
+  const Vec3 p = g.position(g.record(r));
+  const std::vector<std::size_t> nn = g.knn(p, k + 1);
+  if (nn.size() < 4) return false;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const std::size_t s : nn) {
+    const Vec3 d = g.position(g.record(s)) - p;
+    const Eigen::Vector3d e(d.x, d.y, d.z);
+    mean += e;
+    cov += e * e.transpose();
+  }
+  mean /= static_cast<double>(nn.size());
+  cov = cov / static_cast<double>(nn.size()) - mean * mean.transpose();
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+  return ev(0) > 0.05 * ev.sum();
+}
+
 }  // namespace
 
-std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
-                                              const OutlierParams& params, const GridParams& grid_params, int threads,
-                                              Report& report) {
-  StageTimer stage(report, "outliers");
+namespace {
+
+/// One round of the local rule: which records of `grid` are outliers (1), and the distance
+/// beyond which a point counts as scattered.
+std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& params, const GridParams& grid_params,
+                                 int threads, double& scattered) {
   const std::size_t n = grid.size();
   // Pass 1: every point's mean neighbour distance (4 bytes per point).
   std::vector<float> d(n);
@@ -57,10 +82,16 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
                   [&](std::size_t r) { d[r] = static_cast<float>(mean_neighbour_distance(grid, r, params.k)); });
   // Pass 2 only over the candidates: a point local_ratio times as far from its neighbours as
   // they are from theirs is at least local_ratio times the 0.1% quantile of all distances.
+  // Outliers scattered through the volume (1% of a scan, say) are partly each other's
+  // neighbours, so their ratio is small; they are also far from everything (8 times the
+  // median distance) in a neighbourhood that fills a volume, where real sparse surfaces are
+  // flat.
   std::vector<float> sorted(d);
-  const std::size_t at = sorted.size() / 1000;
+  const std::size_t at = sorted.size() / 1000, mid = sorted.size() / 2;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid), sorted.end());
+  scattered = sorted.empty() ? 0.0 : kScatteredDistance * sorted[mid];
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
-  const double floor = sorted.empty() ? 0.0 : params.local_ratio * sorted[at];
+  const double floor = sorted.empty() ? 0.0 : std::min(scattered, params.local_ratio * sorted[at]);
   sorted = {};
   std::vector<std::size_t> candidates;
   for (std::size_t r = 0; r < n; ++r)
@@ -68,26 +99,54 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
   std::vector<char> outlier(n, 0);
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
     const std::size_t r = candidates[i];
-    outlier[r] = local_density_ratio(grid, d, r, params.k) > params.local_ratio ? 1 : 0;
+    const bool isolated = local_density_ratio(grid, d, r, params.k) > params.local_ratio;
+    outlier[r] = isolated || (d[r] > scattered && is_volumetric(grid, r, params.k)) ? 1 : 0;
   });
-  const auto removed = static_cast<std::size_t>(std::count(outlier.begin(), outlier.end(), 1));
-  stage.count("local_ratio", params.local_ratio);
-  stage.count("candidates", static_cast<double>(candidates.size()));
-  stage.count("points_before", static_cast<double>(n));
-  stage.count("removed", static_cast<double>(removed));
-  spdlog::info("outliers: {} of {} points are more than {} times as far from their neighbours as those are from "
-               "theirs{}",
-               removed, n, params.local_ratio, removed ? ": removed" : ": every point kept");
-  if (removed == 0) {
-    stage.count("points", static_cast<double>(n));
-    return std::nullopt;
+  return outlier;
+}
+
+/// Rounds until one removes fewer than 0.05% of the points (outliers that were each other's
+/// neighbours become isolated once the others are gone), at most this many.
+constexpr int kMaxRounds = 3;
+
+}  // namespace
+
+std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
+                                              const OutlierParams& params, const GridParams& grid_params, int threads,
+                                              Report& report) {
+  StageTimer stage(report, "outliers");
+  std::optional<DiskGrid> current;
+  std::size_t removed = 0;
+  int rounds = 0;
+  double scattered = 0;
+  for (; rounds < kMaxRounds; ++rounds) {
+    const DiskGrid& from = current ? *current : grid;
+    const std::vector<char> outlier = local_outliers(from, params, grid_params, threads, scattered);
+    const auto now = static_cast<std::size_t>(std::count(outlier.begin(), outlier.end(), 1));
+    if (now == 0) break;
+    removed += now;
+    DiskGrid next = pre::transform_grid(from, dir / ("round-" + std::to_string(rounds % 2)), grid_params, threads, 0,
+                                        [&](std::size_t r) -> std::optional<Vec3> {
+                                          if (outlier[r]) return std::nullopt;
+                                          return from.position(from.record(r));
+                                        });
+    current.reset();
+    current.emplace(std::move(next));
+    if (now * 2000 < from.size()) {
+      ++rounds;
+      break;
+    }
   }
-  DiskGrid out = pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
-    if (outlier[r]) return std::nullopt;
-    return grid.position(grid.record(r));
-  });
-  stage.count("points", static_cast<double>(out.size()));
-  return out;
+  stage.count("local_ratio", params.local_ratio);
+  stage.count("scattered_distance", scattered);
+  stage.count("rounds", rounds);
+  stage.count("points_before", static_cast<double>(grid.size()));
+  stage.count("removed", static_cast<double>(removed));
+  stage.count("points", static_cast<double>(current ? current->size() : grid.size()));
+  spdlog::info("outliers: {} of {} points are more than {} times as far from their neighbours as those are from "
+               "theirs, or scattered in space more than {:.3g} from theirs{}",
+               removed, grid.size(), params.local_ratio, scattered, removed ? ": removed" : ": every point kept");
+  return current;
 }
 
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,

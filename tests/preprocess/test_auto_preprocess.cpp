@@ -157,6 +157,30 @@ TEST(AutoPreprocess, StrayPointsAreRemovedSparseRegionsKept) {
   EXPECT_LT(s.size(), surface) << "statistical removal takes sparse surface points";
 }
 
+TEST(AutoPreprocess, OutliersScatteredThroughTheVolumeAreRemoved) {
+  // 1% of the points uniform in a box around the sphere, as scanners' stray returns: they
+  // are partly each other's neighbours (a small local ratio) but far from everything in a
+  // neighbourhood that fills a volume.
+  test::TempDir dir("auto_scattered");
+  std::vector<Vec3> points = test::sphere_nonuniform(20000, 1.0, 14, 10.0);
+  const std::size_t surface = points.size();
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(-3, 3);
+  while (points.size() < surface + 200) {
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    if (norm(p) > 1.5) points.push_back(p);
+  }
+  std::filesystem::create_directories(dir / "in");
+  const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir / "in");
+  Report report;
+  const std::optional<DiskGrid> out = remove_local_outliers(grid, dir / "out", OutlierParams{}, GridParams{}, 2, report);
+  ASSERT_TRUE(out.has_value());
+  std::size_t surface_kept = 0, outliers_kept = 0;
+  for (const GridRecord& r : out->records()) (r.index < surface ? surface_kept : outliers_kept) += 1;
+  EXPECT_EQ(surface_kept, surface) << "no surface point, the sparse half included";
+  EXPECT_LE(outliers_kept, 10u) << "at least 95% of the scattered outliers removed";
+}
+
 TEST(StrayComponents, ASmallClusterBesideTheSurfaceIsRemovedAndCounted) {
   test::TempDir dir("stray_cluster");
   std::vector<Vec3> points = test::sphere_uniform(5000, 1.0, {}, 11);
