@@ -86,7 +86,10 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
   // neighbours, so their ratio is small; they are also far from everything (8 times the
   // median distance) in a neighbourhood that fills a volume, where real sparse surfaces are
   // flat.
-  std::vector<float> sorted(d);
+  // Quantiles over the positive distances: exact duplicates (d = 0) say nothing of spacing.
+  std::vector<float> sorted;
+  for (const float v : d)
+    if (v > 0) sorted.push_back(v);
   const std::size_t at = sorted.size() / 1000, mid = sorted.size() / 2;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid), sorted.end());
   scattered = sorted.empty() ? 0.0 : kScatteredDistance * sorted[mid];
