@@ -147,8 +147,29 @@ std::uint64_t decimation_target(const Config& config, std::uint64_t points) {
   return target;
 }
 
+/// Path B of translate_back: on the original triangles, the vertices of every triangle that
+/// folds and did not fold on the denoised surface go back to their denoised position, round
+/// after round; at worst all do, and the denoised mesh is what was reconstructed. Returns how
+/// many vertices stay denoised.
+std::size_t keep_folds_denoised(Mesh& mesh, const std::vector<Vec3>& denoised, const std::vector<FaceId>& own_folds) {
+  std::vector<char> own(mesh.triangles.size(), 0);
+  for (const FaceId t : own_folds) own[t] = 1;
+  std::size_t kept = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const FaceId t : fold_over_triangles(mesh)) {
+      if (own[t]) continue;
+      for (const PointId v : mesh.triangles[t])
+        if (!(mesh.vertices[v] == denoised[v])) mesh.vertices[v] = denoised[v], ++kept, changed = true;
+    }
+  }
+  return kept;
+}
+
 /// 7.2.2: every vertex back to its (raw, noisy) input point; triangles whose orientation
-/// flips are counted, fold-overs that appear are flipped away.
+/// flips are counted. Fold-overs that appear are flipped away and re-triangulated as patches;
+/// when that leaves more fold-overs than the reconstruction had, the vertices that fold stay
+/// at their denoised positions instead (moving back never adds a fold).
 void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   StageTimer stage(report, "translate_back");
   const auto normals = [&] {
@@ -163,7 +184,12 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   std::vector<Vec3> vertex_normals(mesh.vertices.size(), Vec3{0, 0, 0});  // of the denoised surface
   for (std::size_t t = 0; t < before.size(); ++t)
     for (const PointId v : mesh.triangles[t]) vertex_normals[v] += before[t];
+  const std::vector<FaceId> own_folds = fold_over_triangles(mesh);  // the reconstruction's own
+  std::vector<Vec3> denoised = mesh.vertices;  // absolute, as restore_input_positions makes the mesh
+  for (Vec3& v : denoised) v += mesh.origin;
+  const std::vector<Triangle> original = mesh.triangles;
   stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
+  const std::vector<Vec3> raw = mesh.vertices;
   const std::vector<Vec3> after = normals();
   std::size_t flipped = 0;
   for (std::size_t t = 0; t < before.size(); ++t) flipped += dot(before[t], after[t]) < 0 ? 1 : 0;
@@ -171,11 +197,22 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   // What flips cannot mend (a vertex moved beyond its neighbours): the patch around is
   // re-triangulated in the plane of the denoised surface.
   const std::size_t left = repair.after > 0 ? unfold_by_patches(mesh.vertices, mesh.triangles, &vertex_normals) : 0;
+  std::size_t kept_denoised = 0;
+  if (fold_over_triangles(mesh).size() > own_folds.size()) {
+    mesh.triangles = original;
+    mesh.vertices = raw;
+    kept_denoised = keep_folds_denoised(mesh, denoised, own_folds);
+    spdlog::info("translate back: {} vertices stay at their denoised position (moved back they would fold the mesh)",
+                 kept_denoised);
+  }
   stage.count("flipped_triangles", static_cast<double>(flipped));
   stage.count("fold_overs", static_cast<double>(repair.before));
   stage.count("fold_overs_after_flips", static_cast<double>(repair.after));
   stage.count("fold_overs_left", static_cast<double>(left));
   stage.count("repair_flips", static_cast<double>(repair.flips));
+  stage.count("kept_denoised", static_cast<double>(kept_denoised));
+  stage.count("fold_overs_reconstructed", static_cast<double>(own_folds.size()));
+  stage.count("fold_overs_final", static_cast<double>(fold_over_triangles(mesh).size()));
 }
 
 /// The mesh into its output's temporary; counts: what was written (after decimation and replay).

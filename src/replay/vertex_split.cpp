@@ -44,6 +44,13 @@ bool folded(const CornerMesh& m, std::uint32_t t, Vec3* around_out = nullptr) {
 
 }  // namespace
 
+std::vector<std::uint32_t> fold_over_triangles(const CornerMesh& m) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t t = 0; t < m.triangles(); ++t)
+    if (!m.hole(t) && folded(m, t)) out.push_back(t);
+  return out;
+}
+
 SplitStats& SplitStats::operator+=(const SplitStats& o) {
   splits += o.splits, flips += o.flips, sector_misses += o.sector_misses, blocked_flips += o.blocked_flips;
   unfold_flips += o.unfold_flips, boundary_growths += o.boundary_growths, walk_blocked += o.walk_blocked;

@@ -33,6 +33,8 @@ struct SplitStats {
 
 /// Triangles whose normal turns against the summed unit normals of their edge neighbours.
 std::uint64_t count_fold_overs(const CornerMesh& m);
+/// Those triangles, in order.
+std::vector<std::uint32_t> fold_over_triangles(const CornerMesh& m);
 
 class VertexSplitter {
  public:

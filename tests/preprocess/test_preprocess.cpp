@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <set>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "crust/error.hpp"
 #include "crust/mesh_io.hpp"
 #include "crust/pipeline.hpp"
+#include "crust/point_io.hpp"
 #include "crust/preprocess.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
@@ -24,9 +26,9 @@
 namespace crust {
 namespace {
 
-// std::normal_distribution (implementation-defined) rather than test::with_noise: the fold
-// repair after translation back is checked on this sample; on test::with_noise's sample of the
-// same sphere one fold-over is left (an open defect, noted for the raw-scan work).
+// std::normal_distribution (implementation-defined) rather than test::with_noise: on this
+// sample flips and patches mend every fold after translation back; on test::with_noise's one
+// fold-over is left to them, the case TranslationBack.NeverAddsAFold covers.
 std::vector<Vec3> with_noise(std::vector<Vec3> points, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0, sigma);
@@ -112,6 +114,34 @@ TEST(NormalDenoising, TranslatedBackTheMeshGoesThroughTheNoisyPoints) {
   EXPECT_GT(report.count("translate_back", "fold_overs"), report.count("translate_back", "fold_overs_after_flips"));
   EXPECT_EQ(report.count("translate_back", "fold_overs_left"), 0.0);
   EXPECT_EQ(test::count_fold_overs(mesh), 0u);
+}
+
+TEST(TranslationBack, NeverAddsAFoldVerticesThatWouldFoldStayDenoised) {
+  test::TempDir dir("denoise_back_fold");
+  // A sample on which flips and patches leave one fold-over after moving back.
+  const std::vector<Vec3> noisy = test::with_noise(test::sphere_uniform(20000, 1.0, {}, 5), 0.005, 6);
+  test::write_xyz(dir / "in.xyz", noisy);
+  Config config;
+  config.denoise.method = DenoiseMethod::normal;
+  config.denoise.translate_back = true;
+  Report report;
+  reconstruct_file(dir / "in.xyz", dir / "out.ply", config, report);
+  const Mesh mesh = read_mesh(dir / "out.ply");
+  ASSERT_EQ(mesh.vertices.size(), noisy.size());
+  test::expect_closed_oriented_manifold(analyze_topology(mesh), 2);
+  EXPECT_EQ(test::count_fold_overs(mesh), 0u) << "no fold added by moving back";
+  EXPECT_LE(report.count("translate_back", "fold_overs_final"), report.count("translate_back", "fold_overs_reconstructed"));
+  // The vertices not on their input point are exactly the ones kept denoised, a few.
+  const std::set<std::tuple<double, double, double>> input = [&] {
+    std::set<std::tuple<double, double, double>> s;
+    for (const Vec3& p : noisy) s.insert({p.x, p.y, p.z});
+    return s;
+  }();
+  std::size_t off_input = 0;
+  for (const Vec3& p : read_points(dir / "out.ply").positions) off_input += input.count({p.x, p.y, p.z}) == 0;
+  const double kept = report.count("translate_back", "kept_denoised");
+  EXPECT_EQ(static_cast<double>(off_input), kept);
+  EXPECT_LT(kept, 0.02 * static_cast<double>(noisy.size()));
 }
 
 TEST(LaplaceDenoising, ShrinkageIsSmallAndMoreIterationsClusterWithAWarning) {
