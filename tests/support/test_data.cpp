@@ -71,6 +71,23 @@ std::optional<fs::path> shared_data_file(const std::string& relative) {
   return std::nullopt;
 }
 
+std::optional<fs::path> shared_data_unzipped(const std::string& relative) {
+  const std::optional<fs::path> gz = shared_data_file(relative + ".gz");
+  if (!gz || !is_safe_relative(relative)) return shared_data_file(relative);
+  const fs::path target = fs::path(CRUST_TEST_DATA_DIR) / "shared" / relative;
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
+  std::error_code ec;
+  if (fs::exists(target, ec)) return target;
+  fs::create_directories(target.parent_path(), ec);
+  const fs::path partial = target.string() + ".partial";
+  const std::string command = "gzip -dc " + shell_quote(gz->string()) + " > " + shell_quote(partial.string());
+  if (std::system(command.c_str()) == 0) fs::rename(partial, target, ec);
+  fs::remove(partial, ec);
+  if (fs::exists(target, ec)) return target;
+  return std::nullopt;
+}
+
 fs::path make_temp_dir(const std::string& tag) {
   static std::atomic<unsigned> counter{0};
   static const std::uint64_t process_salt = std::random_device{}();

@@ -16,6 +16,10 @@ std::optional<std::filesystem::path> cgal_data_file(const std::string& relative)
 /// CRUST_SHARED_DATA_DIR "/" relative when it exists, nullopt otherwise.
 std::optional<std::filesystem::path> shared_data_file(const std::string& relative);
 
+/// shared_data_file(relative + ".gz") decompressed once into CRUST_TEST_DATA_DIR/shared
+/// (or the file itself when it is stored uncompressed); nullopt when absent.
+std::optional<std::filesystem::path> shared_data_unzipped(const std::string& relative);
+
 /// Creates a new, empty, uniquely named directory under temp_directory_path().
 std::filesystem::path make_temp_dir(const std::string& tag);
 
