@@ -17,6 +17,6 @@ struct NoiseAnalysis {
 
 /// Fits the 2-jet of the k nearest neighbours of at most `max_samples` points, evenly spread
 /// over the grid's records (Morton order: spread over space), in parallel.
-NoiseAnalysis analyse_noise(const DiskGrid& grid, std::size_t k, std::size_t max_samples = 50000);
+NoiseAnalysis analyse_noise(const DiskGrid& grid, std::size_t k, std::size_t max_samples = 10000);
 
 }  // namespace crust

@@ -54,7 +54,7 @@ TEST(NoiseAnalysis, CleanSamplesAndMeshVerticesScoreLowNoisyOnesHigh) {
   const DenoiseParams params;
   const NoiseAnalysis a = analyse_noise(clean_grid, params.k);
   const NoiseAnalysis b = analyse_noise(noisy_grid, params.k);
-  EXPECT_EQ(a.sampled, 20000u);
+  EXPECT_EQ(a.sampled, 10000u) << "every second point of 20,000: at most 10,000 by default";
   EXPECT_LT(a.median_residual, 0.3 * params.noisy_residual) << "a clean sphere is clean";
   EXPECT_GT(b.median_residual, 1.5 * params.noisy_residual) << "noise of 0.3 spacings is noise";
   EXPECT_NEAR(a.median_spacing, 2.4 * spacing, 1.0 * spacing) << "mean distance to 20 neighbours";
