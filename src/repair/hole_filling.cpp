@@ -6,11 +6,13 @@
 // yet (checked against the input's vertex-triangle rows and the set of added edges), so
 // every edge ends with at most two triangles.
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 
 #include "crust/hole_filling.hpp"
 #include "mesh/patch_retriangulation.hpp"
+#include "mesh/union_find.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
 
@@ -197,6 +199,33 @@ double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<
   return *quartile > 0 ? perimeter / *quartile : 0;
 }
 
+/// The largest hole of a component: max_edges, or `closed_fraction` times the square root of
+/// the component's triangle count when that is more. On a surface that is closed but for its
+/// holes, a sampling gap is small against the whole (a hole of 50-200 edges in 10^5-10^6
+/// triangles), where the rim of an open scan, a terrain or a vase, or a large punched hole, is
+/// more than about a square root (1.6 sqrt(T) for a hemisphere's rim, 2.8 for a square's).
+class HoleLimits {
+ public:
+  HoleLimits(const std::vector<Triangle>& triangles, std::size_t vertex_count, std::size_t max_edges,
+             double closed_fraction)
+      : sets_(vertex_count), size_(vertex_count, 0), max_edges_(max_edges), fraction_(closed_fraction) {
+    if (!(fraction_ > 0)) return;
+    for (const Triangle& t : triangles) sets_.unite(t[0], t[1]), sets_.unite(t[0], t[2]);
+    for (const Triangle& t : triangles) ++size_[sets_.find(t[0])];
+  }
+  std::size_t of(PointId v) {
+    if (!(fraction_ > 0)) return max_edges_;
+    const double by_size = fraction_ * std::sqrt(static_cast<double>(size_[sets_.find(v)]));
+    return std::max(max_edges_, static_cast<std::size_t>(by_size));
+  }
+
+ private:
+  UnionFind sets_;
+  std::vector<std::uint32_t> size_;
+  std::size_t max_edges_;
+  double fraction_;
+};
+
 /// A loop of at most max_edges edges and, `by_length`, at most max_edges local edges long.
 bool is_hole(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const VertexTriangles& vt,
              const std::vector<PointId>& loop, std::size_t max_edges, bool by_length) {
@@ -208,10 +237,12 @@ bool is_hole(const std::vector<Vec3>& points, const std::vector<Triangle>& trian
 /// exist already): the triangles around such a hole, 1 to 3 rings, are re-triangulated
 /// together with it in the plane of their summed normals.
 void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                      std::vector<Triangle>& triangles, std::size_t max_edges, HoleFillingStats& stats) {
+                      std::vector<Triangle>& triangles, std::size_t max_edges, double closed_fraction,
+                      HoleFillingStats& stats) {
   VertexTriangles vt = vertex_triangles(triangles, points.size());
+  HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
   for (const detail::TracedLoop& loop : detail::trace_loops(points, normals, triangles, vt)) {
-    if (!is_hole(points, triangles, vt, loop.vertices, max_edges, true)) continue;
+    if (!is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true)) continue;
     std::vector<FaceId> patch = triangles_at(vt, loop.vertices);
     for (int rings = 1; rings <= 3; ++rings, patch = grow_patch(triangles, vt, patch)) {
       Vec3 normal{0, 0, 0};
@@ -242,16 +273,18 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
 // are left alone.
 HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                       std::vector<Triangle>& triangles, std::size_t max_edges, EarEvaluation evaluation,
-                      bool improve_boundaries) {
+                      bool improve_boundaries, double closed_fraction = 0) {
   detail::check_triangle_indices(points, triangles, "hole filling");
   const VertexTriangles vt = vertex_triangles(triangles, points.size());
+  HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
   const std::vector<detail::TracedLoop> loops = detail::trace_loops(points, normals, triangles, vt);
   detail::EdgeIndex edges(triangles, vt);
   HoleFillingStats stats;
   stats.holes = loops.size();
   for (const detail::TracedLoop& loop : loops) {
     // The triangle holes of 9.1 (no improve_boundaries) are holes whatever their length.
-    const bool hole = is_hole(points, triangles, vt, loop.vertices, max_edges, improve_boundaries);
+    const bool hole =
+        is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), improve_boundaries);
     if (!hole) {
       ++stats.left_open;
       if (!improve_boundaries) continue;
@@ -261,7 +294,7 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     stats.triangles_added += cut.triangles_added;
     if (hole) ++(cut.closed ? stats.filled : stats.partly_filled);
   }
-  if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, stats);
+  if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, closed_fraction, stats);
   return stats;
 }
 
@@ -270,7 +303,7 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
 HoleFillingStats fill_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                             std::vector<Triangle>& triangles, const RepairParams& params) {
   return fill(points, normals, triangles, static_cast<std::size_t>(std::max(params.max_hole_edges, 0)),
-              params.ear_evaluation, true);
+              params.ear_evaluation, true, params.max_hole_fraction);
 }
 
 HoleFillingStats fill_small_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,

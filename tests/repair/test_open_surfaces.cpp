@@ -100,5 +100,20 @@ TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
                 -1, "punched torus");  // a torus with one hole
 }
 
+TEST(PunchedTorus, ASamplingGapBeyond50EdgesClosesOnAClosedSurface) {
+  // A gap of about 65 edges on the inner equator of a 160k-point torus: more than
+  // repair.max_hole_edges, small against the whole (0.15 sqrt(T) is about 85): filled.
+  const std::vector<Vec3> points = punch_holes(torus(160000, 2.0, 0.6, 19), {{{1.4, 0, 0}, 0.18}});
+  Config config;
+  Report report;
+  const Topology closed = analyze_topology(reconstruct(points, &report, config));
+  EXPECT_EQ(closed.boundary_loops, 0u) << "the gap is closed";
+  EXPECT_EQ(closed.nonmanifold_edges, 0u);
+  EXPECT_EQ(closed.euler_characteristic, 0) << "a torus again";
+  config.repair.max_hole_fraction = 0;  // the thesis's 50-edge limit alone
+  const Topology open = analyze_topology(reconstruct(points, nullptr, config));
+  EXPECT_EQ(open.boundary_loops, 1u) << "the gap is larger than 50 edges";
+}
+
 }  // namespace
 }  // namespace crust::test
