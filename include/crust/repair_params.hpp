@@ -13,8 +13,9 @@ struct RepairParams {
   double boundary_c_se = 5.0;
   int max_hole_edges = 50;      // 9.3: larger holes are boundaries (shape improvement only)
   // Closed objects close: in a component of T triangles, holes up to this times sqrt(T) edges
-  // are sampling gaps and filled too, when that is more than max_hole_edges (0 = off).
-  double max_hole_fraction = 0.15;
+  // are sampling gaps and filled too, when that is more than max_hole_edges (0 = off, the
+  // default: 0.15 also fills the real holes of scans whose bottom was never seen).
+  double max_hole_fraction = 0;
   EarEvaluation ear_evaluation = EarEvaluation::neighbour_angle;  // 9.3, Fig. 9.19
   // Components with fewer vertices, beside one at least 10 times larger, are stray clusters
   // and removed (0 = keep every component).

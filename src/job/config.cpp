@@ -288,8 +288,9 @@ const std::vector<KeyDecl>& declarations() {
               "holes with up to this many edges are filled; larger ones are boundaries (9.3)"),
       real_key("repair.max_hole_fraction", [](Config& c) -> double& { return c.repair.max_hole_fraction; }, 0.0, 10.0,
                "holes of up to this times the square root of their component's triangle count are sampling gaps and "
-               "filled too (when more than repair.max_hole_edges): 0.15 fills gaps of 50-150 edges in closed scans of "
-               "10^5-10^6 triangles and leaves rims of open scans (1.6-2.8 square roots) open; 0 = off"),
+               "filled too (when more than repair.max_hole_edges), e.g. 0.15: gaps of 50-150 edges in closed scans of "
+               "10^5-10^6 triangles, while rims of open scans (1.6-2.8 square roots) stay open; 0 = off (the default: "
+               "it also closes real openings such as a scanned statue's unseen base)"),
       int_key("repair.stray_component_vertices",
               [](Config& c) -> int& { return c.repair.stray_component_vertices; }, 0, 1000000,
               "components with fewer vertices, in a mesh with one at least 10 times larger, are stray clusters and "

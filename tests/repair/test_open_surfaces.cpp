@@ -102,9 +102,11 @@ TEST(PunchedTorus, SmallHolesAreFilledTheLargeOneStaysOpen) {
 
 TEST(PunchedTorus, ASamplingGapBeyond50EdgesClosesOnAClosedSurface) {
   // A gap of about 65 edges on the inner equator of a 160k-point torus: more than
-  // repair.max_hole_edges, small against the whole (0.15 sqrt(T) is about 85): filled.
+  // repair.max_hole_edges, small against the whole (0.15 sqrt(T) is about 85): filled with
+  // repair.max_hole_fraction = 0.15 (off by default).
   const std::vector<Vec3> points = punch_holes(torus(160000, 2.0, 0.6, 19), {{{1.4, 0, 0}, 0.18}});
   Config config;
+  config.repair.max_hole_fraction = 0.15;
   Report report;
   const Topology closed = analyze_topology(reconstruct(points, &report, config));
   EXPECT_EQ(closed.boundary_loops, 0u) << "the gap is closed";
