@@ -10,6 +10,8 @@
 
 namespace crust {
 
+class AtomicOutput;
+
 struct StageRecord {
   std::string name;
   double seconds = 0;
@@ -31,6 +33,8 @@ struct Report {
   /// The stage table as text (stage, seconds, share of the total), like the thesis's Table 11.1.
   std::string stage_table() const;
   void write_json(const std::string& path) const;  // atomic
+  /// Into an output's temporary, without renaming it into place (OutputSet commits it).
+  void write_json(const AtomicOutput& output) const;
 };
 
 /// Times one stage; on finish() (or destruction) it appends the record and logs it.

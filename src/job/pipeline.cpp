@@ -1,11 +1,8 @@
 // The reconstruction pipeline.
 #include "crust/pipeline.hpp"
 
-#include <cerrno>
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -249,13 +246,6 @@ void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report) {
   stage.count("components", static_cast<double>(result.topology.components));
 }
 
-void write_text_file(const AtomicOutput& output, const std::string& text) {
-  std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw resource_error(output.target().string() + ": cannot write the report (" + std::strerror(errno) + ")");
-}
-
 }  // namespace
 
 std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config) {
@@ -355,7 +345,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   report.peak_rss_bytes = peak_rss_bytes();
   report.peak_private_bytes = sampler.peak();
   if (inspect) inspect_stage(mesh, stream, report);  // after the peaks: the figures describe the result
-  if (report_output) write_text_file(*report_output, report.to_json());
+  if (report_output) report.write_json(*report_output);
   outputs.commit(0);  // from here an interrupt changes nothing: exit 0
   // Test hook (tests/job/test_data_safety.cpp): hold the finished run to interrupt it here.
   if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_AFTER_COMMIT_MS"))

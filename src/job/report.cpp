@@ -1,7 +1,9 @@
 // Stage records, their log lines and the JSON report.
 #include "crust/report.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -91,13 +93,15 @@ std::string Report::stage_table() const {
 
 void Report::write_json(const std::string& path) const {
   AtomicOutput file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary);
-    out << to_json();
-    out.flush();
-    if (!out) throw resource_error(path + ": cannot write the report");
-  }
+  write_json(file);
   file.commit();
+}
+
+void Report::write_json(const AtomicOutput& output) const {
+  std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
+  out << to_json();
+  out.flush();
+  if (!out) throw resource_error(output.target().string() + ": cannot write the report (" + std::strerror(errno) + ")");
 }
 
 StageTimer::StageTimer(Report& report, std::string name)
