@@ -155,6 +155,29 @@ DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, con
   return result;
 }
 
+namespace {
+
+/// One preprocessing step on `from`, into `dir`: the new grid, or nullopt when the step is
+/// off or (automatic) leaves every point as it is.
+std::optional<DiskGrid> preprocess_step(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
+                                        const Config& config, int threads, Report& report) {
+  if (name == "outliers") {
+    switch (config.outliers.method) {
+      case OutlierMethod::none: return std::nullopt;
+      case OutlierMethod::local:
+      case OutlierMethod::automatic: return remove_local_outliers(from, dir, config.outliers, config.grid, threads, report);
+      default: return remove_outliers(from, dir, config.outliers, config.grid, threads, report);
+    }
+  }
+  switch (config.denoise.method) {
+    case DenoiseMethod::none: return std::nullopt;
+    case DenoiseMethod::automatic: return auto_denoise(from, dir, config.denoise, config.grid, threads, report);
+    default: return denoise(from, dir, config.denoise, config.grid, threads, report);
+  }
+}
+
+}  // namespace
+
 std::optional<DiskGrid> preprocess(const DiskGrid& grid, const std::filesystem::path& workdir, const Config& config,
                                    int threads, Report& report) {
   std::optional<DiskGrid> current;
@@ -163,33 +186,11 @@ std::optional<DiskGrid> preprocess(const DiskGrid& grid, const std::filesystem::
     if (name != "outliers" && name != "denoise") {
       throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
     }
-    const DiskGrid& from = current ? *current : grid;
-    const bool local = config.outliers.method == OutlierMethod::local ||
-                       config.outliers.method == OutlierMethod::automatic;
-    if (name == "outliers" && local) {
-      std::optional<DiskGrid> next = remove_local_outliers(from, workdir / ("pre-" + std::to_string(step++)),
-                                                           config.outliers, config.grid, threads, report);
-      if (next) {
-        current.reset();
-        current.emplace(std::move(*next));
-      }
-    } else if (name == "outliers" && config.outliers.method != OutlierMethod::none) {
-      DiskGrid next = remove_outliers(from, workdir / ("pre-" + std::to_string(step++)), config.outliers, config.grid,
-                                      threads, report);
-      current.reset();
-      current.emplace(std::move(next));
-    } else if (name == "denoise" && config.denoise.method == DenoiseMethod::automatic) {
-      std::optional<DiskGrid> next =
-          auto_denoise(from, workdir / ("pre-" + std::to_string(step++)), config.denoise, config.grid, threads, report);
-      if (next) {
-        current.reset();
-        current.emplace(std::move(*next));
-      }
-    } else if (name == "denoise" && config.denoise.method != DenoiseMethod::none) {
-      DiskGrid next = denoise(from, workdir / ("pre-" + std::to_string(step++)), config.denoise, config.grid, threads,
-                              report);
-      current.reset();
-      current.emplace(std::move(next));
+    std::optional<DiskGrid> next = preprocess_step(name, current ? *current : grid,
+                                                   workdir / ("pre-" + std::to_string(step++)), config, threads, report);
+    if (next) {
+      current.reset();  // the previous grid's mapping goes before the next is kept
+      current.emplace(std::move(*next));
     }
   }
   return current;
