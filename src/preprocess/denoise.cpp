@@ -7,13 +7,13 @@
 #include <system_error>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <spdlog/spdlog.h>
 
 #include "crust/error.hpp"
 #include "crust/noise_analysis.hpp"
 #include "crust/preprocess.hpp"
 #include "preprocess/jet_fit.hpp"
+#include "preprocess/local_frame.hpp"
 #include "preprocess/transform_grid.hpp"
 
 namespace crust {
@@ -38,19 +38,9 @@ Vec3 normal_denoise(const DiskGrid& g, std::size_t r, std::size_t k) {
   const Vec3 p = g.position(g.record(r));
   const std::vector<std::size_t> nn = g.knn(p, k + 1);
   if (nn.size() < 4) return p;
-  Vec3 c{0, 0, 0};
-  for (const std::size_t s : nn) c += g.position(g.record(s)) - p;  // relative: no cancellation
-  c = c / static_cast<double>(nn.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const std::size_t s : nn) {
-    const Vec3 d = g.position(g.record(s)) - p - c;
-    const Eigen::Vector3d e(d.x, d.y, d.z);
-    cov += e * e.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
-  const Eigen::Vector3d n = solver.eigenvectors().col(0);  // eigenvalues ascend
-  const Vec3 normal{n.x(), n.y(), n.z()};
-  return p + normal * dot(c, normal);  // p - ((p - centroid) . n) n, with p at 0
+  const pre::LocalFrame f = pre::local_frame(g, p, nn);
+  const Vec3 normal{f.eigenvectors(0, 0), f.eigenvectors(1, 0), f.eigenvectors(2, 0)};
+  return p + normal * dot(f.centroid, normal);  // p - ((p - centroid) . n) n, with p at 0
 }
 
 Vec3 denoised(const DiskGrid& g, std::size_t r, const DenoiseParams& params) {

@@ -7,11 +7,12 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
 #include "crust/preprocess.hpp"
+#include "preprocess/local_frame.hpp"
 #include "preprocess/neighbour_distance.hpp"
 #include "preprocess/transform_grid.hpp"
 
@@ -25,11 +26,11 @@ constexpr std::size_t kQuantileSamples = 20000;
 /// neighbours become isolated once the others are gone), at most this many.
 constexpr int kMaxRounds = 3;
 
-/// Record r's mean neighbour distance `dr` over the median of its k neighbours' own (`d(s)`):
+/// Record r's mean neighbour distance `dr` over the median of its neighbours' own (`nn`: r and
+/// its k nearest; `d(s)`):
 /// about 1 inside any region however sparse, large for a point far from the points around it.
 template <class Distance>
-double local_density_ratio(const DiskGrid& g, std::size_t r, double dr, std::size_t k, const Distance& d) {
-  const std::vector<std::size_t> nn = g.knn(g.position(g.record(r)), k + 1);
+double local_density_ratio(std::size_t r, const std::vector<std::size_t>& nn, double dr, const Distance& d) {
   std::vector<double> around;
   for (const std::size_t s : nn)
     if (s != r) around.push_back(d(s));
@@ -39,23 +40,11 @@ double local_density_ratio(const DiskGrid& g, std::size_t r, double dr, std::siz
   return median > 0 ? dr / median : (dr > 0 ? std::numeric_limits<double>::infinity() : 0.0);
 }
 
-/// The k nearest neighbours of r (and r) spread in all three directions: the smallest
-/// eigenvalue of their covariance holds over 5% of the variance (a surface: near 0).
-bool is_volumetric(const DiskGrid& g, std::size_t r, std::size_t k) {
-  const Vec3 p = g.position(g.record(r));
-  const std::vector<std::size_t> nn = g.knn(p, k + 1);
+/// The neighbourhood `nn` of r (r included) spreads in all three directions: the smallest
+/// eigenvalue of its covariance holds over 5% of the variance (a surface: near 0).
+bool is_volumetric(const DiskGrid& g, std::size_t r, const std::vector<std::size_t>& nn) {
   if (nn.size() < 4) return false;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const std::size_t s : nn) {
-    const Vec3 d = g.position(g.record(s)) - p;
-    const Eigen::Vector3d e(d.x, d.y, d.z);
-    mean += e;
-    cov += e * e.transpose();
-  }
-  mean /= static_cast<double>(nn.size());
-  cov = cov / static_cast<double>(nn.size()) - mean * mean.transpose();
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::Vector3d ev = pre::local_frame(g, g.position(g.record(r)), nn).eigenvalues;
   return ev(0) > 0.05 * ev.sum();
 }
 
@@ -106,8 +95,9 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
     const std::size_t r = candidates[i];
     const double dr = distance(r);
     if (!(dr > floor)) return;
-    const bool isolated = local_density_ratio(grid, r, dr, params.k, distance) > params.local_ratio;
-    outlier[r] = isolated || (dr > scattered && is_volumetric(grid, r, params.k)) ? 1 : 0;
+    const std::vector<std::size_t> nn = grid.knn(grid.position(grid.record(r)), params.k + 1);
+    const bool isolated = local_density_ratio(r, nn, dr, distance) > params.local_ratio;
+    outlier[r] = isolated || (dr > scattered && is_volumetric(grid, r, nn)) ? 1 : 0;
   });
   return outlier;
 }
