@@ -220,10 +220,9 @@ const MeshFormat& format_or_throw(const std::filesystem::path& path) {
   return *format;
 }
 
-/// Writes `mesh` in the format of `path` into `temp` (the temporary of an AtomicOutput).
-void write_into(const std::filesystem::path& path, const std::filesystem::path& temp, Mesh& mesh,
-                const OutputParams& params, bool release) {
-  const MeshFormat* format = &format_or_throw(path);
+/// Writes `mesh` in `format` into `temp`, the temporary of an AtomicOutput for `path`.
+void write_into(const MeshFormat& format, const std::filesystem::path& path, const std::filesystem::path& temp,
+                Mesh& mesh, const OutputParams& params, bool release) {
   check_indices(path, mesh);
   std::ofstream out(temp, std::ios::binary | std::ios::trunc);
   if (!out) {
@@ -231,7 +230,7 @@ void write_into(const std::filesystem::path& path, const std::filesystem::path& 
                          std::strerror(errno) + ")");
   }
   BlockWriter writer(out);
-  format->write(writer, path.string(), mesh, params, release);
+  format.write(writer, path.string(), mesh, params, release);
   writer.flush();
   out.close();
   if (out.fail()) {
@@ -243,27 +242,28 @@ void write_into(const std::filesystem::path& path, const std::filesystem::path& 
 }  // namespace
 
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const OutputParams& params) {
-  format_or_throw(path);
+  const MeshFormat& format = format_or_throw(path);  // before a temporary exists
   AtomicOutput output(path);
-  write_into(path, output.temp_path(), const_cast<Mesh&>(mesh), params, false);  // release = false: only read
+  write_into(format, path, output.temp_path(), const_cast<Mesh&>(mesh), params, false);  // release = false: only read
   output.commit();
 }
 
 void write_mesh(const std::filesystem::path& path, Mesh&& mesh, const OutputParams& params) {
-  format_or_throw(path);
+  const MeshFormat& format = format_or_throw(path);
   AtomicOutput output(path);
-  write_into(path, output.temp_path(), mesh, params, true);
+  write_into(format, path, output.temp_path(), mesh, params, true);
   mesh = {};
   output.commit();
 }
 
 void write_mesh(const AtomicOutput& output, Mesh&& mesh, const OutputParams& params) {
-  write_into(output.target(), output.temp_path(), mesh, params, true);
+  write_into(format_or_throw(output.target()), output.target(), output.temp_path(), mesh, params, true);
   mesh = {};
 }
 
 void write_mesh(const AtomicOutput& output, const Mesh& mesh, const OutputParams& params) {
-  write_into(output.target(), output.temp_path(), const_cast<Mesh&>(mesh), params, false);
+  write_into(format_or_throw(output.target()), output.target(), output.temp_path(), const_cast<Mesh&>(mesh), params,
+             false);
 }
 
 }  // namespace crust
