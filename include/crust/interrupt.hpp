@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <system_error>
 
 namespace crust {
 
@@ -21,6 +22,9 @@ enum class Cleanup {
   tree,      // remove the directory and everything in it
   contents,  // remove everything in the directory, keep the directory
 };
+
+/// Cleans `path` up as `how` says, now (what an interrupt does to a registered path).
+void clean_up(const std::filesystem::path& path, Cleanup how, std::error_code& ec);
 
 /// While registered, `path` is cleaned up as `how` says if the process is interrupted.
 /// Returns a slot for release_cleanup().

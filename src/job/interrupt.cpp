@@ -33,16 +33,6 @@ std::map<int, Registered>& registry() {
 int next_slot = 0;
 int exit_status_after_commit = -1;
 
-void clean(const Registered& r) {
-  std::error_code ec;
-  switch (r.how) {
-    case Cleanup::file: fs::remove(r.path, ec); break;
-    case Cleanup::tree: fs::remove_all(r.path, ec); break;
-    case Cleanup::contents:
-      for (const auto& entry : fs::directory_iterator(r.path, ec)) fs::remove_all(entry.path(), ec);
-      break;
-  }
-}
 
 sigset_t stop_signals() {
   sigset_t set;
@@ -57,7 +47,10 @@ sigset_t stop_signals() {
   std::unique_lock lock(registry_mutex());  // waits for a commit of outputs in progress
   // Workers go on while we clean: a second pass takes what they created meanwhile.
   for (int pass = 0; pass < 2; ++pass)
-    for (auto it = registry().rbegin(); it != registry().rend(); ++it) clean(it->second);
+    for (auto it = registry().rbegin(); it != registry().rend(); ++it) {
+      std::error_code ec;
+      clean_up(it->second.path, it->second.how, ec);
+    }
   const int status = exit_status_after_commit >= 0 ? exit_status_after_commit : 128 + sig;
   const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
   char line[160];
@@ -82,6 +75,16 @@ void install_interrupt_handlers() {
       stop(sig);
     }).detach();
   });
+}
+
+void clean_up(const fs::path& path, Cleanup how, std::error_code& ec) {
+  switch (how) {
+    case Cleanup::file: fs::remove(path, ec); break;
+    case Cleanup::tree: fs::remove_all(path, ec); break;
+    case Cleanup::contents:
+      for (const auto& entry : fs::directory_iterator(path, ec)) fs::remove_all(entry.path(), ec);
+      break;
+  }
 }
 
 int register_cleanup(const fs::path& path, Cleanup how) {

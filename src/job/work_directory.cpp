@@ -112,11 +112,7 @@ void WorkDirectory::lock_or_throw(bool had_lock_file) {
 
 void WorkDirectory::clean() const {
   std::error_code ec;
-  if (created_) {
-    fs::remove_all(path_, ec);
-  } else {
-    for (const auto& entry : fs::directory_iterator(path_, ec)) fs::remove_all(entry.path(), ec);
-  }
+  clean_up(path_, created_ ? Cleanup::tree : Cleanup::contents, ec);
   if (ec) spdlog::warn("{}: could not remove the work directory: {}", path_.string(), ec.message());
 }
 
