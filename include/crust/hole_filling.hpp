@@ -31,6 +31,10 @@ struct HoleFillingStats {
   std::size_t left_open = 0;         // larger than max_hole_edges (boundaries: shape improvement only)
   std::size_t triangles_added = 0;
   std::size_t patch_filled = 0;      // of the filled: closed by re-triangulating the patch around
+  std::size_t gaps_filled = 0;       // of the filled: sampling gaps beyond max_hole_edges
+  std::size_t gaps_unsupported = 0;  // gap candidates ear cutting did not close over the points
+  std::size_t polyline_filled = 0;   // loops still open after ear cutting, closed by a polyline patch
+  std::size_t triangles_peeled = 0;  // crumpled triangles removed so that a patch fits (see peel_and_patch)
 };
 
 /// Fills holes of up to params.max_hole_edges edges in place (counted both as edges and as

@@ -16,6 +16,12 @@ struct RepairParams {
   // are sampling gaps and filled too, when that is more than max_hole_edges (0 = off, the
   // default: 0.15 also fills the real holes of scans whose bottom was never seen).
   double max_hole_fraction = 0;
+  // Sampling gaps: loops beyond max_hole_edges, up to this times sqrt(T) edges, are closed
+  // by ear cutting when every new triangle stays within gap_support local edge lengths of a
+  // point (points there: a gap; none: a region nobody scanned, or an open scan's rim, stays
+  // open). 0 = off.
+  double max_gap_fraction = 1.0;
+  double gap_support = 1.5;
   EarEvaluation ear_evaluation = EarEvaluation::neighbour_angle;  // 9.3, Fig. 9.19
   // Components with fewer vertices, beside one at least 10 times larger, are stray clusters
   // and removed (0 = keep every component).

@@ -291,6 +291,13 @@ const std::vector<KeyDecl>& declarations() {
                "filled too (when more than repair.max_hole_edges), e.g. 0.15: gaps of 50-150 edges in closed scans of "
                "10^5-10^6 triangles, while rims of open scans (1.6-2.8 square roots) stay open; 0 = off (the default: "
                "it also closes real openings such as a scanned statue's unseen base)"),
+      real_key("repair.max_gap_fraction", [](Config& c) -> double& { return c.repair.max_gap_fraction; }, 0.0, 10.0,
+               "loops beyond repair.max_hole_edges and up to this times the square root of their component's triangle "
+               "count are sampling-gap candidates: closed when the points support the patch (repair.gap_support); "
+               "0 = off"),
+      real_key("repair.gap_support", [](Config& c) -> double& { return c.repair.gap_support; }, 0.1, 100.0,
+               "a sampling gap's patch is kept when the centre and edge midpoints of every new triangle are within this "
+               "many local edge lengths of a point (of the points reconstructed, used or not)"),
       int_key("repair.stray_component_vertices",
               [](Config& c) -> int& { return c.repair.stray_component_vertices; }, 0, 1000000,
               "components with fewer vertices, in a mesh with one at least 10 times larger, are stray clusters and "

@@ -50,6 +50,7 @@ class EdgeIndex {
       : triangles_(triangles), rows_(input_rows) {}
   bool contains(PointId a, PointId b) const;
   void add_triangle(const Triangle& t);
+  void remove_triangle(const Triangle& t);
 
  private:
   const std::vector<Triangle>& triangles_;

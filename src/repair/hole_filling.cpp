@@ -7,12 +7,18 @@
 // every edge ends with at most two triangles.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "crust/hole_filling.hpp"
 #include "mesh/patch_retriangulation.hpp"
 #include "mesh/union_find.hpp"
+#include "repair/gap_support.hpp"
+#include "repair/hole_limits.hpp"
+#include "repair/peel_and_patch.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
 
@@ -42,6 +48,12 @@ bool EdgeIndex::contains(PointId a, PointId b) const {
 
 void EdgeIndex::add_triangle(const Triangle& t) {
   for (int k = 0; k < 3; ++k) added_.insert(edge_key(t[k], t[(k + 1) % 3]));
+}
+
+// Only for triangles added by the last cut of a loop: their edges were not in the set before
+// (the loop's own edges are the input's, the diagonals were checked to be new).
+void EdgeIndex::remove_triangle(const Triangle& t) {
+  for (int k = 0; k < 3; ++k) added_.erase(edge_key(t[k], t[(k + 1) % 3]));
 }
 
 EarCutter::EarCutter(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, EdgeIndex& edges,
@@ -179,58 +191,9 @@ CutResult EarCutter::run() {
 
 namespace {
 
-// A loop's length in local edge lengths: its perimeter over the lower-quartile length of
-// the mesh's edges at its points (a quartile, not the median: long triangles that still
-// hang over a large hole must not inflate it). A few long edges (the rim of an open surface
-// where the boundary filter left long triangles) make a boundary, not a small hole.
-double length_in_local_edges(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                             const VertexTriangles& vt, const std::vector<PointId>& loop) {
-  double perimeter = 0;
-  std::vector<double> lengths;
-  for (std::size_t i = 0; i < loop.size(); ++i) {
-    perimeter += norm(points[loop[(i + 1) % loop.size()]] - points[loop[i]]);
-    for (const FaceId t : vt.of(loop[i]))
-      for (const PointId q : triangles[t])
-        if (q != loop[i]) lengths.push_back(norm(points[q] - points[loop[i]]));
-  }
-  if (lengths.empty()) return 0;
-  const auto quartile = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 4);
-  std::nth_element(lengths.begin(), quartile, lengths.end());
-  return *quartile > 0 ? perimeter / *quartile : 0;
-}
-
-/// The largest hole of a component: max_edges, or `closed_fraction` times the square root of
-/// the component's triangle count when that is more. On a surface that is closed but for its
-/// holes, a sampling gap is small against the whole (a hole of 50-200 edges in 10^5-10^6
-/// triangles), where the rim of an open scan, a terrain or a vase, or a large punched hole, is
-/// more than about a square root (1.6 sqrt(T) for a hemisphere's rim, 2.8 for a square's).
-class HoleLimits {
- public:
-  HoleLimits(const std::vector<Triangle>& triangles, std::size_t vertex_count, std::size_t max_edges,
-             double closed_fraction)
-      : sets_(vertex_count), size_(vertex_count, 0), max_edges_(max_edges), fraction_(closed_fraction) {
-    if (!(fraction_ > 0)) return;
-    for (const Triangle& t : triangles) sets_.unite(t[0], t[1]), sets_.unite(t[0], t[2]);
-    for (const Triangle& t : triangles) ++size_[sets_.find(t[0])];
-  }
-  std::size_t of(PointId v) {
-    if (!(fraction_ > 0)) return max_edges_;
-    const double by_size = fraction_ * std::sqrt(static_cast<double>(size_[sets_.find(v)]));
-    return std::max(max_edges_, static_cast<std::size_t>(by_size));
-  }
-
- private:
-  UnionFind sets_;
-  std::vector<std::uint32_t> size_;
-  std::size_t max_edges_;
-  double fraction_;
-};
-
-/// A loop of at most max_edges edges and, `by_length`, at most max_edges local edges long.
-bool is_hole(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const VertexTriangles& vt,
-             const std::vector<PointId>& loop, std::size_t max_edges, bool by_length) {
-  return loop.size() <= max_edges &&
-         (!by_length || length_in_local_edges(points, triangles, vt, loop) <= static_cast<double>(max_edges));
+void take_back(std::vector<Triangle>& triangles, detail::EdgeIndex& edges, std::size_t first) {
+  for (std::size_t t = first; t < triangles.size(); ++t) edges.remove_triangle(triangles[t]);
+  triangles.resize(first);
 }
 
 /// Holes that ear cutting left open (at a sharp corner both diagonals of the last quad may
@@ -240,9 +203,9 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
                       std::vector<Triangle>& triangles, std::size_t max_edges, double closed_fraction,
                       HoleFillingStats& stats) {
   VertexTriangles vt = vertex_triangles(triangles, points.size());
-  HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
+  detail::HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
   for (const detail::TracedLoop& loop : detail::trace_loops(points, normals, triangles, vt)) {
-    if (!is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true)) continue;
+    if (!detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true)) continue;
     std::vector<FaceId> patch = triangles_at(vt, loop.vertices);
     for (int rings = 1; rings <= 3; ++rings, patch = grow_patch(triangles, vt, patch)) {
       Vec3 normal{0, 0, 0};
@@ -267,24 +230,58 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   }
 }
 
+// Sampling gaps: loops beyond the hole limit, up to `fraction` times the square root of their
+// component's triangle count, that ear cutting closes with every new triangle near the points
+// (within `support` local edge lengths); 0 = off.
+struct GapRule {
+  double fraction = 0;
+  double support = 0;
+};
+
+// Closes a sampling-gap candidate by ear cutting and keeps the patch when it lies over points;
+// otherwise takes it back (the loop is then a boundary like any other, until the peeling pass).
+bool fill_gap(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, const VertexTriangles& vt,
+              detail::EdgeIndex& edges, const detail::TracedLoop& loop, EarEvaluation evaluation,
+              const detail::PointLookup& lookup, double support) {
+  const double radius = support * detail::local_edge_length(points, triangles, vt, loop.vertices);
+  const std::size_t first = triangles.size();
+  if (detail::EarCutter(points, triangles, edges, loop, detail::hole_rules(evaluation)).run().closed &&
+      detail::patch_supported(points, triangles, first, lookup, radius))
+    return true;
+  take_back(triangles, edges, first);
+  return false;
+}
+
 // With `improve_boundaries` (9.3 proper), loops are holes when both their edge count and
 // their length in local edges are at most max_edges, and the other loops get the shape
 // improvement; without (9.1's triangle holes), only the edge count decides and other loops
 // are left alone.
 HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                       std::vector<Triangle>& triangles, std::size_t max_edges, EarEvaluation evaluation,
-                      bool improve_boundaries, double closed_fraction = 0) {
+                      bool improve_boundaries, double closed_fraction = 0, GapRule gaps = {}) {
   detail::check_triangle_indices(points, triangles, "hole filling");
   const VertexTriangles vt = vertex_triangles(triangles, points.size());
-  HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
+  detail::HoleLimits limits(triangles, points.size(), max_edges, closed_fraction, gaps.fraction);
   const std::vector<detail::TracedLoop> loops = detail::trace_loops(points, normals, triangles, vt);
   detail::EdgeIndex edges(triangles, vt);
+  std::optional<detail::PointLookup> lookup;
   HoleFillingStats stats;
   stats.holes = loops.size();
   for (const detail::TracedLoop& loop : loops) {
     // The triangle holes of 9.1 (no improve_boundaries) are holes whatever their length.
     const bool hole =
-        is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), improve_boundaries);
+        detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), improve_boundaries);
+    if (!hole && improve_boundaries && loop.vertices.size() <= limits.gap_of(loop.vertices[0])) {
+      if (!lookup) lookup.emplace(points, 2 * detail::typical_edge_length(points, triangles));
+      const std::size_t before = triangles.size();
+      if (fill_gap(points, triangles, vt, edges, loop, evaluation, *lookup, gaps.support)) {
+        stats.triangles_added += triangles.size() - before;
+        ++stats.filled;
+        ++stats.gaps_filled;
+        continue;
+      }
+      ++stats.gaps_unsupported;
+    }
     if (!hole) {
       ++stats.left_open;
       if (!improve_boundaries) continue;
@@ -295,6 +292,9 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     if (hole) ++(cut.closed ? stats.filled : stats.partly_filled);
   }
   if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, closed_fraction, stats);
+  if (improve_boundaries)
+    detail::close_by_peeling(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
+                             stats);
   return stats;
 }
 
@@ -303,7 +303,8 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
 HoleFillingStats fill_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                             std::vector<Triangle>& triangles, const RepairParams& params) {
   return fill(points, normals, triangles, static_cast<std::size_t>(std::max(params.max_hole_edges, 0)),
-              params.ear_evaluation, true, params.max_hole_fraction);
+              params.ear_evaluation, true, params.max_hole_fraction,
+              {params.max_gap_fraction, params.gap_support});
 }
 
 HoleFillingStats fill_small_holes(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,

@@ -42,6 +42,10 @@ void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats&
   stage.count(p + "partly_filled", static_cast<double>(h.partly_filled));
   stage.count(p + "patch_filled", static_cast<double>(h.patch_filled));
   stage.count(p + "left_open", static_cast<double>(h.left_open));
+  stage.count(p + "gaps_filled", static_cast<double>(h.gaps_filled));
+  stage.count(p + "gaps_unsupported", static_cast<double>(h.gaps_unsupported));
+  stage.count(p + "polyline_filled", static_cast<double>(h.polyline_filled));
+  stage.count(p + "triangles_peeled", static_cast<double>(h.triangles_peeled));
   stage.count(p + "triangles_added", static_cast<double>(h.triangles_added));
 }
 

@@ -1,0 +1,36 @@
+// Internal: whether the points support a patch over a hole (hole filling's sampling-gap test).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "crust/types.hpp"
+
+namespace crust::detail {
+
+/// The points in cubic cells of one size, sorted by cell: "is a point within r of x".
+class PointLookup {
+ public:
+  PointLookup(const std::vector<Vec3>& points, double cell);
+  bool any_within(const Vec3& x, double r) const;
+
+ private:
+  std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const;
+  const std::vector<Vec3>& points_;
+  double cell_;
+  Vec3 low_{0, 0, 0};
+  std::vector<std::uint64_t> keys_;  // sorted
+  std::vector<PointId> ids_;         // in keys_'s order
+};
+
+/// The median length of up to 4096 edges spread over the triangles (0 without triangles).
+double typical_edge_length(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles);
+
+/// Whether every triangle from `first` on has its centroid and its edges' midpoints within
+/// `radius` of a point: a patch over a sampling gap (points there, or a narrow slit between
+/// them), not a cap over a region nobody scanned.
+bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
+                     const PointLookup& lookup, double radius);
+
+}  // namespace crust::detail

@@ -1,0 +1,31 @@
+// Internal: the last pass of the hole filling, for loops that ear cutting and the planar
+// re-triangulation left open: CGAL's polyline patch, after peeling the triangles it would
+// fold onto.
+#pragma once
+
+#include <vector>
+
+#include "crust/hole_filling.hpp"
+#include "crust/types.hpp"
+
+namespace crust::detail {
+
+struct PeelRules {
+  std::size_t max_edges = 50;   // holes (see HoleLimits)
+  double closed_fraction = 0;   // RepairParams::max_hole_fraction
+  double gap_fraction = 0;      // RepairParams::max_gap_fraction: candidates need support
+  double gap_support = 1.5;     // RepairParams::gap_support
+};
+
+/// Each round traces the loops, closes every hole or supported gap candidate whose polyline
+/// patch fits the mesh, and peels, for each loop where the patch would fold onto few of its
+/// neighbours (at most an eighth of its edges, at least one), the neighbour it folds onto most
+/// (a crumpled triangle hanging over the hole: on a flat rim every edge folds, so rims are
+/// never peeled). A triangle is peeled only when its three vertices keep another triangle.
+/// Rounds stop when nothing was peeled, after kPeelRounds at most. Updates `stats`.
+void close_by_peeling(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                      std::vector<Triangle>& triangles, const PeelRules& rules, HoleFillingStats& stats);
+
+inline constexpr int kPeelRounds = 8;
+
+}  // namespace crust::detail
