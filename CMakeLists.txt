@@ -31,12 +31,18 @@ include(CGAL_TBB_support)  # defines CGAL::TBB_support (CGAL_LINKED_WITH_TBB)
 find_package(Eigen3 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 CONFIG REQUIRED)
 find_package(draco CONFIG REQUIRED)
-# OpenVDB ships a find module; it also carries its own FindTBB, so it is added
-# to the module path only after TBB has been found through its config file.
-list(APPEND CMAKE_MODULE_PATH "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
-find_package(OpenVDB QUIET)
+# OpenVDB ships a find module (Debian: lib/<multiarch>/cmake/OpenVDB); it also carries its own
+# FindTBB, so it is added to the module path only after TBB has been found through its config.
+set(CRUST_OPENVDB_HINTS)
+foreach(prefix IN LISTS CMAKE_PREFIX_PATH CMAKE_SYSTEM_PREFIX_PATH)
+  list(APPEND CRUST_OPENVDB_HINTS ${prefix}/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB
+                                  ${prefix}/lib/cmake/OpenVDB ${prefix}/lib64/cmake/OpenVDB)
+endforeach()
+find_path(CRUST_OPENVDB_MODULE_DIR FindOpenVDB.cmake HINTS ${CRUST_OPENVDB_HINTS} REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "${CRUST_OPENVDB_MODULE_DIR}")
+find_package(OpenVDB REQUIRED)
 
 # --- the library: every pipeline step --------------------------------------
 file(GLOB_RECURSE CRUST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -50,18 +56,13 @@ target_link_libraries(crust_core
 if(TARGET CGAL::TBB_support)
   target_link_libraries(crust_core PRIVATE CGAL::TBB_support)
 endif()
-if(TARGET OpenVDB::openvdb)
-  target_link_libraries(crust_core PRIVATE OpenVDB::openvdb)
-endif()
+target_link_libraries(crust_core PRIVATE OpenVDB::openvdb)
 
 # --- the command line -------------------------------------------------------
 file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/*.cpp)
 add_executable(crust ${CRUST_CLI_SOURCES})
 target_compile_options(crust PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust PRIVATE crust_core)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(crust PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(crust PRIVATE crust_core CLI11::CLI11)
 
 # --- the peers of the comparison (tools/compare/run) ---------------------------
 option(CRUST_BUILD_COMPARE "Build the CGAL peer runners of tools/compare" ON)

@@ -1,20 +1,65 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-file(GLOB_RECURSE CRUST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(crust_tests ${CRUST_TEST_SOURCES})
-target_include_directories(crust_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(crust_tests PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust_tests PRIVATE crust_core GTest::gtest GTest::gtest_main)
+# Three test executables, one ctest label each (tools/test --label LABEL runs one):
+#   unit: the algorithms and readers on synthetic data, in-process (the fast ones);
+#   cli:  tests that run the crust binary (exit codes, files left, signals, batches);
+#   e2e:  whole reconstructions of real scans and the peer runners (skip without the data).
+set(CRUST_CLI_TEST_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed_config.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed_ply.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed_text.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/grid/test_disk_grid.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_cli_inspect.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_data_safety.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_job_batch.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_workdir.cpp)
+set(CRUST_E2E_TEST_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/crust/test_real_scans.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/preprocess/test_raw_scans.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/compare/test_peers.cpp)
+file(GLOB CRUST_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+list(REMOVE_ITEM CRUST_TEST_SUPPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/support/test_surfaces.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/test_test_data.cpp)  # the helpers' own tests (unit)
+file(GLOB_RECURSE CRUST_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM CRUST_UNIT_TEST_SOURCES ${CRUST_CLI_TEST_SOURCES} ${CRUST_E2E_TEST_SOURCES}
+     ${CRUST_TEST_SUPPORT_SOURCES})
+
+# Shared helpers (synthetic surfaces, test data, running the CLI).
+add_library(crust_test_support STATIC ${CRUST_TEST_SUPPORT_SOURCES})
+target_include_directories(crust_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(crust_test_support PRIVATE ${CRUST_WARNINGS})
+target_link_libraries(crust_test_support PUBLIC crust_core GTest::gtest)
 # Paths the tests need: the CLI binary and the extracted CGAL example data.
-target_compile_definitions(crust_tests PRIVATE
+target_compile_definitions(crust_test_support PUBLIC
   CRUST_CLI_PATH="$<TARGET_FILE:crust>"
   CRUST_TEST_DATA_DIR="${PROJECT_BINARY_DIR}/testdata"
   CRUST_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   CRUST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(crust_tests crust)
 if(CRUST_BUILD_COMPARE)  # the peer runners of tools/compare, tested in tests/compare
-  target_compile_definitions(crust_tests PRIVATE CRUST_COMPARE_DIR="${PROJECT_BINARY_DIR}")
-  add_dependencies(crust_tests compare_afsr compare_scale_space compare_poisson)
+  target_compile_definitions(crust_test_support PUBLIC CRUST_COMPARE_DIR="${PROJECT_BINARY_DIR}")
 endif()
-gtest_discover_tests(crust_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+function(crust_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${CRUST_WARNINGS})
+  target_link_libraries(${name} PRIVATE crust_test_support GTest::gtest_main)
+  add_dependencies(${name} crust)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${label})
+endfunction()
+
+crust_test_executable(crust_unit_tests unit ${CRUST_UNIT_TEST_SOURCES})
+crust_test_executable(crust_cli_tests cli ${CRUST_CLI_TEST_SOURCES})
+crust_test_executable(crust_e2e_tests e2e ${CRUST_E2E_TEST_SOURCES})
+if(CRUST_BUILD_COMPARE)
+  add_dependencies(crust_e2e_tests compare_afsr compare_scale_space compare_poisson)
+endif()
+
+# The size rules of docs/DESIGN.md (no file in src/ over 400 lines, no function over 80).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME SourceSizes.NoFileOver400LinesNoFunctionOver80
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_sizes ${PROJECT_SOURCE_DIR})
+  set_tests_properties(SourceSizes.NoFileOver400LinesNoFunctionOver80 PROPERTIES LABELS unit)
+endif()

@@ -100,6 +100,82 @@ void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {
   }
 }
 
+/// One iteration's outputs, appended in brick order: parents numbered from next_id, merges
+/// and nodes appended to the graph, the next level's points written.
+struct LevelWriter {
+  MergeGraphWriter& graph;
+  const io::PositionedFile& nodes;
+  const io::PositionedFile& next_points;
+  std::uint64_t next_id;
+  std::uint64_t written = 0;
+  std::uint64_t merged_pairs = 0;
+  double nn_distance_sum = 0;
+  std::vector<Merge> merges;
+  std::vector<GraphNode> parents;
+  std::vector<LevelPoint> points;
+
+  void append(std::span<BrickOutput> outputs) {
+    merges.clear();
+    parents.clear();
+    points.clear();
+    for (BrickOutput& o : outputs) {
+      nn_distance_sum += o.nn_distance_sum;
+      for (std::size_t m = 0; m < o.merges.size(); ++m) {
+        Merge merge = o.merges[m];
+        merge.parent = next_id + merges.size();
+        merges.push_back(merge);
+        parents.push_back(o.parents[m]);
+        const Vec3& p = o.parent_positions[m];
+        points.push_back({p.x, p.y, p.z, merge.parent});
+      }
+      points.insert(points.end(), o.carried.begin(), o.carried.end());
+    }
+    graph.append(merges);
+    nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
+    next_points.write_at(points.data(), points.size() * sizeof(LevelPoint), written * sizeof(LevelPoint));
+    written += points.size();
+    next_id += merges.size();
+    merged_pairs += merges.size();
+  }
+};
+
+/// Builds the next level's grid from `level_file` in the other of two level directories
+/// (`level_dir` flips), with cells of 4 times `spacing` (the next level's expected spacing:
+/// about 20 points per cell on a surface, so that the nearest-neighbour queries look at few
+/// points; the thesis's rule gives hundreds per cell on a surface). The previous level's
+/// files go with it (`had_level`: `level` held a level of its own, not the first grid).
+void build_next_level(const fs::path& workdir, const fs::path& level_file, const GridParams& grid_params,
+                      double spacing, bool had_level, std::optional<DiskGrid>& level, int& level_dir) {
+  const fs::path dir = workdir / ("level-" + std::to_string(level_dir));
+  level_dir ^= 1;
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
+  GridParams level_params = grid_params;
+  level_params.cell_size = 4 * spacing;
+  const io::MappedFile level_points(level_file);
+  DiskGrid next = DiskGrid::build(level_scan(level_points), dir, level_params);
+  level.reset();  // the previous level's files go with it
+  if (had_level) fs::remove_all(workdir / ("level-" + std::to_string(level_dir)), ec);
+  level.emplace(std::move(next));
+}
+
+/// The last level's points in memory; their input_index is the node id (the record number
+/// when no level was built).
+PointCloud reduced_points(const DiskGrid& grid, const DiskGrid& current) {
+  PointCloud reduced;
+  reduced.positions.reserve(current.size());
+  reduced.input_index.reserve(current.size());
+  for (std::size_t r = 0; r < current.size(); ++r) {
+    const GridRecord& rec = current.record(r);
+    reduced.positions.push_back(current.position(rec));
+    reduced.input_index.push_back(&current == &grid ? r : rec.index);
+  }
+  reduced.points_in_file = grid.size();
+  return reduced;
+}
+
 }  // namespace
 
 DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::uint64_t target,
@@ -129,82 +205,35 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     const bool first_level = current == &grid;
     const fs::path level_file = workdir / "level.tmp";
     io::PositionedFile next_points(level_file);
-    std::uint64_t written = 0;
     graph.begin_iteration(static_cast<std::uint32_t>(result.iterations));
 
     // About 80 bytes per point of a brick in flight: neighbours, outputs.
     const BrickPlan plan = plan_bricks(budget / 4, 80, threads);
-    std::vector<Merge> merges;
-    std::vector<GraphNode> parents;
-    std::vector<LevelPoint> points;
-    std::uint64_t merged_pairs = 0;
-    double nn_distance_sum = 0;
+    LevelWriter writer{graph, nodes, next_points, next_id};
     for_each_brick_in_order<BrickOutput>(
         *current, plan, [&](const GridBrick& b) { return decimate_brick(*current, b, node, origin0, first_level); },
-        [&](std::span<BrickOutput> outputs) {
-          // In brick order: parents numbered, merges and nodes appended, the level written.
-          merges.clear();
-          parents.clear();
-          points.clear();
-          for (BrickOutput& o : outputs) {
-            nn_distance_sum += o.nn_distance_sum;
-            for (std::size_t m = 0; m < o.merges.size(); ++m) {
-              Merge merge = o.merges[m];
-              merge.parent = next_id + merges.size();
-              merges.push_back(merge);
-              parents.push_back(o.parents[m]);
-              const Vec3& p = o.parent_positions[m];
-              points.push_back({p.x, p.y, p.z, merge.parent});
-            }
-            points.insert(points.end(), o.carried.begin(), o.carried.end());
-          }
-          graph.append(merges);
-          nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
-          next_points.write_at(points.data(), points.size() * sizeof(LevelPoint), written * sizeof(LevelPoint));
-          written += points.size();
-          next_id += merges.size();
-          merged_pairs += merges.size();
-        });
+        [&](std::span<BrickOutput> outputs) { writer.append(outputs); });
+    next_id = writer.next_id;
+    const std::uint64_t written = writer.written, merged_pairs = writer.merged_pairs;
+    const double nn_distance_sum = writer.nn_distance_sum;
     graph.end_iteration();
     next_points.close();
     ++result.iterations;
     spdlog::info("decimation iteration {}: {} -> {} points ({} mutually nearest pairs merged)", result.iterations,
                  current->size(), written, merged_pairs);
-    // The next level's grid, in the other of two level directories.
-    const fs::path dir = workdir / ("level-" + std::to_string(level_dir));
-    level_dir ^= 1;
+    build_next_level(workdir, level_file, grid_params,
+                     nn_distance_sum / static_cast<double>(std::max<std::size_t>(current->size(), 1)) *
+                         std::sqrt(static_cast<double>(current->size()) /
+                                   static_cast<double>(std::max<std::uint64_t>(written, 1))),
+                     current != &grid, level, level_dir);
     std::error_code ec;
-    fs::remove_all(dir, ec);
-    fs::create_directories(dir, ec);
-    if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
-    {
-      // Cells of a few times the next level's spacing: about 20 points each on a surface, so
-      // that the nearest-neighbour queries look at few points (the thesis's rule gives
-      // hundreds per cell on a surface).
-      const double spacing = nn_distance_sum / static_cast<double>(std::max<std::size_t>(current->size(), 1)) *
-                             std::sqrt(static_cast<double>(current->size()) / static_cast<double>(std::max<std::uint64_t>(written, 1)));
-      GridParams level_params = grid_params;
-      level_params.cell_size = 4 * spacing;
-      const io::MappedFile level_points(level_file);
-      DiskGrid next = DiskGrid::build(level_scan(level_points), dir, level_params);
-      level.reset();  // the previous level's files go with it
-      if (current != &grid) fs::remove_all(workdir / ("level-" + std::to_string(level_dir)), ec);
-      level.emplace(std::move(next));
-    }
     fs::remove(level_file, ec);
     current = &*level;
     if (merged_pairs == 0) break;
   }
   graph.close();
   nodes.close();
-  result.reduced.positions.reserve(current->size());
-  result.reduced.input_index.reserve(current->size());
-  for (std::size_t r = 0; r < current->size(); ++r) {
-    const GridRecord& rec = current->record(r);
-    result.reduced.positions.push_back(current->position(rec));
-    result.reduced.input_index.push_back(current == &grid ? r : rec.index);
-  }
-  result.reduced.points_in_file = grid.size();
+  result.reduced = reduced_points(grid, *current);
   if (level) {  // the reduced points are in memory now: the last level's files go
     level.reset();
     std::error_code ec;

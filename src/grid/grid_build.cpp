@@ -113,6 +113,14 @@ void check_workdir(const fs::path& workdir) {
 /// sorted code list, plus the directory's two trees.
 constexpr std::uint64_t kBuildBytesPerCell = 96;
 
+void check_cell_budget(const fs::path& workdir, std::size_t cells, std::uint64_t budget) {
+  if (cells * kBuildBytesPerCell <= budget) return;
+  throw resource_error(workdir.string() + ": the grid's " + std::to_string(cells) + " cells need about " +
+                       format_byte_size(cells * kBuildBytesPerCell) + ", more than grid.memory_budget = " +
+                       format_byte_size(budget) +
+                       "; raise the budget or make the cells larger (grid.density, grid.points_per_cell)");
+}
+
 }  // namespace
 
 DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridParams& params,
@@ -143,13 +151,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
   spdlog::debug("grid: pass 2 (cell counts) done at {:.3f} s", since());
   const std::uint64_t budget = resolve_memory_budget(params.memory_budget);
   const std::size_t cells = table.size();
-  if (cells * kBuildBytesPerCell > budget) {
-    throw resource_error(workdir.string() + ": the grid's " + std::to_string(cells) +
-                         " cells need about " + format_byte_size(cells * kBuildBytesPerCell) +
-                         ", more than grid.memory_budget = " + format_byte_size(budget) +
-                         "; raise the budget or make the cells larger (grid.density, "
-                         "grid.points_per_cell)");
-  }
+  check_cell_budget(workdir, cells, budget);
   // Cells in Morton order: rank[cell number], first record of each rank.
   std::vector<std::uint32_t> by_rank(cells);
   for (std::uint32_t c = 0; c < cells; ++c) by_rank[c] = c;

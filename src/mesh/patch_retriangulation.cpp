@@ -122,11 +122,19 @@ std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, con
   return patch;
 }
 
-std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>& points,
-                                                         const std::vector<Triangle>& triangles,
-                                                         const VertexTriangles& vt, const std::vector<FaceId>& patch,
-                                                         const Vec3& normal) {
-  if (!(norm(normal) > 0) || patch.empty()) return std::nullopt;
+namespace {
+
+/// A patch's outer loop (in order), its inner vertices (sorted; their stars lie in the patch)
+/// and the loop's successor map.
+struct PatchOutline {
+  std::vector<PointId> loop;
+  std::vector<PointId> inner;
+  std::unordered_map<PointId, PointId> outer_next;
+};
+
+/// Nothing when the patch is not a disc bounded by one loop that touches itself nowhere.
+std::optional<PatchOutline> patch_outline(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+                                          const std::vector<FaceId>& patch) {
   const auto in_patch = [&](FaceId f) { return std::binary_search(patch.begin(), patch.end(), f); };
   std::unordered_set<std::uint64_t> halves;
   for (const FaceId f : patch) {
@@ -164,6 +172,21 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
     inner.push_back(v);
   }
   std::sort(inner.begin(), inner.end());
+  return PatchOutline{std::move(loop), std::move(inner), std::move(outer_next)};
+}
+
+}  // namespace
+
+std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>& points,
+                                                         const std::vector<Triangle>& triangles,
+                                                         const VertexTriangles& vt, const std::vector<FaceId>& patch,
+                                                         const Vec3& normal) {
+  if (!(norm(normal) > 0) || patch.empty()) return std::nullopt;
+  const std::optional<PatchOutline> outline = patch_outline(triangles, vt, patch);
+  if (!outline) return std::nullopt;
+  const std::vector<PointId>& loop = outline->loop;
+  const std::vector<PointId>& inner = outline->inner;
+  const std::unordered_map<PointId, PointId>& outer_next = outline->outer_next;
 
   const Vec3 n = normalized(normal);
   const Vec3 e1 = normalized(cross(n, std::fabs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));

@@ -37,43 +37,50 @@ Bounds vertex_bounds(const CornerMesh& m) {
       });
 }
 
+/// Vertices by Morton code, holes (node kNoNode) left out: `new_vertex` maps the old numbers
+/// (kNoNode for holes). Returns each new vertex's cell level against its predecessor.
+std::vector<std::uint8_t> reorder_vertices(CornerMesh& m, std::size_t vertex_capacity,
+                                           std::vector<std::uint32_t>& new_vertex) {
+  const auto nv = static_cast<std::uint32_t>(m.vertices());
+  new_vertex.assign(nv, kNoNode);
+  std::vector<std::uint8_t> cell_level;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key;
+  key.reserve(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (m.node[v] != kNoNode) key.push_back({0, v});
+  }
+  const Bounds b = vertex_bounds(m);
+  tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t i) { key[i].first = morton_code(m.pos(key[i].second), b); });
+  tbb::parallel_sort(key.begin(), key.end());
+  const auto live = static_cast<std::uint32_t>(key.size());
+  cell_level.resize(live);
+  tbb::parallel_for(std::uint32_t{1}, std::max<std::uint32_t>(live, 1), [&](std::uint32_t i) {
+    const std::uint64_t x = key[i - 1].first ^ key[i].first;
+    cell_level[i] = x == 0 ? 0 : static_cast<std::uint8_t>((63 - std::countl_zero(x)) / 3 + 1);
+  });
+  std::vector<Float3> position;
+  std::vector<std::uint32_t> node;
+  node.reserve(std::max<std::size_t>(vertex_capacity, live));
+  node.resize(live);
+  if (!m.nodes) position.resize(live);
+  tbb::parallel_for(std::uint32_t{0}, live, [&](std::uint32_t i) {
+    const std::uint32_t v = key[i].second;
+    new_vertex[v] = i;
+    node[i] = m.node[v];
+    if (!m.nodes) position[i] = m.position[v];
+  });
+  m.position = std::move(position);
+  m.node = std::move(node);
+  return cell_level;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> reorder_spatially(CornerMesh& m, std::size_t vertex_capacity, std::size_t triangle_capacity) {
   const auto nv = static_cast<std::uint32_t>(m.vertices());
   const auto nt = static_cast<std::uint32_t>(m.triangles());
-  // Vertices by Morton code; holes (node kNoNode) are left out.
-  std::vector<std::uint32_t> new_vertex(nv, kNoNode);
-  std::vector<std::uint8_t> cell_level;
-  {
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> key;
-    key.reserve(nv);
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      if (m.node[v] != kNoNode) key.push_back({0, v});
-    }
-    const Bounds b = vertex_bounds(m);
-    tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t i) { key[i].first = morton_code(m.pos(key[i].second), b); });
-    tbb::parallel_sort(key.begin(), key.end());
-    const auto live = static_cast<std::uint32_t>(key.size());
-    cell_level.resize(live);
-    tbb::parallel_for(std::uint32_t{1}, std::max<std::uint32_t>(live, 1), [&](std::uint32_t i) {
-      const std::uint64_t x = key[i - 1].first ^ key[i].first;
-      cell_level[i] = x == 0 ? 0 : static_cast<std::uint8_t>((63 - std::countl_zero(x)) / 3 + 1);
-    });
-    std::vector<Float3> position;
-    std::vector<std::uint32_t> node;
-    node.reserve(std::max<std::size_t>(vertex_capacity, live));
-    node.resize(live);
-    if (!m.nodes) position.resize(live);
-    tbb::parallel_for(std::uint32_t{0}, live, [&](std::uint32_t i) {
-      const std::uint32_t v = key[i].second;
-      new_vertex[v] = i;
-      node[i] = m.node[v];
-      if (!m.nodes) position[i] = m.position[v];
-    });
-    m.position = std::move(position);
-    m.node = std::move(node);
-  }
+  std::vector<std::uint32_t> new_vertex;
+  std::vector<std::uint8_t> cell_level = reorder_vertices(m, vertex_capacity, new_vertex);
   // Triangles by their smallest (new) vertex, a counting sort; holes (vertex kNoVertex) are
   // left out.
   std::vector<std::uint32_t> first(m.node.size() + 1, 0);  // then: where each vertex's triangles start

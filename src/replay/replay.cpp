@@ -149,6 +149,35 @@ class IterationReplay {
   std::vector<std::uint32_t> cells_, rank_;  // finest cell starts; splits before each
 };
 
+/// The mesh without the holes, in absolute positions (`grid`'s origin), freeing the corner
+/// table as it is copied out; vertices that are leaves (node < leaves) get their input index.
+Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leaves) {
+  m.opposite = {};
+  m.vertex_corner = {};
+  std::vector<std::uint32_t> new_vertex(m.vertices(), kNoNode);
+  std::uint32_t live = 0;
+  for (std::uint32_t v = 0; v < m.vertices(); ++v) {
+    if (m.node[v] != kNoNode) new_vertex[v] = live++;
+  }
+  Mesh out;
+  out.origin = grid.origin();
+  out.vertices.resize(live);
+  out.vertex_input_index.resize(live);
+  tbb::parallel_for(std::uint32_t{0}, static_cast<std::uint32_t>(m.vertices()), [&](std::uint32_t v) {
+    if (new_vertex[v] == kNoNode) return;
+    out.vertices[new_vertex[v]] = m.pos(v);
+    out.vertex_input_index[new_vertex[v]] = m.node[v] < leaves ? grid.record(m.node[v]).index : kNoInputIndex;
+  });
+  m.node = {};
+  out.triangles.reserve(m.triangles());
+  for (std::size_t t = 0; t < m.triangles(); ++t) {
+    if (m.hole(static_cast<std::uint32_t>(t))) continue;
+    out.triangles.push_back({new_vertex[m.vertex[3 * t]], new_vertex[m.vertex[3 * t + 1]], new_vertex[m.vertex[3 * t + 2]]});
+  }
+  m.vertex = {};
+  return out;
+}
+
 }  // namespace
 
 Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report,
@@ -197,30 +226,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   finish.unfold_all();
   stats += finish.stats();
   const std::uint64_t folds = replay::count_fold_overs(m);
-  // The mesh without the holes, freeing the corner table as it is copied out.
-  m.opposite = {};
-  m.vertex_corner = {};
-  std::vector<std::uint32_t> new_vertex(m.vertices(), kNoNode);
-  std::uint32_t live = 0;
-  for (std::uint32_t v = 0; v < m.vertices(); ++v) {
-    if (m.node[v] != kNoNode) new_vertex[v] = live++;
-  }
-  Mesh out;
-  out.origin = grid.origin();
-  out.vertices.resize(live);
-  out.vertex_input_index.resize(live);
-  tbb::parallel_for(std::uint32_t{0}, static_cast<std::uint32_t>(m.vertices()), [&](std::uint32_t v) {
-    if (new_vertex[v] == kNoNode) return;
-    out.vertices[new_vertex[v]] = m.pos(v);
-    out.vertex_input_index[new_vertex[v]] = m.node[v] < leaves ? grid.record(m.node[v]).index : kNoInputIndex;
-  });
-  m.node = {};
-  out.triangles.reserve(m.triangles());
-  for (std::size_t t = 0; t < m.triangles(); ++t) {
-    if (m.hole(static_cast<std::uint32_t>(t))) continue;
-    out.triangles.push_back({new_vertex[m.vertex[3 * t]], new_vertex[m.vertex[3 * t + 1]], new_vertex[m.vertex[3 * t + 2]]});
-  }
-  m.vertex = {};
+  Mesh out = mesh_without_holes(m, grid, leaves);
   stage.count("vertices", static_cast<double>(out.vertices.size()));
   stage.count("triangles", static_cast<double>(out.triangles.size()));
   stage.count("splits", static_cast<double>(stats.splits));
