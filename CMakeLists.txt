@@ -44,25 +44,48 @@ find_path(CRUST_OPENVDB_MODULE_DIR FindOpenVDB.cmake HINTS ${CRUST_OPENVDB_HINTS
 list(APPEND CMAKE_MODULE_PATH "${CRUST_OPENVDB_MODULE_DIR}")
 find_package(OpenVDB REQUIRED)
 
-# --- the library: every pipeline step --------------------------------------
-file(GLOB_RECURSE CRUST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(crust_core STATIC ${CRUST_SOURCES})
-target_include_directories(crust_core PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(crust_core PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust_core
-  PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
-  PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus draco::draco)
-if(TARGET CGAL::TBB_support)
-  target_link_libraries(crust_core PRIVATE CGAL::TBB_support)
-endif()
-target_link_libraries(crust_core PRIVATE OpenVDB::openvdb)
+# --- the libraries: one per layer (src/layers.txt) ---------------------------
+# Each layer's sources see only the headers of the layers it may use: its include path is a
+# farm of links in build/layer_include/<layer> to include/crust/<used> and src/<used>.
+file(STRINGS ${PROJECT_SOURCE_DIR}/src/layers.txt CRUST_LAYER_LINES REGEX "^[a-z]+:")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/layers.txt)
+set(CRUST_LAYERS)
+foreach(line IN LISTS CRUST_LAYER_LINES)
+  string(REGEX REPLACE ":.*" "" layer "${line}")
+  string(REGEX REPLACE "^[a-z]+:[ ]*" "" uses "${line}")
+  separate_arguments(uses)
+  list(APPEND CRUST_LAYERS ${layer})
+  set(farm ${PROJECT_BINARY_DIR}/layer_include/${layer})
+  file(REMOVE_RECURSE ${farm})
+  file(MAKE_DIRECTORY ${farm}/crust)
+  foreach(visible IN ITEMS ${layer} ${uses})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/crust/${visible} ${farm}/crust/${visible} SYMBOLIC)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${visible} ${farm}/${visible} SYMBOLIC)
+  endforeach()
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
+  add_library(crust_${layer} STATIC ${layer_sources})
+  target_include_directories(crust_${layer} PRIVATE ${farm})  # no usage requirement: crust_all has the full path
+  target_compile_options(crust_${layer} PRIVATE ${CRUST_WARNINGS})
+  foreach(used IN LISTS uses)
+    target_link_libraries(crust_${layer} PUBLIC crust_${used})
+  endforeach()
+  target_link_libraries(crust_${layer}
+    PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
+    PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus draco::draco OpenVDB::openvdb)
+  if(TARGET CGAL::TBB_support)
+    target_link_libraries(crust_${layer} PRIVATE CGAL::TBB_support)
+  endif()
+endforeach()
+# Everything, for the command line, the tests and the peer runners (which also see src/).
+add_library(crust_all INTERFACE)
+target_link_libraries(crust_all INTERFACE crust_pipeline)
+target_include_directories(crust_all INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 
 # --- the command line -------------------------------------------------------
 file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/*.cpp)
 add_executable(crust ${CRUST_CLI_SOURCES})
 target_compile_options(crust PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust PRIVATE crust_core CLI11::CLI11)
+target_link_libraries(crust PRIVATE crust_all CLI11::CLI11)
 
 # --- the peers of the comparison (tools/compare/run) ---------------------------
 option(CRUST_BUILD_COMPARE "Build the CGAL peer runners of tools/compare" ON)

@@ -30,7 +30,7 @@ list(REMOVE_ITEM CRUST_UNIT_TEST_SOURCES ${CRUST_CLI_TEST_SOURCES} ${CRUST_E2E_T
 add_library(crust_test_support STATIC ${CRUST_TEST_SUPPORT_SOURCES})
 target_include_directories(crust_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(crust_test_support PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust_test_support PUBLIC crust_core GTest::gtest)
+target_link_libraries(crust_test_support PUBLIC crust_all GTest::gtest)
 # Paths the tests need: the CLI binary and the extracted CGAL example data.
 target_compile_definitions(crust_test_support PUBLIC
   CRUST_CLI_PATH="$<TARGET_FILE:crust>"
@@ -62,4 +62,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME SourceSizes.NoFileOver400LinesNoFunctionOver80
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_sizes ${PROJECT_SOURCE_DIR})
   set_tests_properties(SourceSizes.NoFileOver400LinesNoFunctionOver80 PROPERTIES LABELS unit)
+endif()
+
+# The layer rules of src/layers.txt (every include between layers goes downwards).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Layers.EveryIncludeGoesToAnAllowedLayer
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Layers.EveryIncludeGoesToAnAllowedLayer PROPERTIES LABELS unit)
 endif()

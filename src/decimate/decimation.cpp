@@ -1,4 +1,4 @@
-#include "crust/decimation.hpp"
+#include "crust/decimate/decimation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,11 +9,11 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/brick_iteration.hpp"
-#include "crust/error.hpp"
-#include "crust/memory.hpp"
-#include "crust/merge_graph.hpp"
-#include "crust/point_stream.hpp"
+#include "crust/grid/brick_iteration.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/memory.hpp"
+#include "crust/decimate/merge_graph.hpp"
+#include "crust/io/point_stream.hpp"
 #include "grid/level_file.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"

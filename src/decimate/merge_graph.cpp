@@ -1,10 +1,10 @@
-#include "crust/merge_graph.hpp"
+#include "crust/decimate/merge_graph.hpp"
 
 #include <array>
 #include <cstring>
 #include <string>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
 

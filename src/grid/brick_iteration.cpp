@@ -1,4 +1,4 @@
-#include "crust/brick_iteration.hpp"
+#include "crust/grid/brick_iteration.hpp"
 
 #include <algorithm>
 #include <vector>

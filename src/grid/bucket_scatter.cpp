@@ -8,7 +8,7 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust::grid {
 

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 #include "io/positioned_file.hpp"
 
 namespace crust::grid {

@@ -6,8 +6,8 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/io/File.h>
 
-#include "crust/atomic_file.hpp"
-#include "crust/error.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust::grid {
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::grid {
 

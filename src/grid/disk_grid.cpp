@@ -1,11 +1,11 @@
 // DiskGrid: accessors and reopening a grid saved in a work directory.
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 
 #include <string>
 #include <system_error>
 #include <utility>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "grid/grid_layout.hpp"
 
 namespace crust {

@@ -10,9 +10,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/atomic_file.hpp"
-#include "crust/error.hpp"
-#include "crust/memory.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/memory.hpp"
 #include "grid/bucket_scatter.hpp"
 #include "grid/cell_table.hpp"
 #include "grid/grid_layout.hpp"

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <span>
 
-#include "crust/disk_grid.hpp"
-#include "crust/morton.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/morton.hpp"
 #include "grid/cell_directory.hpp"
 #include "io/mapped_file.hpp"
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
-#include "crust/point_stream.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/io/point_stream.hpp"
 #include "io/mapped_file.hpp"
 
 namespace crust::grid {

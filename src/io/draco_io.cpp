@@ -12,7 +12,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/readers.hpp"
 
 namespace crust::io {

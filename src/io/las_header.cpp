@@ -7,7 +7,7 @@
 #include <cstring>
 #include <utility>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/text_scan.hpp"
 
 namespace crust::io {

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::io {
 

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust::io {
 

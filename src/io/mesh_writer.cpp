@@ -1,6 +1,6 @@
 // write_mesh: binary PLY, ASCII OFF or Draco, written to a temporary file and renamed into
 // place.
-#include "crust/mesh_io.hpp"
+#include "crust/io/mesh_io.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,8 +13,8 @@
 #include <string>
 #include <string_view>
 
-#include "crust/atomic_file.hpp"
-#include "crust/error.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/error.hpp"
 #include "io/file_buffer.hpp"
 #include "io/readers.hpp"
 

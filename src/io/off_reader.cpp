@@ -4,7 +4,7 @@
 #include <array>
 #include <string>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/readers.hpp"
 #include "io/text_scan.hpp"
 

@@ -3,7 +3,7 @@
 #include <array>
 #include <utility>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/text_scan.hpp"
 
 namespace crust::io {

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_sources.hpp"
 #include "io/readers.hpp"

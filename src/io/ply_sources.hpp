@@ -21,7 +21,7 @@
 #include <string>
 #include <string_view>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/ply_header.hpp"
 #include "io/text_scan.hpp"
 

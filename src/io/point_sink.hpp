@@ -13,7 +13,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::io {
 

@@ -1,13 +1,13 @@
 // PointStream: the reader for the file's extension, run over the mapped file, its records
 // handed on in batches with their file indices, non-finite ones dropped and counted.
-#include "crust/point_stream.hpp"
+#include "crust/io/point_stream.hpp"
 
 #include <array>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/file_buffer.hpp"
 #include "io/readers.hpp"
 

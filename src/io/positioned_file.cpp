@@ -7,7 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust::io {
 

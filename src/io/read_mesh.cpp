@@ -1,9 +1,9 @@
 // read_mesh: a .ply, .off, .obj or .drc mesh, recentred on the bounding-box centre of its vertices.
-#include "crust/mesh_io.hpp"
+#include "crust/io/mesh_io.hpp"
 
 #include <string>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/file_buffer.hpp"
 #include "io/readers.hpp"
 

@@ -1,9 +1,9 @@
 // read_points: one pass of a PointStream, collected in memory.
-#include "crust/point_io.hpp"
+#include "crust/io/point_io.hpp"
 
 #include <spdlog/spdlog.h>
 
-#include "crust/point_stream.hpp"
+#include "crust/io/point_stream.hpp"
 
 namespace crust {
 

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "crust/output_params.hpp"
-#include "crust/types.hpp"
+#include "crust/io/output_params.hpp"
+#include "crust/util/types.hpp"
 #include "io/point_sink.hpp"
 
 namespace crust::io {

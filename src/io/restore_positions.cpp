@@ -1,11 +1,11 @@
-#include "crust/restore_positions.hpp"
+#include "crust/io/restore_positions.hpp"
 
 #include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust {
 

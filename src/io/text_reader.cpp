@@ -8,7 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "io/readers.hpp"
 #include "io/text_scan.hpp"
 

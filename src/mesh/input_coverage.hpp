@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust {
 

@@ -9,7 +9,7 @@
 //   and manifold (no edge with more than two triangles, one fan around every vertex).
 // - Orientable: the triangles can be oriented so that every edge with exactly two of them is
 //   traversed once each way; tried by a breadth-first search over those edges.
-#include "crust/inspect.hpp"
+#include "crust/mesh/inspect.hpp"
 
 #include <algorithm>
 #include <functional>

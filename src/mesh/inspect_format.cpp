@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "crust/inspect.hpp"
+#include "crust/mesh/inspect.hpp"
 
 namespace crust {
 namespace {

@@ -15,14 +15,14 @@
 // - boundary_loops: connected components of the graph of boundary edges. Two loops that
 //   touch at a vertex (a vertex with four boundary edges) therefore count as one loop.
 // - components: triangles joined through shared edges (any number of triangles per edge).
-#include "crust/mesh_topology.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 
 #include <algorithm>
 #include <span>
 #include <string>
 #include <utility>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "mesh/half_edges.hpp"
 #include "mesh/union_find.hpp"
 

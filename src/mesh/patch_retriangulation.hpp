@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "crust/types.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/util/types.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 
 namespace crust {
 

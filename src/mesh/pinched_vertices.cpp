@@ -1,9 +1,9 @@
 // Keeps one fan per vertex.
-#include "crust/pinched_vertices.hpp"
+#include "crust/mesh/pinched_vertices.hpp"
 
 #include <algorithm>
 
-#include "crust/vertex_triangles.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 
 namespace crust {
 namespace {

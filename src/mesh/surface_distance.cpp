@@ -19,7 +19,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust {
 namespace {

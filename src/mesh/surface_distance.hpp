@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crust/inspect.hpp"
-#include "crust/types.hpp"
+#include "crust/mesh/inspect.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust {
 

@@ -1,4 +1,4 @@
-#include "crust/vertex_triangles.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 
 namespace crust {
 

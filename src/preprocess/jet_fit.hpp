@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 
 namespace crust::pre {
 

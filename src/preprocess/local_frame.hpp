@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 
 namespace crust::pre {
 

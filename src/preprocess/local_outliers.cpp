@@ -11,7 +11,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
-#include "crust/preprocess.hpp"
+#include "crust/preprocess/preprocess.hpp"
 #include "preprocess/local_frame.hpp"
 #include "preprocess/neighbour_distance.hpp"
 #include "preprocess/transform_grid.hpp"

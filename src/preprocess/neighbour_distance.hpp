@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 
 namespace crust::pre {
 

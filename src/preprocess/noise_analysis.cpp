@@ -1,5 +1,5 @@
 // The noise of a point set from jet fits on a sample (noise_analysis.hpp).
-#include "crust/noise_analysis.hpp"
+#include "crust/preprocess/noise_analysis.hpp"
 
 #include <algorithm>
 #include <vector>

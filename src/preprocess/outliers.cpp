@@ -9,7 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "crust/preprocess.hpp"
+#include "crust/preprocess/preprocess.hpp"
 #include "preprocess/neighbour_distance.hpp"
 #include "preprocess/transform_grid.hpp"
 

@@ -5,9 +5,9 @@
 #include <vector>
 
 
-#include "crust/brick_iteration.hpp"
-#include "crust/error.hpp"
-#include "crust/memory.hpp"
+#include "crust/grid/brick_iteration.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/memory.hpp"
 #include "grid/level_file.hpp"
 #include "io/positioned_file.hpp"
 

@@ -8,7 +8,7 @@
 #include <functional>
 #include <optional>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 
 namespace crust::pre {
 

@@ -1,5 +1,5 @@
 // Adaptive boundary filtering (thesis 9.2).
-#include "crust/boundary_filter.hpp"
+#include "crust/repair/boundary_filter.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <tbb/parallel_for.h>
 
-#include "crust/progress.hpp"
+#include "crust/util/progress.hpp"
 #include "remove_marked.hpp"
 
 namespace crust {

@@ -9,9 +9,9 @@
 #include <unordered_set>
 #include <vector>
 
-#include "crust/repair_params.hpp"
-#include "crust/types.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/repair/repair_params.hpp"
+#include "crust/util/types.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_evaluation.hpp"
 

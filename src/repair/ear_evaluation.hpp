@@ -27,8 +27,8 @@
 #include <compare>
 #include <numbers>
 
-#include "crust/repair_params.hpp"
-#include "crust/types.hpp"
+#include "crust/repair/repair_params.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::detail {
 

@@ -1,12 +1,12 @@
 // Triangle-fan filtering (thesis 9.1).
-#include "crust/fan_filter.hpp"
+#include "crust/repair/fan_filter.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "crust/progress.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/util/progress.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "remove_marked.hpp"
 
 namespace crust {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::detail {
 

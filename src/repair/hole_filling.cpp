@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "crust/hole_filling.hpp"
+#include "crust/repair/hole_filling.hpp"
 #include "mesh/patch_retriangulation.hpp"
 #include "mesh/union_find.hpp"
 #include "repair/gap_support.hpp"

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crust/types.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/util/types.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "mesh/union_find.hpp"
 
 namespace crust::detail {

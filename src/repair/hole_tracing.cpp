@@ -17,8 +17,8 @@
 #include <span>
 #include <string>
 
-#include "crust/error.hpp"
-#include "crust/hole_filling.hpp"
+#include "crust/util/error.hpp"
+#include "crust/repair/hole_filling.hpp"
 #include "repair/boundary_loops.hpp"
 
 namespace crust {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "crust/vertex_triangles.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
 #include "repair/gap_support.hpp"

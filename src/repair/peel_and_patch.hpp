@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "crust/hole_filling.hpp"
-#include "crust/types.hpp"
+#include "crust/repair/hole_filling.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::detail {
 

@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "crust/types.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/util/types.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "repair/boundary_loops.hpp"
 
 namespace crust::detail {

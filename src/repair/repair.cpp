@@ -1,11 +1,11 @@
 // The repair steps in the thesis's order.
-#include "crust/repair.hpp"
+#include "crust/repair/repair.hpp"
 
-#include "crust/boundary_filter.hpp"
-#include "crust/fan_filter.hpp"
-#include "crust/hole_filling.hpp"
-#include "crust/stray_components.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/repair/boundary_filter.hpp"
+#include "crust/repair/fan_filter.hpp"
+#include "crust/repair/hole_filling.hpp"
+#include "crust/repair/stray_components.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 
 #include <functional>
 #include <tbb/blocked_range.h>

@@ -1,5 +1,5 @@
 // Small components far from the surface removed (stray_components.hpp).
-#include "crust/stray_components.hpp"
+#include "crust/repair/stray_components.hpp"
 
 #include <algorithm>
 

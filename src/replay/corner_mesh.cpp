@@ -11,7 +11,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
-#include "crust/morton.hpp"
+#include "crust/util/morton.hpp"
 
 namespace crust::replay {
 

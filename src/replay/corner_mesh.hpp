@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crust/merge_graph.hpp"
-#include "crust/types.hpp"
+#include "crust/decimate/merge_graph.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::replay {
 

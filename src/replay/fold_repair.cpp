@@ -1,6 +1,6 @@
 // Fold-over repair on any mesh (e.g. after denoised points moved back to the raw scan): the
 // replay's unfolding over the whole mesh.
-#include "crust/replay.hpp"
+#include "crust/replay/replay.hpp"
 #include "replay/corner_mesh.hpp"
 #include "replay/vertex_split.hpp"
 

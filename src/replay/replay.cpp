@@ -1,4 +1,4 @@
-#include "crust/replay.hpp"
+#include "crust/replay/replay.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,8 +8,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "crust/error.hpp"
-#include "crust/merge_graph.hpp"
+#include "crust/util/error.hpp"
+#include "crust/decimate/merge_graph.hpp"
 #include "io/mapped_file.hpp"
 #include "replay/corner_mesh.hpp"
 #include "replay/vertex_split.hpp"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <string>
 
-#include "crust/mesh_io.hpp"
+#include "crust/io/mesh_io.hpp"
 #include "support/cli_checks.hpp"
 #include "support/surfaces.hpp"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "crust/inspect.hpp"
-#include "crust/mesh_io.hpp"
+#include "crust/mesh/inspect.hpp"
+#include "crust/io/mesh_io.hpp"
 #include "support/cli.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"

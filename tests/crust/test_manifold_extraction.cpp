@@ -1,8 +1,8 @@
 // Manifold extraction (8.6) on hand-built primary surfaces, and every rule end to end.
 #include <gtest/gtest.h>
 
-#include "crust/manifold_extraction.hpp"
-#include "crust/mesh_topology.hpp"
+#include "crust/core/manifold_extraction.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
 

@@ -1,7 +1,7 @@
 // Poles (8.3) and average normals (8.4) on hand-built Voronoi cells.
 #include <gtest/gtest.h>
 
-#include "crust/poles.hpp"
+#include "crust/core/poles.hpp"
 
 namespace crust {
 namespace {

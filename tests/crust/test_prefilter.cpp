@@ -3,7 +3,7 @@
 
 #include <bit>
 
-#include "crust/prefilter.hpp"
+#include "crust/core/prefilter.hpp"
 
 namespace crust {
 namespace {

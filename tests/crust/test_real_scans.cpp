@@ -2,9 +2,9 @@
 // counts of holes may only go down.
 #include <gtest/gtest.h>
 
-#include "crust/mesh_topology.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/point_io.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/io/point_io.hpp"
 #include "support/test_data.hpp"
 
 namespace crust::test {

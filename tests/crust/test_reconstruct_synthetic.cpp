@@ -1,7 +1,7 @@
 // End-to-end CRUST on synthetic surfaces with exact ground truth.
 #include <gtest/gtest.h>
 
-#include "crust/mesh_topology.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
 

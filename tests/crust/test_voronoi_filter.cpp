@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "crust/voronoi.hpp"
-#include "crust/voronoi_filter.hpp"
+#include "crust/core/voronoi.hpp"
+#include "crust/core/voronoi_filter.hpp"
 
 namespace crust {
 namespace {

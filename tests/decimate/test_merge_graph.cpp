@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "crust/decimation.hpp"
-#include "crust/disk_grid.hpp"
-#include "crust/error.hpp"
-#include "crust/merge_graph.hpp"
+#include "crust/decimate/decimation.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/error.hpp"
+#include "crust/decimate/merge_graph.hpp"
 #include "io/positioned_file.hpp"
 #include "io/mapped_file.hpp"
 #include "support/cli.hpp"

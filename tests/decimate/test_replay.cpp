@@ -11,13 +11,13 @@
 
 #include <tbb/global_control.h>
 
-#include "crust/decimation.hpp"
-#include "crust/disk_grid.hpp"
-#include "crust/inspect.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/merge_graph.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/replay.hpp"
+#include "crust/decimate/decimation.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/mesh/inspect.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/decimate/merge_graph.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/replay/replay.hpp"
 #include "support/open_surfaces.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"

@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
-#include "crust/error.hpp"
-#include "crust/morton.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/morton.hpp"
 #include "support/test_data.hpp"
 
 namespace crust {

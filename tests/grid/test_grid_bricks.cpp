@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "crust/brick_iteration.hpp"
-#include "crust/disk_grid.hpp"
-#include "crust/error.hpp"
-#include "crust/point_stream.hpp"
+#include "crust/grid/brick_iteration.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/error.hpp"
+#include "crust/io/point_stream.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"
 

@@ -17,8 +17,8 @@
 #include <string_view>
 #include <vector>
 
-#include "crust/error.hpp"
-#include "crust/types.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/types.hpp"
 #include "support/test_data.hpp"
 
 namespace crust::test::io {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "crust/mesh_io.hpp"
-#include "crust/point_io.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/io/point_io.hpp"
 #include "io/file_buffer.hpp"
 #include "io/readers.hpp"
 #include "io_test_support.hpp"

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <limits>
 
-#include "crust/point_io.hpp"
+#include "crust/io/point_io.hpp"
 #include "io_test_support.hpp"
 #include "support/las_file.hpp"
 

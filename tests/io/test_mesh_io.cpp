@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "crust/atomic_file.hpp"
-#include "crust/mesh_io.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/io/mesh_io.hpp"
 #include "io_test_support.hpp"
 
 namespace crust {

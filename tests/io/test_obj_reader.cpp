@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "crust/mesh_io.hpp"
-#include "crust/point_io.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/io/point_io.hpp"
 #include "io_test_support.hpp"
 #include "support/cli.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "crust/point_io.hpp"
+#include "crust/io/point_io.hpp"
 #include "io_test_support.hpp"
 
 namespace crust {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "crust/point_io.hpp"
-#include "crust/point_stream.hpp"
+#include "crust/io/point_io.hpp"
+#include "crust/io/point_stream.hpp"
 #include "io/io_test_support.hpp"
 
 namespace crust {

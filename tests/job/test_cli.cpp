@@ -11,9 +11,9 @@
 #include <sstream>
 #include <tuple>
 
-#include "crust/config.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/mesh_topology.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 #include "support/cli.hpp"
 #include "support/cli_checks.hpp"
 #include "support/surfaces.hpp"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "crust/mesh_io.hpp"
+#include "crust/io/mesh_io.hpp"
 #include "support/cli.hpp"
 #include "support/meshes.hpp"
 #include "support/surfaces.hpp"

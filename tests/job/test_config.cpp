@@ -8,9 +8,9 @@
 #include <toml++/toml.h>
 #include <vector>
 
-#include "crust/config.hpp"
-#include "crust/error.hpp"
-#include "crust/memory.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/memory.hpp"
 #include "support/test_data.hpp"
 
 namespace crust {

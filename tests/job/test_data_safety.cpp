@@ -12,10 +12,10 @@
 #include <unistd.h>
 #include <vector>
 
-#include "crust/atomic_file.hpp"
-#include "crust/error.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/work_directory.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/error.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/pipeline/work_directory.hpp"
 #include "support/cli.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"

@@ -9,7 +9,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "crust/mesh_io.hpp"
+#include "crust/io/mesh_io.hpp"
 #include "support/cli.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
+#include "crust/grid/disk_grid.hpp"
 #include "support/cli.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"

@@ -1,4 +1,4 @@
-#include "crust/inspect.hpp"
+#include "crust/mesh/inspect.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <numbers>
 #include <utility>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "support/meshes.hpp"
 #include "support/surfaces.hpp"
 

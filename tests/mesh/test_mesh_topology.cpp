@@ -1,10 +1,10 @@
-#include "crust/mesh_topology.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "support/meshes.hpp"
 
 namespace crust {

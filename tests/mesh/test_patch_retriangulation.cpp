@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "crust/inspect.hpp"
+#include "crust/mesh/inspect.hpp"
 #include "mesh/patch_retriangulation.hpp"
 #include "support/reconstruction_checks.hpp"
 

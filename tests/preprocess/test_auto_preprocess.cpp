@@ -6,13 +6,13 @@
 #include <random>
 #include <vector>
 
-#include "crust/disk_grid.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/mesh_topology.hpp"
-#include "crust/noise_analysis.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/preprocess.hpp"
-#include "crust/stray_components.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "crust/preprocess/noise_analysis.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/preprocess/preprocess.hpp"
+#include "crust/repair/stray_components.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"

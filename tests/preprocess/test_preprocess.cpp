@@ -13,12 +13,13 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
-#include "crust/disk_grid.hpp"
-#include "crust/error.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/point_io.hpp"
-#include "crust/preprocess.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/error.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/io/point_io.hpp"
+#include "crust/preprocess/preprocess.hpp"
+#include "pipeline/preprocess_stage.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"

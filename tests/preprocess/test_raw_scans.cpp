@@ -5,11 +5,11 @@
 
 #include <string>
 
-#include "crust/config.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/mesh_topology.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/replay.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/replay/replay.hpp"
 #include "support/test_data.hpp"
 
 namespace crust {

@@ -1,8 +1,8 @@
 // Boundary filtering (9.2) on hand-built patches.
 #include <gtest/gtest.h>
 
-#include "crust/boundary_filter.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/repair/boundary_filter.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 
 namespace crust {
 namespace {

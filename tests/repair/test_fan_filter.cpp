@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "crust/fan_filter.hpp"
+#include "crust/repair/fan_filter.hpp"
 
 namespace crust {
 namespace {

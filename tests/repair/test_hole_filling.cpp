@@ -1,4 +1,4 @@
-#include "crust/hole_filling.hpp"
+#include "crust/repair/hole_filling.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <functional>
 #include <numbers>
 
-#include "crust/error.hpp"
-#include "crust/mesh_topology.hpp"
-#include "crust/vertex_triangles.hpp"
+#include "crust/util/error.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "crust/mesh/vertex_triangles.hpp"
 #include "repair/ear_cutting.hpp"
 #include "support/meshes.hpp"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <functional>
 
-#include "crust/mesh_topology.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 #include "support/open_surfaces.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"

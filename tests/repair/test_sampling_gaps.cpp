@@ -2,8 +2,8 @@
 // where nobody scanned (repair.max_gap_fraction, repair.gap_support).
 #include <gtest/gtest.h>
 
-#include "crust/hole_filling.hpp"
-#include "crust/mesh_topology.hpp"
+#include "crust/repair/hole_filling.hpp"
+#include "crust/mesh/mesh_topology.hpp"
 #include "support/meshes.hpp"
 
 namespace crust {

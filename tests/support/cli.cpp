@@ -10,7 +10,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 #include "support/test_data.hpp"
 
 #ifndef CRUST_CLI_PATH

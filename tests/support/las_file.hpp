@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::test {
 

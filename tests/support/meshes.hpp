@@ -3,7 +3,7 @@
 
 #include <cstddef>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::test {
 

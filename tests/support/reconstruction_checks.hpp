@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "crust/config.hpp"
-#include "crust/mesh_topology.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/point_io.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/io/point_io.hpp"
 #include "support/surfaces.hpp"
 
 namespace crust::test {

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 namespace crust::test {
 namespace {

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "crust/types.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::test {
 

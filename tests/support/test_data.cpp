@@ -7,7 +7,7 @@
 #include <set>
 #include <system_error>
 
-#include "crust/error.hpp"
+#include "crust/util/error.hpp"
 
 #ifndef CRUST_TEST_DATA_DIR
 #error "CRUST_TEST_DATA_DIR must be defined (tests/CMakeLists.txt does it)"

@@ -2,7 +2,7 @@
 # same point files as crust (its readers) and writing PLY (its writer).
 foreach(peer afsr scale_space poisson)
   add_executable(compare_${peer} ${peer}.cpp)
-  target_link_libraries(compare_${peer} PRIVATE crust_core CGAL::CGAL Eigen3::Eigen)
+  target_link_libraries(compare_${peer} PRIVATE crust_all CGAL::CGAL Eigen3::Eigen)
   if(TARGET CGAL::Eigen3_support)
     target_link_libraries(compare_${peer} PRIVATE CGAL::Eigen3_support)
   endif()

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "crust/mesh_io.hpp"
-#include "crust/point_io.hpp"
-#include "crust/types.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/io/point_io.hpp"
+#include "crust/util/types.hpp"
 
 namespace crust::compare {
 

@@ -10,15 +10,15 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
-#include "crust/config.hpp"
-#include "crust/error.hpp"
-#include "crust/interrupt.hpp"
-#include "crust/inspect.hpp"
-#include "crust/job.hpp"
-#include "crust/mesh_io.hpp"
-#include "crust/path_checks.hpp"
-#include "crust/pipeline.hpp"
-#include "crust/point_io.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/interrupt.hpp"
+#include "crust/mesh/inspect.hpp"
+#include "crust/pipeline/job.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/pipeline/path_checks.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/io/point_io.hpp"
 #include "progress_display.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <string>
 
-#include "crust/progress.hpp"
+#include "crust/util/progress.hpp"
 
 namespace crust::cli {
 namespace {

@@ -1,0 +1,52 @@
+// Streaming point input: passes over a point file in batches, so that files larger than
+// memory can be read (the file is memory-mapped with sequential access advice; its pages
+// belong to the page cache, not to the process). Formats as in point_io.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
+
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+/// Consecutive finite points of a file: absolute double positions and each point's record
+/// index in the file (non-finite records are dropped, so indices may skip).
+struct PointBatch {
+  std::span<const Vec3> positions;
+  std::span<const std::uint64_t> input_index;
+};
+
+class PointStream {
+ public:
+  static constexpr std::size_t kBatchSize = std::size_t{1} << 16;
+  using Visitor = std::function<void(const PointBatch&)>;
+
+  /// Checks the extension and maps the file. Throws crust::Error (input) naming the file:
+  /// unknown extension, LAZ, cannot open, empty file.
+  explicit PointStream(const std::filesystem::path& path);
+  PointStream(PointStream&&) noexcept;
+  PointStream& operator=(PointStream&&) noexcept;
+  ~PointStream();
+
+  /// One pass over the whole file in file order, `visit` called once per batch (at most
+  /// kBatchSize points). Repeatable: every pass yields the same points. A malformed or
+  /// truncated file throws crust::Error (input) naming the file and the line or byte offset.
+  void scan(const Visitor& visit);
+
+  const std::filesystem::path& path() const;
+  std::uint64_t file_bytes() const;
+  /// Records in the file and those dropped for non-finite coordinates (after a pass).
+  std::uint64_t points_in_file() const;
+  std::uint64_t dropped_nonfinite() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crust

@@ -1,0 +1,42 @@
+// The whole reconstruction as the user sees it (thesis Fig. 6.1):
+//   grid (stream the input into the disk-backed grid in the work directory) -> load ->
+//   prepare (recentre, duplicates) -> CRUST core -> repair -> assemble -> write.
+// Later stages (denoising, decimation, replay) are steps added here.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "crust/pipeline/config.hpp"
+#include "crust/util/report.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+/// Reconstructs a mesh from points as read from `source`. Vertices that no triangle uses
+/// are dropped (counted in the report); vertex_input_index maps vertices to file indices.
+Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source);
+
+/// Reads INPUT, reconstructs and writes OUTPUT. Fills `report`; with `inspect`, also its
+/// inspection of the result (crust inspect's figures, with the input); with a
+/// `report_path`, writes the report there as JSON. Every output is created as a temporary
+/// before the work (an unwritable path fails at once) and all are renamed into place together
+/// at the end: after a failure or an interrupt none of them was changed.
+void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
+                      const Config& config, Report& report, bool inspect = false,
+                      const std::filesystem::path& report_path = {});
+
+/// Streams INPUT into its disk-backed grid in `workdir` (`crust grid`; created when
+/// missing, kept): the points file and the cell directory. With knn_k > 0, then queries the
+/// k nearest neighbours of every point, brick by brick within the memory budget (stage
+/// "knn": queries per second, mean distance to the k-th neighbour). Fills `report`.
+void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
+                     Report& report, std::size_t knn_k = 0);
+
+/// Where a run writing `output` keeps its work files: run.workdir, or beside the output.
+std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config);
+
+/// The worker count a config asks for (0 = all hardware threads).
+int effective_threads(const Config& config);
+
+}  // namespace crust

@@ -1,0 +1,25 @@
+// Stray clusters are outliers, not surfaces: after the repair, a connected component with a
+// handful of vertices, in a mesh that also has a component many times its size, is removed
+// (its points are reported as stray, never a reason to fail).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+struct StrayComponentStats {
+  std::size_t components = 0;  // connected components (by shared vertices) before
+  std::size_t removed = 0;     // components removed
+  std::size_t vertices = 0;    // their vertices
+  std::size_t triangles = 0;   // their triangles
+};
+
+/// Removes every component with fewer than `max_vertices` vertices while the largest
+/// component has at least 10 times as many. Triangle order is kept otherwise.
+StrayComponentStats remove_stray_components(std::vector<Triangle>& triangles, std::size_t vertex_count,
+                                            std::size_t max_vertices);
+
+}  // namespace crust

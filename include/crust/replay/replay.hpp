@@ -1,0 +1,51 @@
+// The backward replay of the decimation (thesis 12.1, our implementation of its future work):
+// iterations in reverse; each merged vertex splits into its two children: one takes over
+// the vertex, the other is projected along the vertex normal into the vertex's star and
+// inserted by splitting the triangle it falls in, then local edge flips restore a
+// Delaunay-like condition in the tangent plane, never creating a non-manifold edge, a
+// duplicate face or a fold-over. Both children take their own positions; at the end every
+// vertex is an original point.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "crust/decimate/decimation.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/util/report.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+/// How the replay runs in parallel: regions of consecutive vertices along a Morton curve,
+/// each replayed by one task; splits that reach outside their region are retried in regions
+/// 8 and 64 times bigger, then sequentially. Internal tuning, not a config key: the result
+/// depends on these (the regions), never on the number of threads.
+struct ReplayParams {
+  std::uint32_t cell_vertices = 16384;          // vertices per region in the first round
+  std::uint32_t parallel_min_vertices = 65536;  // levels with fewer vertices run sequentially
+};
+
+/// `reduced`: the reconstruction of the decimated points, vertex_input_index = merge graph
+/// node of each vertex. Returns the mesh of the original points: vertex_input_index = file
+/// index (through `grid`, the first grid), positions relative to grid.origin(). Adds the
+/// stage "replay" (splits, flips, sector misses, fold-overs left, leaves missing because
+/// their reduced point was not in the mesh, splits retried and done sequentially).
+Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report,
+                   const ReplayParams& params = {});
+
+struct FoldRepair {
+  std::uint64_t before = 0, after = 0, flips = 0;  // fold-overs before and after, edge flips made
+};
+
+/// Flips edges away from triangles that face against their neighbours (the replay's
+/// unfolding, on any mesh, e.g. after the denoised points moved back to the raw scan). The
+/// vertices do not move; only the triangles change. With `reference_normals` (per vertex,
+/// e.g. of the surface before the vertices moved), triangles facing against those are
+/// flipped away first.
+FoldRepair repair_fold_overs(Mesh& mesh, const std::vector<Vec3>* reference_normals = nullptr);
+
+/// The triangles of `mesh` that face against their edge neighbours (the same test).
+std::vector<FaceId> fold_over_triangles(const Mesh& mesh);
+
+}  // namespace crust

@@ -1,0 +1,65 @@
+// Writes never land on reads (path_checks.hpp).
+#include "crust/pipeline/path_checks.hpp"
+
+#include <algorithm>
+#include <system_error>
+
+#include "crust/util/error.hpp"
+
+namespace crust {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? fs::absolute(p).lexically_normal() : r;
+}
+
+bool inside(const fs::path& path, const fs::path& dir) {
+  const fs::path p = resolved(path), d = resolved(dir);
+  const auto [mismatch_d, mismatch_p] = std::mismatch(d.begin(), d.end(), p.begin(), p.end());
+  if (mismatch_d == d.end()) return true;
+  // A trailing slash leaves one empty element in `d`.
+  return std::next(mismatch_d) == d.end() && mismatch_d->empty();
+}
+
+[[noreturn]] void refuse(const RunPath& w, const std::string& what, const RunPath& r) {
+  throw config_error("the " + w.role + " " + w.path.string() + " " + what + " the " + r.role + " " +
+                     r.path.string() + ": nothing was done; choose another " + w.role + " path");
+}
+
+}  // namespace
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  return resolved(a) == resolved(b);
+}
+
+void check_run_paths(const RunPaths& paths) {
+  for (std::size_t i = 0; i < paths.writes.size(); ++i) {
+    const RunPath& w = paths.writes[i];
+    if (w.path.empty()) continue;
+    for (const RunPath& r : paths.reads)
+      if (!r.path.empty() && same_file(w.path, r.path)) refuse(w, "is", r);
+    for (std::size_t j = i + 1; j < paths.writes.size(); ++j)
+      if (!paths.writes[j].path.empty() && same_file(w.path, paths.writes[j].path)) refuse(w, "is also", paths.writes[j]);
+  }
+  for (const fs::path& dir : paths.work_directories) {
+    if (dir.empty()) continue;
+    for (const auto* list : {&paths.reads, &paths.writes})
+      for (const RunPath& p : *list)
+        if (!p.path.empty() && inside(p.path, dir))
+          throw config_error("the " + p.role + " " + p.path.string() + " lies inside the work directory " +
+                             dir.string() + ", which is emptied at the end: nothing was done; choose another " +
+                             "work directory");
+  }
+}
+
+}  // namespace crust

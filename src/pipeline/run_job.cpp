@@ -1,0 +1,184 @@
+// Runs the items of a job file, one after another; a failure is logged and the batch goes on.
+#include "crust/pipeline/job.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fnmatch.h>
+#include <spdlog/spdlog.h>
+
+#include "crust/util/error.hpp"
+#include "crust/util/interrupt.hpp"
+#include "crust/pipeline/path_checks.hpp"
+#include "crust/pipeline/pipeline.hpp"
+
+namespace crust {
+namespace {
+
+std::string replace_all(std::string text, const std::string& what, const std::string& with) {
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + with.size()))
+    text.replace(pos, what.size(), with);
+  return text;
+}
+
+std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
+  const std::filesystem::path path(p);
+  return path.is_absolute() ? path : (base / path).lexically_normal();
+}
+
+// A pattern with * ? or [ in its file name matches the files of its directory (sorted);
+// other entries are taken as they are (a missing file fails later, with its name).
+std::vector<std::filesystem::path> expand(const std::filesystem::path& pattern) {
+  const std::string name = pattern.filename().string();
+  if (name.find_first_of("*?[") == std::string::npos) return {pattern};
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  const std::filesystem::path dir = pattern.parent_path().empty() ? "." : pattern.parent_path();
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.is_regular_file() && ::fnmatch(name.c_str(), entry.path().filename().c_str(), 0) == 0)
+      found.push_back(entry.path());
+  if (found.empty()) throw config_error("inputs: no file matches " + pattern.string());
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+/// The placeholders an output or report pattern may use.
+constexpr const char* kPlaceholders[] = {"{stem}"};
+
+void check_placeholders(const std::string& key, const std::string& pattern) {
+  for (auto open = pattern.find('{'); open != std::string::npos; open = pattern.find('{', open + 1)) {
+    const auto close = pattern.find('}', open);
+    const std::string name = pattern.substr(open, close == std::string::npos ? std::string::npos : close - open + 1);
+    if (std::find(std::begin(kPlaceholders), std::end(kPlaceholders), name) != std::end(kPlaceholders)) continue;
+    std::string valid;
+    for (const char* p : kPlaceholders) valid += (valid.empty() ? "" : ", ") + std::string(p);
+    throw config_error(key + " = '" + pattern + "': unknown placeholder " + name + " (valid: " + valid + ")");
+  }
+}
+
+/// The item's work directory: run.workdir relative to the job file, one per input when several.
+std::filesystem::path item_work_directory(const JobItem& item, const Config& config,
+                                          const std::filesystem::path& job_dir, std::size_t items) {
+  if (config.run.workdir.empty()) return work_directory_for(item.output, config);
+  std::filesystem::path dir = resolve(job_dir, config.run.workdir);
+  if (items > 1) dir /= item.output.stem().string() + ".crust-work";
+  return dir;
+}
+
+/// Before any work: no output, report or log of the job lands on an input or on the job file.
+void check_job_paths(const std::filesystem::path& job_file, const Config& config, const std::vector<JobItem>& items) {
+  RunPaths paths;
+  paths.reads.push_back({"job file", job_file});
+  for (const JobItem& item : items) paths.reads.push_back({"input", item.input});
+  for (const JobItem& item : items) {
+    paths.writes.push_back({"output", item.output});
+    paths.writes.push_back({"report", item.report});
+    paths.work_directories.push_back(item_work_directory(item, config, job_file.parent_path(), items.size()));
+  }
+  if (!config.job.log.empty()) paths.writes.push_back({"log", resolve(job_file.parent_path(), config.job.log)});
+  check_run_paths(paths);
+}
+
+bool up_to_date(const JobItem& item) {
+  std::error_code ec;
+  const auto out = std::filesystem::last_write_time(item.output, ec);
+  if (ec) return false;
+  const auto in = std::filesystem::last_write_time(item.input, ec);
+  return !ec && out >= in;
+}
+
+struct Outcome {
+  std::string input, status;
+  double points = 0, triangles = 0, seconds = 0, peak = 0, bytes = 0;
+};
+
+void log_summary(const std::vector<Outcome>& rows) {
+  spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}", "input", "status", "points", "triangles",
+               "seconds", "peak MiB", "output MiB");
+  for (const Outcome& r : rows)
+    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}", r.input, r.status, r.points,
+                 r.triangles, r.seconds, r.peak / (1 << 20), r.bytes / (1 << 20));
+}
+
+}  // namespace
+
+std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir) {
+  if (job.inputs.empty()) throw config_error("the job names no inputs (key 'inputs')");
+  if (job.output.empty()) throw config_error("the job names no output (key 'output')");
+  check_placeholders("output", job.output);
+  check_placeholders("report", job.report);
+  std::vector<JobItem> items;
+  for (const auto& pattern : job.inputs)
+    for (const auto& input : expand(resolve(base_dir, pattern))) {
+      JobItem item;
+      item.input = input;
+      const std::string stem = item.input.stem().string();
+      std::string out = job.output;
+      if (out.back() == '/' || std::filesystem::is_directory(resolve(base_dir, out))) out += "/{stem}.ply";
+      item.output = resolve(base_dir, replace_all(out, "{stem}", stem));
+      if (!job.report.empty()) item.report = resolve(base_dir, replace_all(job.report, "{stem}", stem));
+      items.push_back(std::move(item));
+    }
+  for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t j = i + 1; j < items.size(); ++j)
+      if (items[i].output == items[j].output)
+        throw config_error("several inputs write to " + items[i].output.string() + ": put {stem} in 'output'");
+  return items;
+}
+
+std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, const Config& config) {
+  try {
+    std::vector<JobItem> items = job_items(config.job, job_file.parent_path());
+    check_job_paths(job_file, config, items);
+    return items;
+  } catch (const Error& e) {
+    throw Error(e.kind(), job_file.string() + ": " + e.what());
+  }
+}
+
+int run_job(const std::filesystem::path& job_file, const Config& config, bool force) {
+  const std::vector<JobItem> items = checked_job_items(job_file, config);
+  std::vector<Outcome> rows;
+  int failed = 0;
+  for (const auto& item : items) {
+    Outcome row{item.input.filename().string(), "ok"};
+    if (!force && up_to_date(item)) {
+      spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), item.output.string());
+      row.status = "skipped";
+      rows.push_back(row);
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    set_interrupt_exit_status(-1);  // an interrupt from here on stops an unfinished item
+    try {
+      for (const auto* path : {&item.output, &item.report}) {
+        std::error_code ec;
+        if (!path->empty()) std::filesystem::create_directories(path->parent_path(), ec);
+        if (ec) throw resource_error(path->string() + ": cannot create its directory (" + ec.message() + ")");
+      }
+      Report report;
+      Config item_config = config;
+      item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items.size()).string();
+      reconstruct_file(item.input, item.output, item_config, report, !item.report.empty(), item.report);
+      spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), item.output.string(),
+                   report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
+      row.points = report.count("prepare", "points", 0);
+      row.triangles = report.count("write", "triangles", 0);
+      row.peak = static_cast<double>(report.peak_rss_bytes);
+      row.bytes = static_cast<double>(std::filesystem::file_size(item.output));
+    } catch (const Error& e) {
+      ++failed;
+      row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";
+      if (e.kind() == Error::Kind::busy) {
+        spdlog::warn("{}: skipped: {}", item.input.string(), e.what());
+      } else {
+        spdlog::error("{}", e.what());
+      }
+    }
+    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rows.push_back(row);
+  }
+  if (rows.size() > 1 || failed) log_summary(rows);
+  return failed;
+}
+
+}  // namespace crust

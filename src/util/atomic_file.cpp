@@ -1,0 +1,100 @@
+#include "crust/util/atomic_file.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <string>
+#include <sys/statvfs.h>
+#include <system_error>
+#include <unistd.h>
+
+#include "crust/util/error.hpp"
+#include "crust/util/interrupt.hpp"
+#include "crust/util/memory.hpp"
+
+namespace crust {
+
+namespace {
+
+std::atomic<unsigned> temp_counter{0};
+
+std::string temp_prefix(const std::filesystem::path& target) { return "." + target.filename().string() + ".tmp-"; }
+
+/// Temporaries `.<name>.tmp-<pid>-<n>` of processes that no longer exist.
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  const std::string prefix = temp_prefix(target);
+  const std::filesystem::path dir = target.parent_path().empty() ? "." : target.parent_path();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
+AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(target)) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(target_, ec))
+    throw resource_error(target_.string() + ": the output path is a directory");
+  remove_stale_temporaries(target_);
+  temp_ = target_.parent_path() /
+          (temp_prefix(target_) + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
+  slot_ = register_cleanup(temp_, Cleanup::file);
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const std::string why = std::strerror(errno);
+    release_cleanup(slot_);
+    throw resource_error(target_.string() + ": cannot write the output here (" + why + ")");
+  }
+  ::close(fd);
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!committed_) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+  }
+  release_cleanup(slot_);
+}
+
+void AtomicOutput::commit() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::rename(temp_, target_, ec);
+  if (ec) {
+    throw resource_error(target_.string() + ": cannot move the finished output into place (" +
+                         ec.message() + ")");
+  }
+  committed_ = true;
+  release_cleanup(slot_);
+  slot_ = -1;
+}
+
+AtomicOutput& OutputSet::add(const std::filesystem::path& target) {
+  outputs_.push_back(std::make_unique<AtomicOutput>(target));
+  return *outputs_.back();
+}
+
+void OutputSet::commit(int exit_status) {
+  const InterruptGuard guard;
+  for (const auto& output : outputs_) output->commit();
+  if (exit_status >= 0) set_interrupt_exit_status(exit_status);
+}
+
+void check_free_space(const std::filesystem::path& dir, std::uint64_t bytes, const std::string& what) {
+  struct statvfs fs {};
+  const std::filesystem::path where = dir.empty() ? "." : dir;
+  if (::statvfs(where.c_str(), &fs) != 0) return;  // unknown: the write itself will tell
+  const auto free = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
+  if (free < bytes)
+    throw resource_error(where.string() + ": not enough free space for " + what + " (about " +
+                         format_byte_size(bytes) + " needed, " + format_byte_size(free) + " free)");
+}
+
+}  // namespace crust
