@@ -10,13 +10,13 @@ set(CRUST_CLI_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed_ply.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed_text.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/grid/test_disk_grid.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_cli.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_cli_inspect.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_data_safety.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_job_batch.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/job/test_workdir.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_cli_inspect.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_data_safety.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_job_batch.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_workdir.cpp)
 set(CRUST_E2E_TEST_SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/crust/test_real_scans.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/test_real_scans.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/preprocess/test_raw_scans.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/compare/test_peers.cpp)
 file(GLOB CRUST_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)

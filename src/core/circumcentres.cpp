@@ -51,9 +51,9 @@ Vec3 robust_circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 }
 
 std::vector<Vec3> circumcentres(const std::vector<Vec3>& points, const Tetrahedra& tets,
-                                CircumcentreStats* stats) {
+                                CircumcentreStats* stats, Progress* progress) {
   std::vector<Vec3> centres(tets.size());
-  Progress::global().set_total(tets.size());
+  if (progress) progress->set_total(tets.size());
   std::atomic<std::size_t> long_double_cells{0}, exact_cells{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const auto& range) {
     std::size_t ld = 0, ex = 0;
@@ -64,7 +64,7 @@ std::vector<Vec3> circumcentres(const std::vector<Vec3>& points, const Tetrahedr
       ld += level == 1;
       ex += level == 2;
     }
-    Progress::global().advance(range.size());
+    if (progress) progress->advance(range.size());
     long_double_cells += ld;
     exact_cells += ex;
   });

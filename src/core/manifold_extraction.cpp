@@ -57,8 +57,9 @@ class Extractor {
     });
   }
 
-  std::vector<Triangle> run(ExtractionStats& stats) {
-    Progress::global().set_total(2 * P.size());  // about two triangles per point
+  std::vector<Triangle> run(ExtractionStats& stats, Progress* progress) {
+    progress_ = progress;
+    if (progress) progress->set_total(2 * P.size());  // about two triangles per point
     for (int pass = 0; pass < 2; ++pass)  // pass 0: strict start triangles, pass 1: relaxed
       for (PointId p = 0; p < P.size(); ++p) {
         if (used[p]) continue;
@@ -85,6 +86,7 @@ class Extractor {
   const PrimarySurface& S;
   const Tetrahedra& T;
   const CrustParams& prm;
+  Progress* progress_ = nullptr;
   VertexTriangles vt;  // candidate triangles of each point
   EdgeAdjacency adj;
   std::vector<Triangle> oriented;
@@ -254,7 +256,7 @@ class Extractor {
       used[ts[j]] = 1;
     }
     accepted.push_back(s);
-    Progress::global().advance();
+    if (progress_) progress_->advance();
     queue.push(from == kNone ? 0.0 : 1.0 - cos_angle(from, oriented[from], s, ts), s);
   }
 
@@ -348,7 +350,7 @@ PrimarySurface primary_surface(const Tetrahedra& tets, const FaceMarks& marks) {
 
 std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                                        const PrimarySurface& surface, const Tetrahedra& tets,
-                                       const CrustParams& params, ExtractionStats* stats) {
+                                       const CrustParams& params, ExtractionStats* stats, Progress* progress) {
   ExtractionStats local;
   auto t0 = std::chrono::steady_clock::now();
   auto lap = [&](const char* what) {
@@ -358,7 +360,7 @@ std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const st
   };
   Extractor extractor(points, normals, surface, tets, params);
   lap("adjacency");
-  std::vector<Triangle> triangles = extractor.run(local);
+  std::vector<Triangle> triangles = extractor.run(local, progress);
   lap("growth and orientation");
   local.pinched_triangles_removed = remove_pinched_fans(triangles, points.size(), &extractor.pinch_points());
   lap("pinched fans");

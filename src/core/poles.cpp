@@ -50,9 +50,9 @@ Vec3 outward_face_normal(const std::vector<Vec3>& points, const Tetrahedra& tets
 
 std::vector<Vec3> estimate_normals(const std::vector<Vec3>& points, const Tetrahedra& tets,
                                    const std::vector<Vec3>& centres, const PointCells& incidence,
-                                   NormalMethod method) {
+                                   NormalMethod method, Progress* progress) {
   std::vector<Vec3> normals(points.size());
-  Progress::global().set_total(points.size());
+  if (progress) progress->set_total(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& range) {
     std::vector<Vec3> cell_centres;
     for (std::size_t p = range.begin(); p != range.end(); ++p) {
@@ -69,7 +69,7 @@ std::vector<Vec3> estimate_normals(const std::vector<Vec3>& points, const Tetrah
       normals[p] = method == NormalMethod::average ? average_normal(points[p], cell_centres, poles)
                                                    : normalized(poles.positive);
     }
-    Progress::global().advance(range.size());
+    if (progress) progress->advance(range.size());
   });
   return normals;
 }

@@ -51,10 +51,10 @@ int mirror_index(const Tetrahedra& tets, CellId c, CellId d) {
 
 FaceMarks mark_surface_faces(const std::vector<Vec3>& points, const Tetrahedra& tets,
                              const std::vector<Vec3>& centres, const std::vector<Vec3>& normals,
-                             double theta) {
+                             double theta, Progress* progress) {
   const double sin_theta = std::sin(theta);
   FaceMarks owned(tets.size(), 0);
-  Progress::global().set_total(tets.size());
+  if (progress) progress->set_total(tets.size());
   // Pass 1: each face is tested by its owner (the cell with the smaller id, or the only cell).
   tbb::parallel_for(tbb::blocked_range<CellId>(0, static_cast<CellId>(tets.size()), 4096), [&](const auto& r) {
     for (CellId c = r.begin(); c != r.end(); ++c) {
@@ -74,7 +74,7 @@ FaceMarks mark_surface_faces(const std::vector<Vec3>& points, const Tetrahedra& 
       }
       owned[c] = mask;
     }
-    Progress::global().advance(r.size());
+    if (progress) progress->advance(r.size());
   });
   FaceMarks marks(tets.size(), 0);
   // Pass 2: copy each owner's verdict into the other cell of the face.

@@ -179,9 +179,7 @@ PointCloud reduced_points(const DiskGrid& grid, const DiskGrid& current) {
 }  // namespace
 
 DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::uint64_t target,
-                          const DecimateParams& params, const GridParams& grid_params, int threads,
-                          Report& report) {
-  StageTimer stage(report, "decimate");
+                          const DecimateParams& params, const GridParams& grid_params, int threads) {
   DecimationResult result;
   result.leaves = grid.size();
   result.merges = workdir / "merges.bin";
@@ -239,11 +237,7 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     std::error_code ec;
     fs::remove_all(workdir / ("level-" + std::to_string(level_dir ^ 1)), ec);
   }
-  stage.count("points_before", static_cast<double>(before));
-  stage.count("points_after", static_cast<double>(current->size()));
-  stage.count("target", static_cast<double>(target));
-  stage.count("iterations", static_cast<double>(result.iterations));
-  stage.count("merges", static_cast<double>(next_id - grid.size()));
+  result.stats = {before, current->size(), target, result.iterations, next_id - grid.size()};
   return result;
 }
 

@@ -13,7 +13,7 @@
 
 #include "crust/util/atomic_file.hpp"
 #include "crust/grid/brick_iteration.hpp"
-#include "crust/core/crust_core.hpp"
+#include "pipeline/core_stages.hpp"
 #include "crust/decimate/decimation.hpp"
 #include "pipeline/preprocess_stage.hpp"
 #include "crust/replay/replay.hpp"
@@ -25,7 +25,7 @@
 #include "crust/io/mesh_io.hpp"
 #include "crust/io/point_stream.hpp"
 #include "crust/core/prepare_points.hpp"
-#include "crust/repair/repair.hpp"
+#include "pipeline/repair_stages.hpp"
 #include "crust/io/restore_positions.hpp"
 #include "crust/pipeline/work_directory.hpp"
 
@@ -321,13 +321,20 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     const DiskGrid& grid = preprocessed ? *preprocessed : input_grid;
     const std::uint64_t target = decimation_target(config, grid.size());
     if (config.decimate.enabled && grid.size() > target) {
-      DecimationResult reduced =
-          decimate(grid, work.path(), target, config.decimate, config.grid, effective_threads(config), report);
+      DecimationResult reduced = [&] {
+        StageTimer stage(report, "decimate");
+        DecimationResult d = decimate(grid, work.path(), target, config.decimate, config.grid, effective_threads(config));
+        record(stage, d.stats);
+        return d;
+      }();
       reduced.reduced.points_in_file = stream.points_in_file();
       reduced.reduced.dropped_nonfinite = stream.dropped_nonfinite();
       mesh = reconstruct_points(reduced.reduced, config, report, input.string());
       if (config.decimate.replay) {
-        mesh = replay_merges(mesh, reduced, grid, report);
+        StageTimer stage(report, "replay");
+        ReplayStats stats;
+        mesh = replay_merges(mesh, reduced, grid, {}, &stats);
+        record(stage, stats);
       } else {
         mesh.vertex_input_index.clear();  // merged points stand for no single input point
       }

@@ -4,10 +4,63 @@
 
 #include <string>
 
+#include <spdlog/spdlog.h>
+
 #include "crust/preprocess/preprocess.hpp"
 #include "crust/util/error.hpp"
 
 namespace crust {
+
+std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesystem::path& dir,
+                                      const OutlierParams& params, const GridParams& grid_params, int threads,
+                                      Report& report) {
+  if (params.method == OutlierMethod::none) return std::nullopt;
+  StageTimer stage(report, "outliers");
+  OutlierStats stats;
+  std::optional<DiskGrid> out;
+  if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
+    out = remove_local_outliers(grid, dir, params, grid_params, threads, &stats);
+  } else {
+    out.emplace(remove_outliers(grid, dir, params, grid_params, threads, &stats));
+  }
+  record(stage, stats);
+  return out;
+}
+
+std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
+                                     const DenoiseParams& params, const GridParams& grid_params, int threads,
+                                     Report& report) {
+  NoiseAnalysis before;
+  {
+    StageTimer stage(report, "analyse");
+    before = analyse_noise(grid, params.k);
+    record(stage, before);
+    stage.count("noisy", is_noisy(before, params) ? 1 : 0);
+    spdlog::info("analyse: median jet residual {:.3f} of the spacing (90th percentile {:.3f}) over {} sampled "
+                 "points, {} denoise.noisy_residual = {}: {}",
+                 before.median_residual, before.p90_residual, before.sampled,
+                 is_noisy(before, params) ? "above" : "not above", params.noisy_residual,
+                 is_noisy(before, params) ? "jet denoising" : "clean, no point is moved");
+  }
+  if (!is_noisy(before, params)) return std::nullopt;
+  StageTimer stage(report, "denoise");
+  DenoiseStats stats;
+  DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats);
+  record(stage, stats);
+  return out;
+}
+
+std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesystem::path& dir,
+                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
+                                      Report& report) {
+  if (params.method == DenoiseMethod::none) return std::nullopt;
+  if (params.method == DenoiseMethod::automatic) return auto_denoise(grid, dir, params, grid_params, threads, report);
+  StageTimer stage(report, "denoise");
+  DenoiseStats stats;
+  DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats);
+  record(stage, stats);
+  return out;
+}
 
 namespace {
 
@@ -15,19 +68,8 @@ namespace {
 /// off or (automatic) leaves every point as it is.
 std::optional<DiskGrid> preprocess_step(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
                                         const Config& config, int threads, Report& report) {
-  if (name == "outliers") {
-    switch (config.outliers.method) {
-      case OutlierMethod::none: return std::nullopt;
-      case OutlierMethod::local:
-      case OutlierMethod::automatic: return remove_local_outliers(from, dir, config.outliers, config.grid, threads, report);
-      default: return remove_outliers(from, dir, config.outliers, config.grid, threads, report);
-    }
-  }
-  switch (config.denoise.method) {
-    case DenoiseMethod::none: return std::nullopt;
-    case DenoiseMethod::automatic: return auto_denoise(from, dir, config.denoise, config.grid, threads, report);
-    default: return denoise(from, dir, config.denoise, config.grid, threads, report);
-  }
+  if (name == "outliers") return outlier_stage(from, dir, config.outliers, config.grid, threads, report);
+  return denoise_stage(from, dir, config.denoise, config.grid, threads, report);
 }
 
 }  // namespace

@@ -6,9 +6,28 @@
 
 #include "crust/grid/disk_grid.hpp"
 #include "crust/pipeline/config.hpp"
-#include "crust/util/report.hpp"
+#include "crust/pipeline/report.hpp"
 
 namespace crust {
+
+/// The outlier removal of `params.method` as the stage "outliers": the new grid, or nullopt
+/// when the method is none or (local, automatic) every point is kept.
+std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesystem::path& dir,
+                                      const OutlierParams& params, const GridParams& grid_params, int threads,
+                                      Report& report);
+
+/// The automatic denoising (the default): stage "analyse" measures the noise on a sample
+/// (noise_analysis.hpp, and whether it is noisy); a clean input is left as it is (nullopt: no
+/// point moved); a noisy one is jet-denoised (jet_denoise) as the stage "denoise".
+std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
+                                     const DenoiseParams& params, const GridParams& grid_params, int threads,
+                                     Report& report);
+
+/// The denoising of `params.method` as the stage "denoise" (auto_denoise for automatic):
+/// the new grid, or nullopt when the method is none or the automatic mode moves no point.
+std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesystem::path& dir,
+                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
+                                      Report& report);
 
 /// Runs the steps of config.preprocess.order on `grid`, each into its own directory under
 /// `workdir`: the last new grid, or nullopt when every step was off or left every point as it

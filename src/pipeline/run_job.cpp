@@ -135,7 +135,7 @@ std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, co
   }
 }
 
-int run_job(const std::filesystem::path& job_file, const Config& config, bool force) {
+int run_job(const std::filesystem::path& job_file, const Config& config, bool force, Progress* progress) {
   const std::vector<JobItem> items = checked_job_items(job_file, config);
   std::vector<Outcome> rows;
   int failed = 0;
@@ -156,6 +156,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
         if (ec) throw resource_error(path->string() + ": cannot create its directory (" + ec.message() + ")");
       }
       Report report;
+      report.progress = progress;
       Config item_config = config;
       item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items.size()).string();
       reconstruct_file(item.input, item.output, item_config, report, !item.report.empty(), item.report);

@@ -73,27 +73,8 @@ DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int
 
 }  // namespace
 
-std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
-                                     const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                     Report& report) {
-  NoiseAnalysis before;
-  bool noisy = false;
-  {
-    StageTimer stage(report, "analyse");
-    before = analyse_noise(grid, params.k);
-    noisy = before.median_residual > params.noisy_residual;
-    stage.count("sampled", static_cast<double>(before.sampled));
-    stage.count("median_residual", before.median_residual);
-    stage.count("p90_residual", before.p90_residual);
-    stage.count("median_spacing", before.median_spacing);
-    stage.count("noisy", noisy ? 1 : 0);
-    spdlog::info("analyse: median jet residual {:.3f} of the spacing (90th percentile {:.3f}) over {} sampled "
-                 "points, {} denoise.noisy_residual = {}: {}",
-                 before.median_residual, before.p90_residual, before.sampled, noisy ? "above" : "not above",
-                 params.noisy_residual, noisy ? "jet denoising" : "clean, no point is moved");
-  }
-  if (!noisy) return std::nullopt;
-  StageTimer stage(report, "denoise");
+DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
+                     const GridParams& grid_params, int threads, const NoiseAnalysis& before, DenoiseStats* stats) {
   const int max_iterations = params.iterations > 0 ? params.iterations : 4;
   std::atomic<std::size_t> moved{0};
   int iterations = 0;
@@ -113,19 +94,18 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
                      after.median_residual);
         return after.median_residual <= params.target_residual;
       });
-  stage.count("method_jet", 1);
-  stage.count("k", static_cast<double>(params.k));
-  stage.count("iterations", iterations);
-  stage.count("moves", static_cast<double>(moved.load()));
-  stage.count("median_residual_before", before.median_residual);
-  stage.count("median_residual_after", after.median_residual);
-  stage.count("points", static_cast<double>(result.size()));
+  if (stats) {
+    *stats = {};
+    stats->method_jet = 1, stats->k = params.k, stats->iterations = iterations;
+    stats->moves = static_cast<double>(moved.load());
+    stats->median_residual_before = before.median_residual, stats->median_residual_after = after.median_residual;
+    stats->points = result.size();
+  }
   return result;
 }
 
 DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
-                 const GridParams& grid_params, int threads, Report& report) {
-  StageTimer stage(report, "denoise");
+                 const GridParams& grid_params, int threads, DenoiseStats* stats) {
   const bool is_laplace = params.method == DenoiseMethod::laplace;
   const int iterations = params.iterations > 0 ? params.iterations : (is_laplace ? 1 : 2);
   if (is_laplace && iterations > 1) {
@@ -137,11 +117,12 @@ DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, con
                             [&](const DiskGrid& from, std::size_t r) -> std::optional<Vec3> {
                               return denoised(from, r, params);
                             });
-  stage.count("method_normal", params.method == DenoiseMethod::normal ? 1 : 0);
-  stage.count("method_jet", params.method == DenoiseMethod::jet ? 1 : 0);
-  stage.count("k", static_cast<double>(params.k));
-  stage.count("iterations", iterations);
-  stage.count("points", static_cast<double>(result.size()));
+  if (stats) {
+    *stats = {};
+    stats->method_normal = params.method == DenoiseMethod::normal ? 1 : 0;
+    stats->method_jet = params.method == DenoiseMethod::jet ? 1 : 0;
+    stats->k = params.k, stats->iterations = iterations, stats->points = result.size();
+  }
   return result;
 }
 

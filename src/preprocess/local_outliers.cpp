@@ -106,8 +106,7 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
 
 std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
                                               const OutlierParams& params, const GridParams& grid_params, int threads,
-                                              Report& report) {
-  StageTimer stage(report, "outliers");
+                                              OutlierStats* stats) {
   std::optional<DiskGrid> current;
   std::size_t removed = 0;
   int rounds = 0;
@@ -130,12 +129,12 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
       break;
     }
   }
-  stage.count("local_ratio", params.local_ratio);
-  stage.count("scattered_distance", scattered);
-  stage.count("rounds", rounds);
-  stage.count("points_before", static_cast<double>(grid.size()));
-  stage.count("removed", static_cast<double>(removed));
-  stage.count("points", static_cast<double>(current ? current->size() : grid.size()));
+  if (stats) {
+    *stats = {};
+    stats->local_ratio = params.local_ratio, stats->scattered_distance = scattered, stats->rounds = rounds;
+    stats->points_before = grid.size(), stats->removed = removed;
+    stats->points = current ? current->size() : grid.size();
+  }
   spdlog::info("outliers: {} of {} points are more than {} times as far from their neighbours as those are from "
                "theirs, or scattered in space more than {:.3g} from theirs{}",
                removed, grid.size(), params.local_ratio, scattered, removed ? ": removed" : ": every point kept");

@@ -16,13 +16,15 @@
 namespace crust {
 
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
-                         const GridParams& grid_params, int threads, Report& report) {
-  StageTimer stage(report, "outliers");
+                         const GridParams& grid_params, int threads, OutlierStats* stats) {
+  OutlierStats local;
+  OutlierStats& out_stats = stats ? *stats : local;
+  out_stats = {};
   const std::size_t n = grid.size();
   std::atomic<std::size_t> removed{0};
   DiskGrid out = [&] {
     if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
-      std::optional<DiskGrid> kept = remove_local_outliers(grid, dir, params, grid_params, threads, report);
+      std::optional<DiskGrid> kept = remove_local_outliers(grid, dir, params, grid_params, threads, &out_stats);
       if (kept) return std::move(*kept);
       return pre::transform_grid(grid, dir, grid_params, threads, 0,
                                  [&](std::size_t r) -> std::optional<Vec3> { return grid.position(grid.record(r)); });
@@ -51,8 +53,7 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
         if (next == limit) break;
         limit = next;
       }
-      stage.count("mean_distance", mean);
-      stage.count("sigma", sigma);
+      out_stats.mean_distance = mean, out_stats.sigma = sigma;
       return pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
         if (d[r] > limit) return ++removed, std::nullopt;
         return grid.position(grid.record(r));
@@ -67,17 +68,16 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
       for (std::size_t r = 0; r < n; r += stride, ++count) sum += pre::mean_neighbour_distance(grid, r, 1);
       radius = count ? 4 * sum / static_cast<double>(count) : 0;
     }
-    stage.count("radius", radius);
+    out_stats.radius = radius;
     return pre::transform_grid(grid, dir, grid_params, threads, 64, [&](std::size_t r) -> std::optional<Vec3> {
       const Vec3 q = grid.position(grid.record(r));
       if (grid.radius_search(q, radius).size() < params.min_neighbours + 1) return ++removed, std::nullopt;
       return q;
     });
   }();
-  stage.count("points_before", static_cast<double>(n));
-  stage.count("removed", static_cast<double>(removed.load()));
-  stage.count("points", static_cast<double>(out.size()));
-  spdlog::info("outliers: removed {} of {} points", removed.load(), n);
+  if (!out_stats.local_ratio) out_stats.removed = removed.load();  // the local method counted its own
+  out_stats.points_before = n, out_stats.points = out.size();
+  spdlog::info("outliers: removed {} of {} points", out_stats.removed, n);
   return out;
 }
 

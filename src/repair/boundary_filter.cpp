@@ -98,7 +98,8 @@ double referential_edge(const std::vector<Vec3>& points, const std::vector<Trian
 }
 
 BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                                    std::vector<Triangle>& triangles, const RepairParams& params) {
+                                    std::vector<Triangle>& triangles, const RepairParams& params,
+                                    Progress* progress) {
   BoundaryFilterStats stats;
   const VertexTriangles vt = vertex_triangles(triangles, points.size());
   const Filter filter{points, normals, triangles, vt, params};
@@ -108,7 +109,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
   std::vector<std::atomic<std::uint8_t>> reject(triangles.size());
   {
     const auto len = slot_lengths(points, triangles, vt);
-    Progress::global().set_total(points.size());
+    if (progress) progress->set_total(points.size());
     tbb::parallel_for(tbb::blocked_range<PointId>(0, static_cast<PointId>(points.size()), 4096), [&](const auto& r) {
       std::vector<FaceId> out;
       for (PointId p = r.begin(); p != r.end(); ++p) {
@@ -116,7 +117,7 @@ BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::
         filter.rejects(p, referential_edge_unfiltered(triangles, vt, removed, len, p), removed, out);
         for (const FaceId t : out) reject[t].store(1, std::memory_order_relaxed);
       }
-      Progress::global().advance(r.size());
+      if (progress) progress->advance(r.size());
     });
   }
   // Then the stack of Fig. 9.11: the other corners of deleted triangles are filtered again

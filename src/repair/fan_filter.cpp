@@ -79,11 +79,11 @@ class FanFilter {
       : points_(points), normals_(normals), tris_(tris), vt_(vertex_triangles(tris, points.size())),
         removed_(tris.size(), 0) {}
 
-  const std::vector<std::uint8_t>& run(FanFilterStats& stats) {
-    Progress::global().set_total(points_.size());
+  const std::vector<std::uint8_t>& run(FanFilterStats& stats, Progress* progress) {
+    if (progress) progress->set_total(points_.size());
     for (PointId p = 0; p < points_.size(); ++p) {
       filter_point(p, stats);
-      if ((p & 4095) == 4095) Progress::global().advance(4096);
+      if ((p & 4095) == 4095 && progress) progress->advance(4096);
     }
     return removed_;
   }
@@ -213,9 +213,9 @@ class FanFilter {
 }  // namespace
 
 FanFilterStats fan_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                          std::vector<Triangle>& triangles) {
+                          std::vector<Triangle>& triangles, Progress* progress) {
   FanFilterStats stats;
-  const std::vector<std::uint8_t> removed = FanFilter(points, normals, triangles).run(stats);
+  const std::vector<std::uint8_t> removed = FanFilter(points, normals, triangles).run(stats, progress);
   detail::remove_marked(triangles, removed);
   return stats;
 }

@@ -180,9 +180,8 @@ Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leave
 
 }  // namespace
 
-Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report,
-                   const ReplayParams& params) {
-  StageTimer stage(report, "replay");
+Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                   const ReplayParams& params, ReplayStats* stats_out) {
   const MergeGraphReader graph(decimation.merges);
   const io::MappedFile node_map(decimation.nodes);
   const std::uint64_t node_count = node_map.size() / sizeof(GraphNode);
@@ -227,21 +226,13 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   stats += finish.stats();
   const std::uint64_t folds = replay::count_fold_overs(m);
   Mesh out = mesh_without_holes(m, grid, leaves);
-  stage.count("vertices", static_cast<double>(out.vertices.size()));
-  stage.count("triangles", static_cast<double>(out.triangles.size()));
-  stage.count("splits", static_cast<double>(stats.splits));
-  stage.count("splits_retried", static_cast<double>(retried));
-  stage.count("splits_sequential", static_cast<double>(sequential));
-  stage.count("flips", static_cast<double>(stats.flips));
-  stage.count("blocked_flips", static_cast<double>(stats.blocked_flips));
-  stage.count("unfold_flips", static_cast<double>(stats.unfold_flips));
-  stage.count("boundary_growths", static_cast<double>(stats.boundary_growths));
-  stage.count("walks_blocked", static_cast<double>(stats.walk_blocked));
-  stage.count("swapped_children", static_cast<double>(stats.swapped_children));
-  stage.count("sector_misses", static_cast<double>(stats.sector_misses));
-  stage.count("fold_overs", static_cast<double>(folds));
-  stage.count("missing_leaves", static_cast<double>(leaves - std::min<std::uint64_t>(leaves, out.vertices.size())));
-  stage.count("bytes_per_vertex", static_cast<double>(peak_bytes) / static_cast<double>(std::max<std::size_t>(1, out.vertices.size())));
+  if (stats_out) {
+    *stats_out = {out.vertices.size(), out.triangles.size(), stats.splits, retried, sequential, stats.flips,
+                  stats.blocked_flips, stats.unfold_flips, stats.boundary_growths, stats.walk_blocked,
+                  stats.swapped_children, stats.sector_misses, folds,
+                  leaves - std::min<std::uint64_t>(leaves, out.vertices.size()),
+                  static_cast<double>(peak_bytes) / static_cast<double>(std::max<std::size_t>(1, out.vertices.size()))};
+  }
   return out;
 }
 

@@ -2,11 +2,6 @@
 
 namespace crust {
 
-Progress& Progress::global() {
-  static Progress progress;
-  return progress;
-}
-
 void Progress::begin(const std::string& stage) {
   std::lock_guard lock(mutex_);
   stage_ = stage;

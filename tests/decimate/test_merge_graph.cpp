@@ -130,10 +130,9 @@ TEST(Decimation, OneIterationMergesExactlyTheMutuallyNearestPairs) {
   }
   for (std::size_t i = 0; i < 40; ++i) cloud.positions.push_back(cloud.positions[i * 7]);  // exact duplicates
   const DiskGrid grid = DiskGrid::build(cloud, dir.path());
-  Report report;
   DecimateParams params;
   params.max_iterations = 1;
-  const DecimationResult d = decimate(grid, dir.path(), grid.size() - 1, params, {}, 2, report);
+  const DecimationResult d = decimate(grid, dir.path(), grid.size() - 1, params, {}, 2);
   ASSERT_EQ(d.iterations, 1u);
 
   const std::vector<std::size_t> nn = brute_nearest(grid);
@@ -158,7 +157,7 @@ TEST(Decimation, OneIterationMergesExactlyTheMutuallyNearestPairs) {
   const MergeGraphCheck check = check_merge_graph(d.merges, d.nodes);
   EXPECT_TRUE(check.ok) << check.problem;
   EXPECT_EQ(check.roots, d.reduced.positions.size());
-  EXPECT_EQ(report.count("decimate", "points_after"), static_cast<double>(d.reduced.positions.size()));
+  EXPECT_EQ(d.stats.points_after, d.reduced.positions.size());
 }
 
 TEST(Decimation, IteratesToTheTargetAndKeepsEveryPointInOneTree) {
@@ -168,8 +167,7 @@ TEST(Decimation, IteratesToTheTargetAndKeepsEveryPointInOneTree) {
   PointCloud cloud;
   for (std::size_t i = 0; i < 20000; ++i) cloud.positions.push_back({u(rng), u(rng), 0.1 * u(rng)});
   const DiskGrid grid = DiskGrid::build(cloud, dir.path());
-  Report report;
-  const DecimationResult d = decimate(grid, dir.path(), 1500, {}, {}, 2, report);
+  const DecimationResult d = decimate(grid, dir.path(), 1500, {}, {}, 2);
   EXPECT_LE(d.reduced.positions.size(), 1500u);
   EXPECT_GT(d.reduced.positions.size(), 1500u / 3) << "one iteration removes at most half";
   EXPECT_GT(d.iterations, 3u);

@@ -32,6 +32,7 @@ using test::count_fold_overs;
 struct Replayed {
   Mesh mesh;
   Report report;
+  ReplayStats replay;
   std::size_t reduced = 0;
   std::size_t reduced_folds = 0;  // fold-overs of the reduced reconstruction
 };
@@ -41,13 +42,13 @@ Replayed decimate_and_replay(const std::vector<Vec3>& points, std::size_t target
   Replayed out;
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
   const Config config;
-  const DecimationResult d = decimate(grid, dir.path(), target, config.decimate, config.grid, 2, out.report);
+  const DecimationResult d = decimate(grid, dir.path(), target, config.decimate, config.grid, 2);
   const MergeGraphCheck check = check_merge_graph(d.merges, d.nodes);
   EXPECT_TRUE(check.ok) << check.problem;
   out.reduced = d.reduced.positions.size();
   const Mesh reduced = reconstruct_points(d.reduced, config, out.report, "reduced");
   out.reduced_folds = count_fold_overs(reduced);
-  out.mesh = replay_merges(reduced, d, grid, out.report, params);
+  out.mesh = replay_merges(reduced, d, grid, params, &out.replay);
   return out;
 }
 
@@ -76,8 +77,8 @@ TEST(Replay, SphereOf200kFrom10kIsAClosedGenus0SurfaceThroughEveryPoint) {
   test::expect_closed_oriented_manifold(t, 2);
   EXPECT_EQ(t.genus(), 0);
   EXPECT_EQ(count_fold_overs(r.mesh), 0u);
-  EXPECT_EQ(r.report.count("replay", "fold_overs"), 0.0);
-  EXPECT_LE(r.report.count("replay", "bytes_per_vertex"), 64.0);
+  EXPECT_EQ(r.replay.fold_overs, 0u);
+  EXPECT_LE(r.replay.bytes_per_vertex, 64.0);
   // Every triangle stays close to the sphere (spacing ~0.005 here).
   EXPECT_LT(test::worst_centroid_distance(r.mesh, [](const Vec3& p) { return test::distance_to_sphere(p, {}, 1.0); }),
             2e-3);
@@ -128,16 +129,16 @@ TEST(Replay, InParallelRegionsTheSphereIsClosedAndTheSameOnOneOrTwoThreads) {
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
   const Config config;
   Report report;
-  const DecimationResult d = decimate(grid, dir.path(), 5000, config.decimate, config.grid, 2, report);
+  const DecimationResult d = decimate(grid, dir.path(), 5000, config.decimate, config.grid, 2);
   const Mesh reduced = reconstruct_points(d.reduced, config, report, "reduced");
   std::vector<Mesh> meshes;
   for (const int threads : {1, 2}) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    Report r;
-    meshes.push_back(replay_merges(reduced, d, grid, r, kSmallRegions));
-    EXPECT_GT(r.count("replay", "splits_retried"), 0.0) << "the regions are small: some splits reach outside";
-    EXPECT_LT(r.count("replay", "splits_sequential"), r.count("replay", "splits_retried"));
-    EXPECT_LE(r.count("replay", "bytes_per_vertex"), 64.0);
+    ReplayStats r;
+    meshes.push_back(replay_merges(reduced, d, grid, kSmallRegions, &r));
+    EXPECT_GT(r.splits_retried, 0u) << "the regions are small: some splits reach outside";
+    EXPECT_LT(r.splits_sequential, r.splits_retried);
+    EXPECT_LE(r.bytes_per_vertex, 64.0);
   }
   expect_every_point_a_vertex(meshes[0], points, 2.0);
   const Topology t = analyze_topology(meshes[0]);

@@ -12,6 +12,7 @@
 #include "crust/preprocess/noise_analysis.hpp"
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/preprocess/preprocess.hpp"
+#include "pipeline/preprocess_stage.hpp"
 #include "crust/repair/stray_components.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
@@ -142,9 +143,8 @@ TEST(AutoPreprocess, StrayPointsAreRemovedSparseRegionsKept) {
   ASSERT_EQ(points.size() - surface, 8u);
   std::filesystem::create_directories(dir / "in");
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir / "in");
-  Report report;
   const std::optional<DiskGrid> out =
-      remove_local_outliers(grid, dir / "out", OutlierParams{}, GridParams{}, 2, report);
+      remove_local_outliers(grid, dir / "out", OutlierParams{}, GridParams{}, 2);
   ASSERT_TRUE(out.has_value());
   std::size_t surface_kept = 0, strays_kept = 0;
   for (const GridRecord& r : out->records()) (r.index < surface ? surface_kept : strays_kept) += 1;
@@ -153,7 +153,7 @@ TEST(AutoPreprocess, StrayPointsAreRemovedSparseRegionsKept) {
   // The global statistical rule removes sparse surface points (the reason for the local one).
   OutlierParams statistical;
   statistical.method = OutlierMethod::statistical;
-  const DiskGrid s = remove_outliers(grid, dir / "stat", statistical, GridParams{}, 2, report);
+  const DiskGrid s = remove_outliers(grid, dir / "stat", statistical, GridParams{}, 2);
   EXPECT_LT(s.size(), surface) << "statistical removal takes sparse surface points";
 }
 
@@ -172,8 +172,7 @@ TEST(AutoPreprocess, OutliersScatteredThroughTheVolumeAreRemoved) {
   }
   std::filesystem::create_directories(dir / "in");
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir / "in");
-  Report report;
-  const std::optional<DiskGrid> out = remove_local_outliers(grid, dir / "out", OutlierParams{}, GridParams{}, 2, report);
+  const std::optional<DiskGrid> out = remove_local_outliers(grid, dir / "out", OutlierParams{}, GridParams{}, 2);
   ASSERT_TRUE(out.has_value());
   std::size_t surface_kept = 0, outliers_kept = 0;
   for (const GridRecord& r : out->records()) (r.index < surface ? surface_kept : outliers_kept) += 1;

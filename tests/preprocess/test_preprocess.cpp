@@ -76,12 +76,12 @@ TEST(NormalDenoising, CutsTheNoiseOfASphereThreefoldAndReconstructsIt) {
   const DiskGrid grid = DiskGrid::build(test::to_point_cloud(noisy), dir.path());
   DenoiseParams params;
   params.method = DenoiseMethod::normal;  // k = 20, 2 iterations by default
-  Report report;
-  const DiskGrid denoised = denoise(grid, dir / "pre", params, {}, 2, report);
+  DenoiseStats stats;
+  const DiskGrid denoised = denoise(grid, dir / "pre", params, {}, 2, &stats);
   ASSERT_EQ(denoised.size(), noisy.size());
   const double before = rms_to_sphere(noisy), after = rms_to_sphere(grid_points(denoised));
   EXPECT_GT(before / after, 3.0) << "RMS " << before << " -> " << after;
-  EXPECT_EQ(report.count("denoise", "iterations"), 2.0);
+  EXPECT_EQ(stats.iterations, 2);
 
   const Mesh mesh = test::reconstruct(grid_points(denoised));
   const Topology t = analyze_topology(mesh);
@@ -167,8 +167,7 @@ TEST(LaplaceDenoising, ShrinkageIsSmallAndMoreIterationsClusterWithAWarning) {
   };
   DenoiseParams one;
   one.method = DenoiseMethod::laplace;
-  Report report;
-  const DiskGrid once = denoise(grid, dir / "once", one, {}, 2, report);
+  const DiskGrid once = denoise(grid, dir / "once", one, {}, 2);
   const double shrink = 1 - mean_radius(grid_points(once));
   EXPECT_GT(shrink, 0.0) << "Laplace moves points to the inside of a convex surface";
   EXPECT_LT(shrink, 0.005) << "k = 20 on 20k points: the centroid lies within a fraction of the spacing";
@@ -184,7 +183,7 @@ TEST(LaplaceDenoising, ShrinkageIsSmallAndMoreIterationsClusterWithAWarning) {
   DenoiseParams three = one;
   three.iterations = 3;
   LogCapture log;
-  const DiskGrid thrice = denoise(grid, dir / "thrice", three, {}, 2, report);
+  const DiskGrid thrice = denoise(grid, dir / "thrice", three, {}, 2);
   EXPECT_NE(log.text.str().find("Laplace iterations"), std::string::npos) << log.text.str();
   EXPECT_GT(1 - mean_radius(grid_points(thrice)), shrink);
   EXPECT_GT(clustering(thrice), clustering(once)) << "more iterations cluster the points (7.2.1)";
@@ -201,8 +200,8 @@ TEST(Outliers, UniformOutliersAroundAScanAreRemovedAndTheSurfaceKept) {
     const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
     OutlierParams params;
     params.method = method;
-    Report report;
-    const DiskGrid kept = remove_outliers(grid, dir / "pre", params, {}, 2, report);
+    OutlierStats stats;
+    const DiskGrid kept = remove_outliers(grid, dir / "pre", params, {}, 2, &stats);
     std::size_t surface_kept = 0, outliers_kept = 0;
     for (std::size_t r = 0; r < kept.size(); ++r) (kept.record(r).index < surface ? surface_kept : outliers_kept)++;
     const std::size_t outliers = points.size() - surface;
@@ -211,7 +210,7 @@ TEST(Outliers, UniformOutliersAroundAScanAreRemovedAndTheSurfaceKept) {
     const std::size_t wanted = method == OutlierMethod::statistical ? 95 : 90;
     EXPECT_GE(outliers - outliers_kept, outliers * wanted / 100) << "method " << static_cast<int>(method);
     EXPECT_GE(surface_kept, surface * 99 / 100) << "method " << static_cast<int>(method);
-    EXPECT_EQ(report.count("outliers", "removed"), static_cast<double>(points.size() - kept.size()));
+    EXPECT_EQ(stats.removed, points.size() - kept.size());
   }
 }
 

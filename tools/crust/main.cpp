@@ -50,8 +50,9 @@ void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& conf
   crust::check_run_paths(paths);
 }
 
-int run_reconstruct(const ReconstructArgs& a, const crust::Config& config) {
+int run_reconstruct(const ReconstructArgs& a, const crust::Config& config, crust::Progress& progress) {
   crust::Report report;
+  report.progress = &progress;
   crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty() && !a.no_inspect, a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
                report.count("write", "triangles"), report.stage_table());
@@ -219,7 +220,8 @@ int main(int argc, char** argv) {
       file->set_pattern("%Y-%m-%d %H:%M:%S %l %v");
       logger->sinks().push_back(file);
     }
-    const crust::cli::ProgressDisplay progress(terminal, !quiet && (*run || *reconstruct || *grid));
+    crust::Progress progress_state;
+    const crust::cli::ProgressDisplay progress(progress_state, terminal, !quiet && (*run || *reconstruct || *grid));
     if (*config) {
       if (!defaults) {
         std::cerr << "crust config: nothing to do (try --defaults)\n";
@@ -231,13 +233,14 @@ int main(int argc, char** argv) {
     if (*inspect) return run_inspect(ins);
     if (*grid) {
       crust::Report report;
+      report.progress = &progress_state;
       crust::build_grid_file(grid_args.input, workdir, load_config(grid_args), report, knn_k);
       if (!grid_args.report.empty()) report.write_json(grid_args.report);
       spdlog::info("grid of {} points in {}\n{}", report.count("grid", "points"), workdir, report.stage_table());
       return 0;
     }
-    if (*run) return crust::run_job(job.config_file, job_config, force) == 0 ? 0 : 1;
-    return run_reconstruct(rec, rec_config);
+    if (*run) return crust::run_job(job.config_file, job_config, force, &progress_state) == 0 ? 0 : 1;
+    return run_reconstruct(rec, rec_config, progress_state);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());
     return e.kind() == crust::Error::Kind::usage ? 2 : 1;

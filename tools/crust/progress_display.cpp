@@ -61,7 +61,8 @@ std::string describe(const Progress::Snapshot& s) {
 
 std::shared_ptr<spdlog::sinks::sink> make_stderr_sink(bool terminal) { return std::make_shared<StderrSink>(terminal); }
 
-ProgressDisplay::ProgressDisplay(bool terminal, bool enabled) : terminal_(terminal) {
+ProgressDisplay::ProgressDisplay(const Progress& progress, bool terminal, bool enabled)
+    : progress_(progress), terminal_(terminal) {
   if (enabled) thread_ = std::thread([this] { loop(); });
 }
 
@@ -77,7 +78,7 @@ void ProgressDisplay::loop() {
   auto last_line = std::chrono::steady_clock::now();
   while (!stop_) {
     std::this_thread::sleep_for(terminal_ ? 200ms : 500ms);
-    const Progress::Snapshot s = Progress::global().snapshot();
+    const Progress::Snapshot s = progress_.snapshot();
     if (s.stage.empty() || s.seconds < 1.0) continue;  // short stages need no display
     if (terminal_) {
       std::lock_guard lock(terminal_mutex);

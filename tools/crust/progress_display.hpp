@@ -7,6 +7,8 @@
 #include <spdlog/sinks/sink.h>
 #include <thread>
 
+#include "crust/util/progress.hpp"
+
 namespace crust::cli {
 
 /// The log sink for stderr; on a terminal it clears the live line before each message.
@@ -14,13 +16,15 @@ std::shared_ptr<spdlog::sinks::sink> make_stderr_sink(bool terminal);
 
 class ProgressDisplay {
  public:
-  ProgressDisplay(bool terminal, bool enabled);
+  /// Renders `progress` (the run's; it must outlive the display) when `enabled`.
+  ProgressDisplay(const Progress& progress, bool terminal, bool enabled);
   ~ProgressDisplay();
   ProgressDisplay(const ProgressDisplay&) = delete;
   ProgressDisplay& operator=(const ProgressDisplay&) = delete;
 
  private:
   void loop();
+  const Progress& progress_;
   bool terminal_;
   std::atomic<bool> stop_{false};
   std::thread thread_;

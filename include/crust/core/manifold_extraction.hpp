@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "crust/core/crust_params.hpp"
+#include "crust/util/progress.hpp"
 #include "crust/core/delaunay.hpp"
 #include "crust/core/voronoi_filter.hpp"
 
@@ -35,6 +36,7 @@ struct ExtractionStats {
 /// `tets` is used only by the first-tetrahedron rule.
 std::vector<Triangle> extract_manifold(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                                        const PrimarySurface& surface, const Tetrahedra& tets,
-                                       const CrustParams& params, ExtractionStats* stats = nullptr);
+                                       const CrustParams& params, ExtractionStats* stats = nullptr,
+                                       Progress* progress = nullptr);
 
 }  // namespace crust

@@ -6,6 +6,7 @@
 
 #include "crust/core/crust_params.hpp"
 #include "crust/core/delaunay.hpp"
+#include "crust/util/progress.hpp"
 #include "crust/util/types.hpp"
 #include "crust/core/voronoi.hpp"
 
@@ -32,7 +33,7 @@ Vec3 average_normal(const Vec3& p, std::span<const Vec3> voronoi_vertices, const
 /// Unit normal estimate of every point (its sign follows the positive pole), in parallel.
 std::vector<Vec3> estimate_normals(const std::vector<Vec3>& points, const Tetrahedra& tets,
                                    const std::vector<Vec3>& centres, const PointCells& incidence,
-                                   NormalMethod method);
+                                   NormalMethod method, Progress* progress = nullptr);
 
 /// Outward unit normal of the face of cell c opposite local vertex i (used for hull faces).
 Vec3 outward_face_normal(const std::vector<Vec3>& points, const Tetrahedra& tets, CellId c, int i);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "crust/core/delaunay.hpp"
+#include "crust/util/progress.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -22,7 +23,7 @@ Vec3 robust_circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 
 /// Circumcentres of all finite cells, in parallel.
 std::vector<Vec3> circumcentres(const std::vector<Vec3>& points, const Tetrahedra& tets,
-                                CircumcentreStats* stats = nullptr);
+                                CircumcentreStats* stats = nullptr, Progress* progress = nullptr);
 
 /// For every point, the cells incident to it (compressed rows: cells of point p are
 /// cells[offsets[p] .. offsets[p+1])).

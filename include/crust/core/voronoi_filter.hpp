@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "crust/core/delaunay.hpp"
+#include "crust/util/progress.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -26,7 +27,7 @@ bool ray_crosses_band(const Vec3& p, const Vec3& n, const Vec3& w1, const Vec3& 
 /// Marks the primary surface, in parallel over cells.
 FaceMarks mark_surface_faces(const std::vector<Vec3>& points, const Tetrahedra& tets,
                              const std::vector<Vec3>& centres, const std::vector<Vec3>& normals,
-                             double theta_rad);
+                             double theta_rad, Progress* progress = nullptr);
 
 /// Number of distinct marked faces.
 std::size_t count_marked_faces(const Tetrahedra& tets, const FaceMarks& marks);

@@ -10,10 +10,19 @@
 
 #include "crust/decimate/decimate_params.hpp"
 #include "crust/grid/disk_grid.hpp"
-#include "crust/util/report.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
+
+/// What the decimation did (the report's stage "decimate").
+struct DecimationStats {
+  std::uint64_t points_before = 0, points_after = 0, target = 0, iterations = 0, merges = 0;
+  template <class F>
+  void each(F&& f) const {
+    f("points_before", points_before), f("points_after", points_after), f("target", target);
+    f("iterations", iterations), f("merges", merges);
+  }
+};
 
 struct DecimationResult {
   /// The reduced points: absolute positions; input_index holds each one's merge graph node.
@@ -21,13 +30,13 @@ struct DecimationResult {
   std::uint64_t leaves = 0;  // = grid.size(); leaf id r is grid record r
   std::size_t iterations = 0;
   std::filesystem::path merges, nodes;  // merges.bin, nodes.bin in the work directory
+  DecimationStats stats;
 };
 
 /// Decimates the points of `grid` (built in `workdir`) until at most `target` remain, or
 /// params.max_iterations have run. Level grids go to `workdir`/level-*, removed as soon as the
-/// next level exists. Adds the stage "decimate" to `report`.
+/// next level exists.
 DecimationResult decimate(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
-                          const DecimateParams& params, const GridParams& grid_params, int threads,
-                          Report& report);
+                          const DecimateParams& params, const GridParams& grid_params, int threads);
 
 }  // namespace crust

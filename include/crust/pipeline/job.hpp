@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "crust/pipeline/config.hpp"
+#include "crust/util/progress.hpp"
 
 namespace crust {
 
@@ -31,6 +32,7 @@ std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, co
 /// item whose output is newer than its input is skipped unless `force`. Logs a summary
 /// table (input, status, points, triangles, seconds, peak memory, output size).
 /// Returns the number of failed items.
-int run_job(const std::filesystem::path& job_file, const Config& config, bool force = false);
+int run_job(const std::filesystem::path& job_file, const Config& config, bool force = false,
+            Progress* progress = nullptr);
 
 }  // namespace crust

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "crust/pipeline/config.hpp"
-#include "crust/util/report.hpp"
+#include "crust/pipeline/report.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {

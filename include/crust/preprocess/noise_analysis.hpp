@@ -13,6 +13,11 @@ struct NoiseAnalysis {
   double median_residual = 0;    // jet residual / spacing (pre::JetFit::residual)
   double p90_residual = 0;
   double median_spacing = 0;     // mean distance to the k nearest neighbours
+  template <class F>
+  void each(F&& f) const {
+    f("sampled", sampled), f("median_residual", median_residual), f("p90_residual", p90_residual);
+    f("median_spacing", median_spacing);
+  }
 };
 
 /// Fits the 2-jet of the k nearest neighbours of at most `max_samples` points, evenly spread

@@ -5,42 +5,88 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <optional>
 
 #include "crust/preprocess/preprocess_params.hpp"
 #include "crust/grid/grid_params.hpp"
 #include "crust/grid/disk_grid.hpp"
-#include "crust/util/report.hpp"
+#include "crust/preprocess/noise_analysis.hpp"
 
 namespace crust {
 
+/// What an outlier removal did (the report's stage "outliers"): the statistical method's
+/// mean distance and sigma, the radius method's radius, or the local method's ratio,
+/// scattered distance and rounds, then the points before, removed and kept.
+struct OutlierStats {
+  std::optional<double> mean_distance, sigma, radius, local_ratio, scattered_distance;
+  std::optional<int> rounds;
+  std::uint64_t points_before = 0, removed = 0, points = 0;
+  template <class F>
+  void each(F&& f) const {
+    for (const auto& [name, value] : {std::pair{"mean_distance", mean_distance}, std::pair{"sigma", sigma},
+                                      std::pair{"radius", radius}, std::pair{"local_ratio", local_ratio},
+                                      std::pair{"scattered_distance", scattered_distance}})
+      if (value) f(name, *value);
+    if (rounds) f("rounds", *rounds);
+    f("points_before", points_before), f("removed", removed), f("points", points);
+  }
+};
+
+/// What a denoising did (the report's stage "denoise"): normal or jet, k, the iterations, and
+/// for the jet method of the automatic mode the points moved and the median residual before
+/// and after (relative to the spacing).
+struct DenoiseStats {
+  std::optional<double> method_normal;
+  double method_jet = 0;
+  std::uint64_t k = 0;
+  int iterations = 0;
+  std::optional<double> moves, median_residual_before, median_residual_after;
+  std::uint64_t points = 0;
+  template <class F>
+  void each(F&& f) const {
+    if (method_normal) f("method_normal", *method_normal);
+    f("method_jet", method_jet), f("k", k), f("iterations", iterations);
+    for (const auto& [name, value] : {std::pair{"moves", moves}, std::pair{"median_residual_before", median_residual_before},
+                                      std::pair{"median_residual_after", median_residual_after}})
+      if (value) f(name, *value);
+    f("points", points);
+  }
+};
+
 /// Statistical outliers (mean distance to the k nearest neighbours above the global mean by
 /// more than std_ratio standard deviations) or radius outliers (fewer than min_neighbours
-/// within the radius) removed. Stage "outliers". Returns the new grid.
+/// within the radius) removed; with methods local and automatic, remove_local_outliers. Returns
+/// the new grid; `stats`, when given, receives what it did.
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
-                         const GridParams& grid_params, int threads, Report& report);
+                         const GridParams& grid_params, int threads, OutlierStats* stats = nullptr);
 
 /// Local outliers (methods local and automatic): a point whose mean distance to its k nearest
-/// neighbours is above local_ratio times the median of theirs. Stage "outliers". nullopt when
-/// every point is kept (no new grid is written).
+/// neighbours is above local_ratio times the median of theirs. nullopt when every point is kept
+/// (no new grid is written).
 std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
                                               const OutlierParams& params, const GridParams& grid_params, int threads,
-                                              Report& report);
+                                              OutlierStats* stats = nullptr);
 
 /// Laplace (7.2.1, eq. 16: each point to the centroid of itself and its k nearest
 /// neighbours) or normal denoising (7.2.2: onto the tangent plane through the centroid of the
 /// k nearest neighbours, along the smallest-eigenvalue direction of their covariance, eq.
-/// 17); neighbours found afresh in every iteration. Stage "denoise". Returns the new grid.
+/// 17); neighbours found afresh in every iteration. Returns the new grid.
 DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
-                 const GridParams& grid_params, int threads, Report& report);
+                 const GridParams& grid_params, int threads, DenoiseStats* stats = nullptr);
 
-/// The automatic denoising (the default): stage "analyse" measures the noise on a sample
-/// (noise_analysis.hpp); a clean input is left as it is (nullopt: no point moved); a noisy one
-/// is jet-denoised (each point onto the quadric of its k nearest neighbours, points whose own
-/// fit is clean staying), iteration after iteration until the median residual is below
-/// target_residual (at most `iterations`, 0 = 4). Stage "denoise" then. Every decision is logged.
-std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
-                                     const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                     Report& report);
+/// Whether the automatic denoising finds `analysis` noisy (median residual above
+/// params.noisy_residual).
+inline bool is_noisy(const NoiseAnalysis& analysis, const DenoiseParams& params) {
+  return analysis.median_residual > params.noisy_residual;
+}
+
+/// The automatic denoising's jet step, for a grid `before` found noisy: each point onto the
+/// quadric of its k nearest neighbours (points whose own fit is clean staying), iteration
+/// after iteration until the median residual is below target_residual (at most
+/// `iterations`, 0 = 4). Every decision is logged.
+DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
+                     const GridParams& grid_params, int threads, const NoiseAnalysis& before,
+                     DenoiseStats* stats = nullptr);
 
 }  // namespace crust

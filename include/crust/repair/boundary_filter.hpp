@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "crust/repair/repair_params.hpp"
+#include "crust/util/progress.hpp"
 #include "crust/util/types.hpp"
 #include "crust/mesh/vertex_triangles.hpp"
 
@@ -26,6 +27,7 @@ double referential_edge(const std::vector<Vec3>& points, const std::vector<Trian
 
 /// Filters `triangles` in place. `normals` are unit point normals (sign irrelevant).
 BoundaryFilterStats boundary_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                                    std::vector<Triangle>& triangles, const RepairParams& params);
+                                    std::vector<Triangle>& triangles, const RepairParams& params,
+                                    Progress* progress = nullptr);
 
 }  // namespace crust

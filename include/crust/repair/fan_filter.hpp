@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "crust/util/progress.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -22,6 +23,6 @@ struct FanFilterStats {
 
 /// Filters `triangles` in place. `normals` are unit point normals (sign irrelevant).
 FanFilterStats fan_filter(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                          std::vector<Triangle>& triangles);
+                          std::vector<Triangle>& triangles, Progress* progress = nullptr);
 
 }  // namespace crust

@@ -12,7 +12,6 @@
 
 #include "crust/decimate/decimation.hpp"
 #include "crust/grid/disk_grid.hpp"
-#include "crust/util/report.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -26,13 +25,30 @@ struct ReplayParams {
   std::uint32_t parallel_min_vertices = 65536;  // levels with fewer vertices run sequentially
 };
 
+/// What the replay did (the report's stage "replay"): splits, flips, sector misses,
+/// fold-overs left, leaves missing because their reduced point was not in the mesh, splits
+/// retried and done sequentially, the corner table's peak bytes per vertex.
+struct ReplayStats {
+  std::uint64_t vertices = 0, triangles = 0, splits = 0, splits_retried = 0, splits_sequential = 0, flips = 0,
+                blocked_flips = 0, unfold_flips = 0, boundary_growths = 0, walks_blocked = 0, swapped_children = 0,
+                sector_misses = 0, fold_overs = 0, missing_leaves = 0;
+  double bytes_per_vertex = 0;
+  template <class F>
+  void each(F&& f) const {
+    f("vertices", vertices), f("triangles", triangles), f("splits", splits), f("splits_retried", splits_retried);
+    f("splits_sequential", splits_sequential), f("flips", flips), f("blocked_flips", blocked_flips);
+    f("unfold_flips", unfold_flips), f("boundary_growths", boundary_growths), f("walks_blocked", walks_blocked);
+    f("swapped_children", swapped_children), f("sector_misses", sector_misses), f("fold_overs", fold_overs);
+    f("missing_leaves", missing_leaves), f("bytes_per_vertex", bytes_per_vertex);
+  }
+};
+
 /// `reduced`: the reconstruction of the decimated points, vertex_input_index = merge graph
 /// node of each vertex. Returns the mesh of the original points: vertex_input_index = file
-/// index (through `grid`, the first grid), positions relative to grid.origin(). Adds the
-/// stage "replay" (splits, flips, sector misses, fold-overs left, leaves missing because
-/// their reduced point was not in the mesh, splits retried and done sequentially).
-Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid, Report& report,
-                   const ReplayParams& params = {});
+/// index (through `grid`, the first grid), positions relative to grid.origin(). `stats`,
+/// when given, receives what it did.
+Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                   const ReplayParams& params = {}, ReplayStats* stats = nullptr);
 
 struct FoldRepair {
   std::uint64_t before = 0, after = 0, flips = 0;  // fold-overs before and after, edge flips made

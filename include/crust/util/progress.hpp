@@ -1,5 +1,7 @@
 // Progress of the running stage, for the command line to render (a live bar on a terminal,
-// a line every few seconds in a log). Library code only counts; it never prints.
+// a line every few seconds in a log). Library code only counts; it never prints. The caller
+// owns it: algorithms that count their work take a `Progress*` (nullptr: nobody watches),
+// the pipeline's stage timer begins and ends the stages on the report's `progress`.
 #pragma once
 
 #include <atomic>
@@ -18,9 +20,6 @@ class Progress {
     std::uint64_t total = 0;  // 0 = unknown
     double seconds = 0;       // since the stage began
   };
-
-  /// The process's one progress object (StageTimer feeds it).
-  static Progress& global();
 
   void begin(const std::string& stage);
   void set_total(std::uint64_t total);

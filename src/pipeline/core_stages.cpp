@@ -1,5 +1,5 @@
-// The CRUST core as a sequence of steps, each a stage of the report.
-#include "crust/core/crust_core.hpp"
+// The CRUST stages (core layer) in sequence, each a stage of the report.
+#include "pipeline/core_stages.hpp"
 
 #include <numbers>
 
@@ -27,7 +27,7 @@ CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams
   {
     StageTimer stage(report, "circumcentres");
     CircumcentreStats stats;
-    centres = circumcentres(points, tets, &stats);
+    centres = circumcentres(points, tets, &stats, report.progress);
     stage.count("voronoi_vertices", static_cast<double>(centres.size()));
     stage.count("long_double_cells", static_cast<double>(stats.long_double_cells));
     stage.count("exact_cells", static_cast<double>(stats.exact_cells));
@@ -35,11 +35,12 @@ CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams
   {
     StageTimer stage(report, "normals");
     const PointCells incidence = incident_cells(points.size(), tets);
-    normals = estimate_normals(points, tets, centres, incidence, params.normals);
+    normals = estimate_normals(points, tets, centres, incidence, params.normals, report.progress);
     stage.count("points", static_cast<double>(points.size()));
   }
   StageTimer stage(report, "voronoi_filter");
-  FaceMarks marks = mark_surface_faces(points, tets, centres, normals, params.theta_deg * std::numbers::pi / 180.0);
+  FaceMarks marks =
+      mark_surface_faces(points, tets, centres, normals, params.theta_deg * std::numbers::pi / 180.0, report.progress);
   stage.count("marked_faces", static_cast<double>(count_marked_faces(tets, marks)));
   stage.finish();
 
@@ -55,7 +56,7 @@ CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams
   FaceMarks().swap(marks);
   std::vector<Vec3>().swap(centres);
   ExtractionStats es;
-  std::vector<Triangle> triangles = extract_manifold(points, normals, surface, tets, params, &es);
+  std::vector<Triangle> triangles = extract_manifold(points, normals, surface, tets, params, &es, report.progress);
   extraction.count("candidates", static_cast<double>(surface.triangles.size()));
   extraction.count("triangles", static_cast<double>(triangles.size()));
   extraction.count("start_triangles", static_cast<double>(es.start_triangles));

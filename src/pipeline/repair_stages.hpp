@@ -1,4 +1,4 @@
-// Mesh repair after the manifold extraction (thesis chapter 9), each step switchable:
+// Internal to the pipeline: the mesh repair stages after the manifold extraction (thesis chapter 9), each step switchable:
 //   fan filtering (9.1, then its triangle holes of three edges are filled at once)
 //   -> boundary filtering (9.2) -> hole tracing and filling (9.3).
 #pragma once
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "crust/repair/repair_params.hpp"
-#include "crust/util/report.hpp"
+#include "crust/pipeline/report.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -15,8 +15,5 @@ namespace crust {
 /// records one report stage per step with its counts and the boundary edges left after it.
 void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, std::vector<Triangle>& triangles,
                  const RepairParams& params, Report& report);
-
-/// Number of edges with exactly one triangle.
-std::size_t count_boundary_edges(const std::vector<Triangle>& triangles, std::size_t vertex_count);
 
 }  // namespace crust

@@ -1,5 +1,5 @@
 // Stage records, their log lines and the JSON report.
-#include "crust/util/report.hpp"
+#include "crust/pipeline/report.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -107,12 +107,12 @@ void Report::write_json(const AtomicOutput& output) const {
 StageTimer::StageTimer(Report& report, std::string name)
     : report_(report), start_(std::chrono::steady_clock::now()) {
   record_.name = std::move(name);
-  Progress::global().begin(record_.name);
+  if (report_.progress) report_.progress->begin(record_.name);
 }
 
 StageTimer::~StageTimer() {
   if (!done_ && std::uncaught_exceptions() == 0) finish();
-  if (!done_) Progress::global().end();
+  if (!done_ && report_.progress) report_.progress->end();
 }
 
 void StageTimer::count(const std::string& key, double value) { record_.counts.emplace_back(key, value); }
@@ -120,7 +120,7 @@ void StageTimer::count(const std::string& key, double value) { record_.counts.em
 void StageTimer::finish() {
   if (done_) return;
   done_ = true;
-  Progress::global().end();
+  if (report_.progress) report_.progress->end();
   record_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string counts;
   for (const auto& [k, v] : record_.counts) counts += " " + k + "=" + json_number(v);

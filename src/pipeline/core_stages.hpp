@@ -1,11 +1,11 @@
-// The CRUST core (thesis chapter 8), one pass: Delaunay -> circumcentres -> poles and
+// Internal to the pipeline: the CRUST stages (thesis chapter 8), one pass: Delaunay -> circumcentres -> poles and
 // normals -> Voronoi filtering -> tetrahedra prefiltering -> manifold extraction.
 #pragma once
 
 #include <vector>
 
 #include "crust/core/crust_params.hpp"
-#include "crust/util/report.hpp"
+#include "crust/pipeline/report.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {

@@ -1,37 +1,14 @@
-// The repair steps in the thesis's order.
-#include "crust/repair/repair.hpp"
+// The repair stages in the thesis's order (repair layer), each a stage of the report.
+#include "pipeline/repair_stages.hpp"
 
 #include "crust/repair/boundary_filter.hpp"
 #include "crust/repair/fan_filter.hpp"
 #include "crust/repair/hole_filling.hpp"
 #include "crust/repair/stray_components.hpp"
-#include "crust/mesh/vertex_triangles.hpp"
+#include "crust/mesh/boundary_edges.hpp"
 
-#include <functional>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
 
 namespace crust {
-
-std::size_t count_boundary_edges(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
-  const VertexTriangles vt = vertex_triangles(triangles, vertex_count);
-  return tbb::parallel_reduce(
-      tbb::blocked_range<FaceId>(0, static_cast<FaceId>(triangles.size()), 8192), std::size_t{0},
-      [&](const auto& r, std::size_t boundary) {
-        for (FaceId t = r.begin(); t != r.end(); ++t)
-          for (int k = 0; k < 3; ++k) {
-            const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-            bool shared = false;
-            for (const FaceId s : vt.of(a)) {
-              const Triangle& o = triangles[s];
-              shared |= s != t && (o[0] == b || o[1] == b || o[2] == b);
-            }
-            boundary += !shared;
-          }
-        return boundary;
-      },
-      std::plus<>());
-}
 
 namespace {
 
@@ -59,7 +36,7 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
   if (params.fan_filter) {
     StageTimer stage(report, "fan_filter");
     stage.count("boundary_edges_before", static_cast<double>(count_boundary_edges(triangles, points.size())));
-    const FanFilterStats fs = fan_filter(points, normals, triangles);
+    const FanFilterStats fs = fan_filter(points, normals, triangles, report.progress);
     stage.count("extra_removed", static_cast<double>(fs.extra_triangles_removed));
     stage.count("overlap_removed", static_cast<double>(fs.overlap_triangles_removed));
     stage.count("subfans_removed", static_cast<double>(fs.subfan_triangles_removed));
@@ -69,7 +46,7 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
   }
   if (params.boundary_filter) {
     StageTimer stage(report, "boundary_filter");
-    const BoundaryFilterStats bs = boundary_filter(points, normals, triangles, params);
+    const BoundaryFilterStats bs = boundary_filter(points, normals, triangles, params, report.progress);
     stage.count("triangles_removed", static_cast<double>(bs.triangles_removed));
     stage.count("points_refiltered", static_cast<double>(bs.points_refiltered));
     boundary(stage);

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "crust/util/progress.hpp"
+
 namespace crust {
 
 class AtomicOutput;
@@ -26,6 +28,7 @@ struct Report {
   std::uint64_t peak_private_bytes = 0;
   std::vector<std::pair<std::string, double>> summary;  // totals: points, triangles, ...
   std::string inspection_json;  // one JSON object (crust inspect), empty when not inspected
+  Progress* progress = nullptr;  // where the stages report their progress (not in the JSON)
 
   const StageRecord* stage(const std::string& name) const;
   double count(const std::string& stage, const std::string& key, double fallback = -1) const;
@@ -38,6 +41,12 @@ struct Report {
 };
 
 /// Times one stage; on finish() (or destruction) it appends the record and logs it.
+class StageTimer;
+
+/// Records a stats struct's counts (its each(f) calls f(name, value) per count) in a stage.
+template <class Stats>
+void record(StageTimer& stage, const Stats& stats);
+
 class StageTimer {
  public:
   StageTimer(Report& report, std::string name);
@@ -53,5 +62,10 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
   bool done_ = false;
 };
+
+template <class Stats>
+void record(StageTimer& stage, const Stats& stats) {
+  stats.each([&stage](const char* name, auto value) { stage.count(name, static_cast<double>(value)); });
+}
 
 }  // namespace crust
