@@ -1,5 +1,8 @@
 #include "mesh/patch_retriangulation.hpp"
 
+#include "crust/mesh/mesh_queries.hpp"
+#include "mesh/fold_test.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -46,28 +49,7 @@ bool edge_outside_patch(const std::vector<Triangle>& triangles, const VertexTria
   return false;
 }
 
-Vec3 triangle_normal_of(const std::vector<Vec3>& p, const Triangle& t) {
-  return cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
-}
-
-/// Whether triangle t faces against the summed unit normals of its edge neighbours, found
-/// among `candidates(a)` for each of its vertices a.
-template <class Candidates>
-bool folded_among(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, FaceId t,
-                  const Candidates& candidates) {
-  const Triangle& tr = triangles[t];
-  Vec3 around{0, 0, 0};
-  for (int k = 0; k < 3; ++k) {
-    const PointId a = tr[k], b = tr[(k + 1) % 3];
-    for (const FaceId g : candidates(a)) {
-      if (g != t && contains(triangles[g], a) && contains(triangles[g], b)) {
-        const Vec3 ng = triangle_normal_of(points, triangles[g]);
-        if (norm(ng) > 0) around += normalized(ng);
-      }
-    }
-  }
-  return dot(triangle_normal_of(points, tr), around) < 0;
-}
+using detail::triangle_normal_of;
 
 /// Triangles inside the constrained loop: odd nesting level, counted from the infinite face.
 void mark_nesting(Cdt& cdt) {
@@ -234,15 +216,6 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
   return out;
 }
 
-std::vector<FaceId> folded_triangles(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                     const VertexTriangles& vt) {
-  std::vector<FaceId> folded;
-  for (FaceId t = 0; t < triangles.size(); ++t) {
-    if (folded_among(points, triangles, t, [&](PointId a) { return vt.of(a); })) folded.push_back(t);
-  }
-  return folded;
-}
-
 namespace {
 
 /// Folded triangles among `region`; neighbours are looked up in the vertex rows and among
@@ -258,7 +231,7 @@ std::size_t folds_among(const std::vector<Vec3>& points, const std::vector<Trian
     near.erase(std::unique(near.begin(), near.end()), near.end());
     return near;
   };
-  for (const FaceId t : region) folds += folded_among(points, triangles, t, candidates) ? 1 : 0;
+  for (const FaceId t : region) folds += detail::folded_among(points, triangles, t, candidates) ? 1 : 0;
   return folds;
 }
 

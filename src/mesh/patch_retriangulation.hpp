@@ -36,10 +36,6 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
                                                          const VertexTriangles& vt, const std::vector<FaceId>& patch,
                                                          const Vec3& normal);
 
-/// Triangles whose normal turns against the summed unit normals of their edge neighbours.
-std::vector<FaceId> folded_triangles(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                     const VertexTriangles& vt);
-
 /// Replaces folded triangles by re-triangulated patches around them (1 to 3 rings), in the
 /// plane of the summed `plane_normals` of the patch's vertices (e.g. of the surface before
 /// the vertices moved; null: the patch's area-weighted normal). Returns the fold-overs left.

@@ -16,6 +16,7 @@
 #include "pipeline/core_stages.hpp"
 #include "crust/decimate/decimation.hpp"
 #include "pipeline/preprocess_stage.hpp"
+#include "crust/mesh/mesh_queries.hpp"
 #include "crust/replay/replay.hpp"
 #include "mesh/patch_retriangulation.hpp"
 #include "crust/grid/disk_grid.hpp"

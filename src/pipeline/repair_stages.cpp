@@ -5,7 +5,7 @@
 #include "crust/repair/fan_filter.hpp"
 #include "crust/repair/hole_filling.hpp"
 #include "crust/repair/stray_components.hpp"
-#include "crust/mesh/boundary_edges.hpp"
+#include "crust/mesh/mesh_queries.hpp"
 
 
 namespace crust {

@@ -24,9 +24,5 @@ FoldRepair repair_fold_overs(Mesh& mesh, const std::vector<Vec3>* reference_norm
   return r;
 }
 
-std::vector<FaceId> fold_over_triangles(const Mesh& mesh) {
-  const std::vector<std::uint32_t> t = replay::fold_over_triangles(replay::build_corner_mesh(mesh));
-  return {t.begin(), t.end()};
-}
 
 }  // namespace crust

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "crust/mesh/mesh_queries.hpp"
 #include "replay/corner_mesh.hpp"
 
 namespace crust::replay::detail {
@@ -54,7 +55,7 @@ inline bool folded(const CornerMesh& m, std::uint32_t t, Vec3* around_out = null
     if (norm(n) > 0) around += normalized(n);
   }
   if (around_out) *around_out = around;
-  return norm(around) > 0 && dot(m.triangle_normal(t), around) < 0;
+  return faces_against(m.triangle_normal(t), around);
 }
 
 

@@ -9,6 +9,7 @@
 #include "crust/io/mesh_io.hpp"
 #include "crust/mesh/mesh_topology.hpp"
 #include "crust/pipeline/pipeline.hpp"
+#include "crust/mesh/mesh_queries.hpp"
 #include "crust/replay/replay.hpp"
 #include "support/test_data.hpp"
 

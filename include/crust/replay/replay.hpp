@@ -61,7 +61,4 @@ struct FoldRepair {
 /// flipped away first.
 FoldRepair repair_fold_overs(Mesh& mesh, const std::vector<Vec3>* reference_normals = nullptr);
 
-/// The triangles of `mesh` that face against their edge neighbours (the same test).
-std::vector<FaceId> fold_over_triangles(const Mesh& mesh);
-
 }  // namespace crust

@@ -1,12 +1,12 @@
-// Boundary edges counted over the vertex-triangle rows, in parallel.
-#include "crust/mesh/boundary_edges.hpp"
+// The mesh queries: boundary edges (in parallel over the vertex-triangle rows) and fold-overs.
+#include "crust/mesh/mesh_queries.hpp"
 
 #include <functional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
-#include "crust/mesh/vertex_triangles.hpp"
+#include "mesh/fold_test.hpp"
 
 namespace crust {
 
@@ -28,6 +28,19 @@ std::size_t count_boundary_edges(const std::vector<Triangle>& triangles, std::si
         return boundary;
       },
       std::plus<>());
+}
+
+std::vector<FaceId> folded_triangles(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                     const VertexTriangles& vt) {
+  std::vector<FaceId> folded;
+  for (FaceId t = 0; t < triangles.size(); ++t) {
+    if (detail::folded_among(points, triangles, t, [&](PointId a) { return vt.of(a); })) folded.push_back(t);
+  }
+  return folded;
+}
+
+std::vector<FaceId> fold_over_triangles(const Mesh& mesh) {
+  return folded_triangles(mesh.vertices, mesh.triangles, vertex_triangles(mesh.triangles, mesh.vertices.size()));
 }
 
 }  // namespace crust
