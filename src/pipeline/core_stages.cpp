@@ -15,7 +15,7 @@ namespace crust {
 CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams& params, int threads, Report& report) {
   Tetrahedra tets;
   {
-    StageTimer stage(report, "delaunay");
+    StageTimer stage(report, StageId::delaunay);
     DelaunayStats stats;
     tets = delaunay_tetrahedralize(points, params.delaunay, threads, &stats);
     stage.count("points", static_cast<double>(points.size()));
@@ -25,7 +25,7 @@ CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams
   }
   std::vector<Vec3> centres, normals;
   {
-    StageTimer stage(report, "circumcentres");
+    StageTimer stage(report, StageId::circumcentres);
     CircumcentreStats stats;
     centres = circumcentres(points, tets, &stats, report.progress);
     stage.count("voronoi_vertices", static_cast<double>(centres.size()));
@@ -33,25 +33,25 @@ CrustResult crust_reconstruct(const std::vector<Vec3>& points, const CrustParams
     stage.count("exact_cells", static_cast<double>(stats.exact_cells));
   }
   {
-    StageTimer stage(report, "normals");
+    StageTimer stage(report, StageId::normals);
     const PointCells incidence = incident_cells(points.size(), tets);
     normals = estimate_normals(points, tets, centres, incidence, params.normals, report.progress);
     stage.count("points", static_cast<double>(points.size()));
   }
-  StageTimer stage(report, "voronoi_filter");
+  StageTimer stage(report, StageId::voronoi_filter);
   FaceMarks marks =
       mark_surface_faces(points, tets, centres, normals, params.theta_deg * std::numbers::pi / 180.0, report.progress);
   stage.count("marked_faces", static_cast<double>(count_marked_faces(tets, marks)));
   stage.finish();
 
   if (params.prefilter) {
-    StageTimer pre(report, "prefilter");
+    StageTimer pre(report, StageId::prefilter);
     const PrefilterStats ps = prefilter_tetrahedra(points, normals, tets, marks);
     pre.count("marked_before", static_cast<double>(ps.marked_before));
     pre.count("marked_after", static_cast<double>(ps.marked_after));
     pre.count("cells_filtered", static_cast<double>(ps.cells_filtered));
   }
-  StageTimer extraction(report, "manifold_extraction");
+  StageTimer extraction(report, StageId::manifold_extraction);
   const PrimarySurface surface = primary_surface(tets, marks);
   FaceMarks().swap(marks);
   std::vector<Vec3>().swap(centres);

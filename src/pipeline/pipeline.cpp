@@ -58,7 +58,7 @@ constexpr double kCoreBytesPerPoint = 1000;
 /// The first stage: the input streamed into the disk-backed grid.
 DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
                     Report& report) {
-  StageTimer stage(report, "grid");
+  StageTimer stage(report, StageId::grid);
   DiskGrid grid = DiskGrid::build(stream, workdir, config.grid);
   stage.count("points_in_file", static_cast<double>(stream.points_in_file()));
   stage.count("dropped_nonfinite", static_cast<double>(stream.dropped_nonfinite()));
@@ -78,7 +78,7 @@ DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, c
 
 /// The grid's records as points in memory for the in-memory stages.
 PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Config& config, Report& report) {
-  StageTimer stage(report, "load");
+  StageTimer stage(report, StageId::load);
   const std::uint64_t budget = resolve_memory_budget(config.grid.memory_budget);
   const double need = kCoreBytesPerPoint * static_cast<double>(grid.size());
   if (need > static_cast<double>(budget)) {
@@ -103,7 +103,7 @@ PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Con
 /// Every point's k nearest neighbours through the grid, brick by brick (a check of the grid
 /// and its benchmark).
 void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report& report) {
-  StageTimer stage(report, "knn");
+  StageTimer stage(report, StageId::knn);
   const auto start = std::chrono::steady_clock::now();
   // Per query: the heap of candidates and the result (k + 1 with the point itself).
   const BrickPlan plan = plan_bricks(resolve_memory_budget(config.grid.memory_budget), (k + 1) * 24,
@@ -169,7 +169,7 @@ std::size_t keep_folds_denoised(Mesh& mesh, const std::vector<Vec3>& denoised, c
 /// when that leaves more fold-overs than the reconstruction had, the vertices that fold stay
 /// at their denoised positions instead (moving back never adds a fold).
 void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
-  StageTimer stage(report, "translate_back");
+  StageTimer stage(report, StageId::translate_back);
   const auto normals = [&] {
     std::vector<Vec3> n(mesh.triangles.size());
     for (std::size_t t = 0; t < n.size(); ++t) {
@@ -215,7 +215,7 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
 
 /// The mesh into its output's temporary; counts: what was written (after decimation and replay).
 void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report) {
-  StageTimer stage(report, "write");
+  StageTimer stage(report, StageId::write);
   const auto vertices = static_cast<double>(mesh.vertices.size());
   const auto triangles = static_cast<double>(mesh.triangles.size());
   if (keep_mesh) {
@@ -233,7 +233,7 @@ void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const C
 
 /// crust inspect's figures of the result, with the exact input points.
 void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report) {
-  StageTimer stage(report, "inspect");
+  StageTimer stage(report, StageId::inspect);
   PointCloud cloud;
   InspectOptions options;
   stream.scan([&](const PointBatch& batch) {
@@ -262,7 +262,7 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   PreparedPoints prepared;
   {
-    StageTimer stage(report, "prepare");
+    StageTimer stage(report, StageId::prepare);
     prepared = prepare_points(cloud, source);
     stage.count("points_in_file", static_cast<double>(cloud.points_in_file));
     stage.count("dropped_nonfinite", static_cast<double>(cloud.dropped_nonfinite));
@@ -279,7 +279,7 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
     throw geometry_error(source + ": " + e.what());
   }
   repair_mesh(prepared.positions, crust.normals, crust.triangles, config.repair, report);
-  StageTimer stage(report, "assemble");
+  StageTimer stage(report, StageId::assemble);
   Mesh mesh = assemble_mesh(prepared, crust.triangles);
   stage.count("vertices", static_cast<double>(mesh.vertices.size()));
   stage.count("triangles", static_cast<double>(mesh.triangles.size()));
@@ -323,7 +323,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     const std::uint64_t target = decimation_target(config, grid.size());
     if (config.decimate.enabled && grid.size() > target) {
       DecimationResult reduced = [&] {
-        StageTimer stage(report, "decimate");
+        StageTimer stage(report, StageId::decimate);
         DecimationResult d = decimate(grid, work.path(), target, config.decimate, config.grid, effective_threads(config));
         record(stage, d.stats);
         return d;
@@ -332,7 +332,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
       reduced.reduced.dropped_nonfinite = stream.dropped_nonfinite();
       mesh = reconstruct_points(reduced.reduced, config, report, input.string());
       if (config.decimate.replay) {
-        StageTimer stage(report, "replay");
+        StageTimer stage(report, StageId::replay);
         ReplayStats stats;
         mesh = replay_merges(mesh, reduced, grid, {}, &stats);
         record(stage, stats);
@@ -344,7 +344,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     }
   }
   if (!denoised) {
-    StageTimer stage(report, "exact");
+    StageTimer stage(report, StageId::exact);
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
   } else if (config.denoise.translate_back) {
     translate_back(mesh, stream, report);

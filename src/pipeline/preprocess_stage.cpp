@@ -15,7 +15,7 @@ std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesyste
                                       const OutlierParams& params, const GridParams& grid_params, int threads,
                                       Report& report) {
   if (params.method == OutlierMethod::none) return std::nullopt;
-  StageTimer stage(report, "outliers");
+  StageTimer stage(report, StageId::outliers);
   OutlierStats stats;
   std::optional<DiskGrid> out;
   if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
@@ -32,7 +32,7 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
                                      Report& report) {
   NoiseAnalysis before;
   {
-    StageTimer stage(report, "analyse");
+    StageTimer stage(report, StageId::analyse);
     before = analyse_noise(grid, params.k);
     record(stage, before);
     stage.count("noisy", is_noisy(before, params) ? 1 : 0);
@@ -43,7 +43,7 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
                  is_noisy(before, params) ? "jet denoising" : "clean, no point is moved");
   }
   if (!is_noisy(before, params)) return std::nullopt;
-  StageTimer stage(report, "denoise");
+  StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
   DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats);
   record(stage, stats);
@@ -55,7 +55,7 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
                                       Report& report) {
   if (params.method == DenoiseMethod::none) return std::nullopt;
   if (params.method == DenoiseMethod::automatic) return auto_denoise(grid, dir, params, grid_params, threads, report);
-  StageTimer stage(report, "denoise");
+  StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
   DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats);
   record(stage, stats);

@@ -34,7 +34,7 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
     stage.count("boundary_edges", static_cast<double>(count_boundary_edges(triangles, points.size())));
   };
   if (params.fan_filter) {
-    StageTimer stage(report, "fan_filter");
+    StageTimer stage(report, StageId::fan_filter);
     stage.count("boundary_edges_before", static_cast<double>(count_boundary_edges(triangles, points.size())));
     const FanFilterStats fs = fan_filter(points, normals, triangles, report.progress);
     stage.count("extra_removed", static_cast<double>(fs.extra_triangles_removed));
@@ -45,19 +45,19 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
     boundary(stage);
   }
   if (params.boundary_filter) {
-    StageTimer stage(report, "boundary_filter");
+    StageTimer stage(report, StageId::boundary_filter);
     const BoundaryFilterStats bs = boundary_filter(points, normals, triangles, params, report.progress);
     stage.count("triangles_removed", static_cast<double>(bs.triangles_removed));
     stage.count("points_refiltered", static_cast<double>(bs.points_refiltered));
     boundary(stage);
   }
   if (params.fill_holes) {
-    StageTimer stage(report, "hole_filling");
+    StageTimer stage(report, StageId::hole_filling);
     record_holes(stage, "", fill_holes(points, normals, triangles, params));
     boundary(stage);
   }
   if (params.stray_component_vertices > 0) {
-    StageTimer stage(report, "stray_components");
+    StageTimer stage(report, StageId::stray_components);
     const StrayComponentStats s = remove_stray_components(triangles, points.size(),
                                                           static_cast<std::size_t>(params.stray_component_vertices));
     stage.count("components", static_cast<double>(s.components));

@@ -1,6 +1,8 @@
 // Stage records, their log lines and the JSON report.
 #include "crust/pipeline/report.hpp"
 
+#include "crust/pipeline/stages.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -104,9 +106,10 @@ void Report::write_json(const AtomicOutput& output) const {
   if (!out) throw resource_error(output.target().string() + ": cannot write the report (" + std::strerror(errno) + ")");
 }
 
-StageTimer::StageTimer(Report& report, std::string name)
-    : report_(report), start_(std::chrono::steady_clock::now()) {
-  record_.name = std::move(name);
+std::string json_quote(std::string_view text) { return json_string(std::string(text)); }
+
+StageTimer::StageTimer(Report& report, StageId id) : report_(report), start_(std::chrono::steady_clock::now()) {
+  record_.name = std::string(stage_info(id).name);
   if (report_.progress) report_.progress->begin(record_.name);
 }
 

@@ -7,6 +7,7 @@
 #include "crust/core/voronoi.hpp"
 #include "crust/core/voronoi_filter.hpp"
 #include "crust/pipeline/report.hpp"
+#include "crust/pipeline/stages.hpp"
 #include "support/surfaces.hpp"
 
 namespace crust {
@@ -40,14 +41,14 @@ TEST(Progress, AStageTimerBeginsAndEndsItsStageOnTheReportsProgress) {
   Report report;
   report.progress = &progress;
   {
-    StageTimer stage(report, "work");
-    EXPECT_EQ(progress.snapshot().stage, "work");
+    StageTimer stage(report, StageId::delaunay);
+    EXPECT_EQ(progress.snapshot().stage, "delaunay");
   }
   EXPECT_EQ(progress.snapshot().stage, "") << "ended";
   ASSERT_EQ(report.stages.size(), 1u);
-  EXPECT_EQ(report.stages[0].name, "work");
+  EXPECT_EQ(report.stages[0].name, "delaunay") << "the name from the stage list";
   Report unobserved;  // no progress: stages are still recorded
-  { StageTimer stage(unobserved, "quiet"); }
+  { StageTimer stage(unobserved, StageId::write); }
   EXPECT_EQ(unobserved.stages.size(), 1u);
 }
 

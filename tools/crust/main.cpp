@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "crust/pipeline/config.hpp"
+#include "crust/pipeline/stages.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
 #include "crust/mesh/inspect.hpp"
@@ -188,6 +189,13 @@ int main(int argc, char** argv) {
   auto* config = app.add_subcommand("config", "show configuration keys");
   bool defaults = false;
   config->add_flag("--defaults", defaults, "print every key with its default and description, as TOML");
+  bool list_stages = false, stages_json = false;
+  std::string stages_config;
+  std::vector<std::string> stages_overrides;
+  config->add_flag("--stages", list_stages, "print the stages of a run in order (name, group, on/off, what it does)");
+  config->add_flag("--json", stages_json, "with --stages: as a JSON array");
+  config->add_option("-c,--config", stages_config, "with --stages: whether this configuration switches each on");
+  config->add_option("--set", stages_overrides, "with --stages: KEY=VALUE overrides, as for reconstruct");
 
   try {
     app.parse(argc, argv);
@@ -223,8 +231,15 @@ int main(int argc, char** argv) {
     crust::Progress progress_state;
     const crust::cli::ProgressDisplay progress(progress_state, terminal, !quiet && (*run || *reconstruct || *grid));
     if (*config) {
+      if (list_stages) {
+        crust::Config c;
+        if (!stages_config.empty()) crust::load_config_file(stages_config, c);
+        for (const auto& o : stages_overrides) crust::apply_override(o, c);
+        std::cout << (stages_json ? crust::stages_as_json(c) : crust::stages_as_text(c));
+        return 0;
+      }
       if (!defaults) {
-        std::cerr << "crust config: nothing to do (try --defaults)\n";
+        std::cerr << "crust config: nothing to do (try --defaults or --stages)\n";
         return 2;
       }
       std::cout << crust::defaults_as_toml();

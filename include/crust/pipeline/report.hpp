@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "crust/pipeline/stages.hpp"
 #include "crust/util/progress.hpp"
 
 namespace crust {
@@ -43,13 +45,17 @@ struct Report {
 /// Times one stage; on finish() (or destruction) it appends the record and logs it.
 class StageTimer;
 
+/// `text` as a JSON string literal (quoted, escaped).
+std::string json_quote(std::string_view text);
+
 /// Records a stats struct's counts (its each(f) calls f(name, value) per count) in a stage.
 template <class Stats>
 void record(StageTimer& stage, const Stats& stats);
 
 class StageTimer {
  public:
-  StageTimer(Report& report, std::string name);
+  /// Times the stage `id` (named by the stage list, stages.hpp).
+  StageTimer(Report& report, StageId id);
   ~StageTimer();
   StageTimer(const StageTimer&) = delete;
   StageTimer& operator=(const StageTimer&) = delete;
