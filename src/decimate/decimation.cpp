@@ -161,16 +161,18 @@ void build_next_level(const fs::path& workdir, const fs::path& level_file, const
   level.emplace(std::move(next));
 }
 
-/// The last level's points in memory; their input_index is the node id (the record number
-/// when no level was built).
-PointCloud reduced_points(const DiskGrid& grid, const DiskGrid& current) {
+/// The last level's points in memory, their input_index the position in `nodes`, which gets
+/// each one's merge-graph node (the record number when no level was built).
+PointCloud reduced_points(const DiskGrid& grid, const DiskGrid& current, std::vector<NodeId>& nodes) {
   PointCloud reduced;
   reduced.positions.reserve(current.size());
   reduced.input_index.reserve(current.size());
+  nodes.reserve(current.size());
   for (std::size_t r = 0; r < current.size(); ++r) {
     const GridRecord& rec = current.record(r);
     reduced.positions.push_back(current.position(rec));
-    reduced.input_index.push_back(&current == &grid ? r : rec.index);
+    reduced.input_index.push_back(r);
+    nodes.push_back(NodeId{&current == &grid ? r : rec.index});
   }
   reduced.points_in_file = grid.size();
   return reduced;
@@ -231,7 +233,7 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
   }
   graph.close();
   nodes.close();
-  result.reduced = reduced_points(grid, *current);
+  result.reduced = reduced_points(grid, *current, result.reduced_nodes);
   if (level) {  // the reduced points are in memory now: the last level's files go
     level.reset();
     std::error_code ec;

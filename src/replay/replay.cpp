@@ -195,8 +195,10 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   m.position = {};
   m.nodes = static_cast<const GraphNode*>(node_map.data());
   for (std::size_t v = 0; v < reduced.vertices.size(); ++v) {
-    m.node[v] = static_cast<std::uint32_t>(reduced.vertex_input_index[v]);
-    if (m.node[v] >= node_count) throw resource_error(decimation.nodes.string() + ": a reduced vertex has no merge graph node");
+    const std::uint64_t point = reduced.vertex_input_index[v];  // the reduced point it is
+    if (point >= decimation.reduced_nodes.size() || decimation.reduced_nodes[point].value >= node_count)
+      throw resource_error(decimation.nodes.string() + ": a reduced vertex has no merge graph node");
+    m.node[v] = static_cast<std::uint32_t>(decimation.reduced_nodes[point].value);  // < node_count < kNoNode
   }
   SplitStats stats;
   std::uint64_t retried = 0, sequential = 0;

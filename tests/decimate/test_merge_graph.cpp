@@ -175,6 +175,22 @@ TEST(Decimation, IteratesToTheTargetAndKeepsEveryPointInOneTree) {
   EXPECT_TRUE(check.ok) << check.problem;
   EXPECT_EQ(check.leaves, 20000u);
   EXPECT_EQ(check.roots, d.reduced.positions.size());
+  // Each reduced point's node is its own, apart from its input index (its place in the list),
+  // and the nodes' weights account for every original point once.
+  ASSERT_EQ(d.reduced_nodes.size(), d.reduced.positions.size());
+  const io::MappedFile node_map(d.nodes);
+  const auto* node = static_cast<const GraphNode*>(node_map.data());
+  const std::size_t node_count = node_map.size() / sizeof(GraphNode);
+  std::set<NodeId> distinct;
+  std::uint64_t weight = 0;
+  for (std::size_t i = 0; i < d.reduced_nodes.size(); ++i) {
+    EXPECT_EQ(d.reduced.input_index[i], i);
+    ASSERT_LT(d.reduced_nodes[i].value, node_count);
+    distinct.insert(d.reduced_nodes[i]);
+    weight += node[d.reduced_nodes[i].value].weight;
+  }
+  EXPECT_EQ(distinct.size(), d.reduced_nodes.size());
+  EXPECT_EQ(weight, 20000u);
   // The level grids are gone; the graph stays for the replay.
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir.path())) names.push_back(e.path().filename().string());

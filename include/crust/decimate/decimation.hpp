@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "crust/decimate/decimate_params.hpp"
 #include "crust/grid/disk_grid.hpp"
@@ -25,8 +26,9 @@ struct DecimationStats {
 };
 
 struct DecimationResult {
-  /// The reduced points: absolute positions; input_index holds each one's merge graph node.
+  /// The reduced points: absolute positions; input_index is each one's index in reduced_nodes.
   PointCloud reduced;
+  std::vector<NodeId> reduced_nodes;  // the merge-graph node of each reduced point
   std::uint64_t leaves = 0;  // = grid.size(); leaf id r is grid record r
   std::size_t iterations = 0;
   std::filesystem::path merges, nodes;  // merges.bin, nodes.bin in the work directory

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <compare>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -53,6 +54,21 @@ using FaceId = std::uint32_t;
 inline constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 /// A vertex_input_index for a vertex that stands for no input point.
 inline constexpr std::uint64_t kNoInputIndex = std::numeric_limits<std::uint64_t>::max();
+
+/// An id that does not convert to or from other ids by accident: `Tag` names what it counts,
+/// `value` is the number (explicit both ways). Trivially copyable, the size of T, so arrays
+/// of ids can be written to disk as they are.
+template <class Tag, class T>
+struct StrongId {
+  T value{};
+  constexpr StrongId() = default;
+  constexpr explicit StrongId(T v) : value(v) {}
+  friend constexpr auto operator<=>(const StrongId&, const StrongId&) = default;
+};
+
+/// A merge-graph node (decimate/merge_graph.hpp): leaves are the first grid's records,
+/// inner nodes the merged points, in order of creation.
+using NodeId = StrongId<struct NodeTag, std::uint64_t>;
 
 using Triangle = std::array<PointId, 3>;
 
