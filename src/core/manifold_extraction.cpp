@@ -45,32 +45,32 @@ class Extractor {
  public:
   Extractor(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, const PrimarySurface& s,
             const Tetrahedra& tets, const CrustParams& params)
-      : P(points), N(normals), S(s), T(tets), prm(params), vt(vertex_triangles(s.triangles, points.size())),
-        adj(detail::build_edge_adjacency(s.triangles, vt)),
-        oriented(s.triangles.size()), state(s.triangles.size(), kFree), edge_count(adj.edge_count(), 0),
-        edge_first(adj.edge_count(), kNone), used(points.size(), 0),
+      : points_(points), normals_(normals), surface_(s), tets_(tets), params_(params), candidates_(vertex_triangles(s.triangles, points.size())),
+        edges_(detail::build_edge_adjacency(s.triangles, candidates_)),
+        oriented(s.triangles.size()), state(s.triangles.size(), kFree), edge_count(edges_.edge_count(), 0),
+        edge_first(edges_.edge_count(), kNone), used(points.size(), 0),
         unit(s.triangles.size()), cos_max(std::cos(params.max_normal_angle_deg * std::numbers::pi / 180.0)),
         comp(s.triangles.size(), 0) {
     tbb::parallel_for(std::size_t{0}, s.triangles.size(), [&](std::size_t t) {
-      const Vec3 n = normalized(raw_normal(P, S.triangles[t]));
+      const Vec3 n = normalized(raw_normal(points_, surface_.triangles[t]));
       unit[t] = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
     });
   }
 
   std::vector<Triangle> run(ExtractionStats& stats, Progress* progress) {
     progress_ = progress;
-    if (progress) progress->set_total(2 * P.size());  // about two triangles per point
+    if (progress) progress->set_total(2 * points_.size());  // about two triangles per point
     for (int pass = 0; pass < 2; ++pass)  // pass 0: strict start triangles, pass 1: relaxed
-      for (PointId p = 0; p < P.size(); ++p) {
+      for (PointId p = 0; p < points_.size(); ++p) {
         if (used[p]) continue;
         const FaceId start = find_start(p, pass == 0);
         if (start == kNone) continue;
         ++stats.start_triangles;
-        accept(start, oriented_by_normals(S.triangles[start]), kNone);
+        accept(start, oriented_by_normals(surface_.triangles[start]), kNone);
         grow(stats);
       }
-    for (PointId p = 0; p < P.size(); ++p) stats.unused_points += !used[p];
-    if (prm.orient_outward) stats.flipped_components = orient_closed_components();
+    for (PointId p = 0; p < points_.size(); ++p) stats.unused_points += !used[p];
+    if (params_.orient_outward) stats.flipped_components = orient_closed_components();
     std::vector<Triangle> triangles;
     triangles.reserve(accepted.size());
     for (const FaceId s : accepted) triangles.push_back(oriented[s]);
@@ -81,20 +81,20 @@ class Extractor {
   const std::vector<PointId>& pinch_points() const { return pinched; }
 
  private:
-  const std::vector<Vec3>& P;
-  const std::vector<Vec3>& N;
-  const PrimarySurface& S;
-  const Tetrahedra& T;
-  const CrustParams& prm;
+  const std::vector<Vec3>& points_;
+  const std::vector<Vec3>& normals_;
+  const PrimarySurface& surface_;
+  const Tetrahedra& tets_;
+  const CrustParams& params_;
   Progress* progress_ = nullptr;
-  VertexTriangles vt;  // candidate triangles of each point
-  EdgeAdjacency adj;
+  VertexTriangles candidates_;  // candidate triangles of each point
+  EdgeAdjacency edges_;
   std::vector<Triangle> oriented;
   std::vector<std::uint8_t> state;
   std::vector<std::uint8_t> edge_count;
   std::vector<FaceId> edge_first;
   std::vector<std::uint8_t> used;
-  std::vector<std::array<float, 3>> unit;  // unit normal of each candidate as listed in S
+  std::vector<std::array<float, 3>> unit;  // unit normal of each candidate as listed in surface_
   double cos_max;
   BucketQueue queue;
   std::vector<std::pair<FaceId, int>> deferred;
@@ -104,15 +104,15 @@ class Extractor {
   std::vector<PointId> pinched;
   mutable std::vector<std::pair<FaceId, Triangle>> options_;
 
-  std::size_t edge_degree(std::uint32_t e) const { return adj.offsets[e + 1] - adj.offsets[e]; }
+  std::size_t edge_degree(std::uint32_t e) const { return edges_.offsets[e + 1] - edges_.offsets[e]; }
 
   FaceId find_start(PointId p, bool strict) const {
-    for (const FaceId t : vt.of(p)) {
+    for (const FaceId t : candidates_.of(p)) {
       if (state[t] != kFree) continue;
       bool ok = true;
       for (int j = 0; j < 3 && ok; ++j) {
-        const std::uint32_t e = adj.tri_edges[t][j];
-        ok = !used[S.triangles[t][j]] && edge_count[e] == 0 && (!strict || edge_degree(e) == 2);
+        const std::uint32_t e = edges_.tri_edges[t][j];
+        ok = !used[surface_.triangles[t][j]] && edge_count[e] == 0 && (!strict || edge_degree(e) == 2);
       }
       if (ok) return t;
     }
@@ -120,8 +120,8 @@ class Extractor {
   }
 
   Triangle oriented_by_normals(Triangle t) const {
-    const Vec3 n = N[t[0]] + N[t[1]] + N[t[2]];
-    if (dot(raw_normal(P, t), n) < 0) std::swap(t[1], t[2]);
+    const Vec3 n = normals_[t[0]] + normals_[t[1]] + normals_[t[2]];
+    if (dot(raw_normal(points_, t), n) < 0) std::swap(t[1], t[2]);
     return t;
   }
 
@@ -130,14 +130,14 @@ class Extractor {
   bool edge_accepts(std::uint32_t e, const Triangle& tri) const {
     if (edge_count[e] == 0) return true;
     if (edge_count[e] >= 2) return false;
-    const auto [a, b] = adj.edge_ends[e];
+    const auto [a, b] = edges_.edge_ends[e];
     return traverses(tri, a, b) != traverses(oriented[edge_first[e]], a, b);
   }
 
   bool valid(FaceId s, const Triangle& ts, std::uint32_t via) const {
     if (state[s] != kFree) return false;
     for (int j = 0; j < 3; ++j) {
-      const std::uint32_t e = adj.tri_edges[s][j];
+      const std::uint32_t e = edges_.tri_edges[s][j];
       if (e != via && !edge_accepts(e, ts)) return false;
     }
     return true;
@@ -146,7 +146,7 @@ class Extractor {
   // Unit normal of candidate s in the orientation `ts` (cached per candidate).
   Vec3 normal_of(FaceId s, const Triangle& ts) const {
     const auto& n = unit[s];
-    const double sign = traverses(S.triangles[s], ts[0], ts[1]) ? 1.0 : -1.0;
+    const double sign = traverses(surface_.triangles[s], ts[0], ts[1]) ? 1.0 : -1.0;
     return {sign * n[0], sign * n[1], sign * n[2]};
   }
   double cos_angle(FaceId a, const Triangle& ta, FaceId b, const Triangle& tb) const {
@@ -156,57 +156,57 @@ class Extractor {
   std::optional<FaceId> walk_first_tetrahedron(FaceId t, PointId u, PointId v, std::uint32_t e,
                                                const std::vector<std::pair<FaceId, Triangle>>& options) const {
     const Triangle& ot = oriented[t];
-    const CellId c0 = S.cell[t];
-    const int i0 = S.opposite[t];
-    const bool front = dot(raw_normal(P, ot), P[T.vertices[c0][i0]] - P[u]) > 0;
-    CellId cur = front ? c0 : T.neighbours[c0][i0];
+    const CellId c0 = surface_.cell[t];
+    const int i0 = surface_.opposite[t];
+    const bool front = dot(raw_normal(points_, ot), points_[tets_.vertices[c0][i0]] - points_[u]) > 0;
+    CellId cur = front ? c0 : tets_.neighbours[c0][i0];
     PointId w = apex(ot, u, v);
     for (int step = 0; step < 512 && cur != kNone; ++step) {
       PointId x = kNone;
       int iw = -1;
       for (int i = 0; i < 4; ++i) {
-        const PointId q = T.vertices[cur][i];
+        const PointId q = tets_.vertices[cur][i];
         if (q == w) iw = i;
         else if (q != u && q != v) x = q;
       }
       if (x == kNone || iw < 0) return std::nullopt;
-      for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) {
-        const FaceId s = adj.tris[k];
-        if (apex(S.triangles[s], u, v) != x) continue;
+      for (std::size_t k = edges_.offsets[e]; k < edges_.offsets[e + 1]; ++k) {
+        const FaceId s = edges_.tris[k];
+        if (apex(surface_.triangles[s], u, v) != x) continue;
         if (s == t) return std::nullopt;  // walked all the way round
         for (const auto& o : options)
           if (o.first == s) return s;
       }
-      cur = T.neighbours[cur][iw];
+      cur = tets_.neighbours[cur][iw];
       w = x;
     }
     return std::nullopt;
   }
 
   Choice choose(FaceId t, int j) const {
-    const std::uint32_t e = adj.tri_edges[t][j];
-    auto [u, v] = adj.edge_ends[e];
+    const std::uint32_t e = edges_.tri_edges[t][j];
+    auto [u, v] = edges_.edge_ends[e];
     if (!traverses(oriented[t], u, v)) std::swap(u, v);  // t runs u -> v, the next runs v -> u
     auto& options = options_;  // reused: choose() runs once per growth step
     options.clear();
-    for (std::size_t k = adj.offsets[e]; k < adj.offsets[e + 1]; ++k) {
-      const FaceId s = adj.tris[k];
+    for (std::size_t k = edges_.offsets[e]; k < edges_.offsets[e + 1]; ++k) {
+      const FaceId s = edges_.tris[k];
       if (s == t || state[s] != kFree) continue;
-      const Triangle ts{v, u, apex(S.triangles[s], u, v)};
+      const Triangle ts{v, u, apex(surface_.triangles[s], u, v)};
       if (cos_angle(t, oriented[t], s, ts) < cos_max || !valid(s, ts, e)) continue;
       options.emplace_back(s, ts);
     }
     if (options.empty()) return {};
     std::size_t best = 0;
-    if (prm.extraction_rule == ExtractionRule::smallest_angle) {
+    if (params_.extraction_rule == ExtractionRule::smallest_angle) {
       for (std::size_t i = 1; i < options.size(); ++i)
         if (cos_angle(t, oriented[t], options[i].first, options[i].second) >
             cos_angle(t, oriented[t], options[best].first, options[best].second))
           best = i;
     } else {
       std::optional<FaceId> walked;
-      if (prm.extraction_rule == ExtractionRule::first_tetrahedron) walked = walk_first_tetrahedron(t, u, v, e, options);
-      const auto length = [&](const Triangle& ts) { return norm(P[ts[2]] - P[u]) + norm(P[ts[2]] - P[v]); };
+      if (params_.extraction_rule == ExtractionRule::first_tetrahedron) walked = walk_first_tetrahedron(t, u, v, e, options);
+      const auto length = [&](const Triangle& ts) { return norm(points_[ts[2]] - points_[u]) + norm(points_[ts[2]] - points_[v]); };
       for (std::size_t i = 0; i < options.size(); ++i) {
         if (walked) {
           if (options[i].first == *walked) best = i;
@@ -226,8 +226,8 @@ class Extractor {
     const PointId x = ts[2];
     if (!used[x]) return true;
     for (int j = 0; j < 3; ++j) {
-      const std::uint32_t e = adj.tri_edges[s][j];
-      const auto [a, b] = adj.edge_ends[e];
+      const std::uint32_t e = edges_.tri_edges[s][j];
+      const auto [a, b] = edges_.edge_ends[e];
       if ((a == x || b == x) && edge_count[e] == 1) return true;
     }
     return false;
@@ -250,7 +250,7 @@ class Extractor {
     }
     comp[s] = c;
     for (int j = 0; j < 3; ++j) {
-      const std::uint32_t e = adj.tri_edges[s][j];
+      const std::uint32_t e = edges_.tri_edges[s][j];
       if (edge_count[e]++ == 0) edge_first[e] = s;
       else comp_parent[find_comp(comp[edge_first[e]])] = find_comp(c);  // two regions meet
       used[ts[j]] = 1;
@@ -272,11 +272,11 @@ class Extractor {
   std::size_t orient_closed_components() {
     std::vector<std::uint8_t> open(comp_parent.size(), 0);
     std::vector<double> volume(comp_parent.size(), 0.0);
-    for (std::size_t e = 0; e < adj.edge_count(); ++e)
+    for (std::size_t e = 0; e < edges_.edge_count(); ++e)
       if (edge_count[e] == 1) open[find_comp(comp[edge_first[e]])] = 1;
     for (const FaceId s : accepted) {
       const Triangle& t = oriented[s];
-      volume[find_comp(comp[s])] += dot(P[t[0]], cross(P[t[1]], P[t[2]]));
+      volume[find_comp(comp[s])] += dot(points_[t[0]], cross(points_[t[1]], points_[t[2]]));
     }
     std::size_t flipped = 0;
     for (std::uint32_t c = 0; c < comp_parent.size(); ++c) flipped += find_comp(c) == c && !open[c] && volume[c] < 0;
@@ -290,7 +290,7 @@ class Extractor {
   // Tries to continue the manifold over edge j of t. A choice whose apex would pinch a
   // used point is deferred unless `allow_pinch`.
   bool extend(FaceId t, int j, bool allow_pinch = false) {
-    if (edge_count[adj.tri_edges[t][j]] != 1) return false;
+    if (edge_count[edges_.tri_edges[t][j]] != 1) return false;
     const Choice c = choose(t, j);
     if (c.face == kNone) return false;
     if (c.deferred && !allow_pinch) {

@@ -344,7 +344,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     }
   }
   if (!denoised) {
-    StageTimer stage(report, StageId::exact);
+    StageTimer stage(report, StageId::input_positions);
     stage.count("vertices", static_cast<double>(restore_input_positions(mesh, stream)));
   } else if (config.denoise.translate_back) {
     translate_back(mesh, stream, report);

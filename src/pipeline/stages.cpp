@@ -50,7 +50,7 @@ constexpr std::array<StageInfo, 24> kStages{{
     {StageId::assemble, "assemble", StageGroup::repair, "the mesh of the used points", always},
     {StageId::replay, "replay", StageGroup::back, "the merge graph replayed backwards (12.1; after decimating)",
      [](const Config& c) { return c.decimate.enabled && c.decimate.replay; }},
-    {StageId::exact, "exact", StageGroup::back,
+    {StageId::input_positions, "input_positions", StageGroup::back,
      "the vertices put back at their input positions, bit for bit (when no point was denoised)", always},
     {StageId::translate_back, "translate_back", StageGroup::back,
      "denoised vertices moved back to their raw positions where no fold follows (7.2)",

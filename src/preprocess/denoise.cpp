@@ -38,7 +38,7 @@ Vec3 normal_denoise(const DiskGrid& g, std::size_t r, std::size_t k) {
   const Vec3 p = g.position(g.record(r));
   const std::vector<std::size_t> nn = g.knn(p, k + 1);
   if (nn.size() < 4) return p;
-  const pre::LocalFrame f = pre::local_frame(g, p, nn);
+  const neighbourhood::LocalFrame f = neighbourhood::local_frame(g, p, nn);
   const Vec3 normal{f.eigenvectors(0, 0), f.eigenvectors(1, 0), f.eigenvectors(2, 0)};
   return p + normal * dot(f.centroid, normal);  // p - ((p - centroid) . n) n, with p at 0
 }
@@ -46,7 +46,7 @@ Vec3 normal_denoise(const DiskGrid& g, std::size_t r, std::size_t k) {
 Vec3 denoised(const DiskGrid& g, std::size_t r, const DenoiseParams& params) {
   switch (params.method) {
     case DenoiseMethod::laplace: return laplace(g, r, params.k);
-    case DenoiseMethod::jet: return pre::fit_jet(g, r, params.k).projected;
+    case DenoiseMethod::jet: return neighbourhood::fit_jet(g, r, params.k).projected;
     default: return normal_denoise(g, r, params.k);
   }
 }
@@ -60,7 +60,7 @@ DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int
   for (int it = 0; it < iterations; ++it) {
     const DiskGrid& from = current ? *current : grid;
     const std::filesystem::path dir = workdir / ("denoise-" + std::to_string(it % 2));
-    DiskGrid next = pre::transform_grid(from, dir, grid_params, threads, (k + 1) * 24 + 512,
+    DiskGrid next = neighbourhood::transform_grid(from, dir, grid_params, threads, (k + 1) * 24 + 512,
                                         [&](std::size_t r) -> std::optional<Vec3> { return step(from, r); });
     current.reset();
     std::error_code ec;
@@ -82,7 +82,7 @@ DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
   DiskGrid result = iterate(
       grid, workdir, max_iterations, grid_params, threads, params.k,
       [&](const DiskGrid& from, std::size_t r) -> std::optional<Vec3> {
-        const pre::JetFit fit = pre::fit_jet(from, r, params.k);
+        const neighbourhood::JetFit fit = neighbourhood::fit_jet(from, r, params.k);
         if (!fit.valid || fit.residual <= params.target_residual) return from.position(from.record(r));
         moved.fetch_add(1, std::memory_order_relaxed);
         return fit.projected;

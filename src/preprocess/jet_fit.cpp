@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 JetFit fit_jet(const DiskGrid& grid, std::size_t r, std::size_t k) {
   JetFit fit;
@@ -47,4 +47,4 @@ JetFit fit_jet(const DiskGrid& grid, std::size_t r, std::size_t k) {
   return fit;
 }
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

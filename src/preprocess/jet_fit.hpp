@@ -6,7 +6,7 @@
 
 #include "crust/grid/disk_grid.hpp"
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 struct JetFit {
   /// RMS distance of the neighbours from the fitted quadric, relative to their mean distance
@@ -23,4 +23,4 @@ struct JetFit {
 /// in the frame of their covariance (w along the smallest-eigenvalue direction).
 JetFit fit_jet(const DiskGrid& grid, std::size_t r, std::size_t k);
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

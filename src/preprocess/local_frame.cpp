@@ -3,7 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 LocalFrame local_frame(const DiskGrid& g, const Vec3& p, const std::vector<std::size_t>& nn) {
   LocalFrame f;
@@ -22,4 +22,4 @@ LocalFrame local_frame(const DiskGrid& g, const Vec3& p, const std::vector<std::
   return f;
 }
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

@@ -9,7 +9,7 @@
 
 #include "crust/grid/disk_grid.hpp"
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 struct LocalFrame {
   Vec3 centroid;                 // of the neighbourhood, relative to the point
@@ -21,4 +21,4 @@ struct LocalFrame {
 /// cancellation far from the origin).
 LocalFrame local_frame(const DiskGrid& g, const Vec3& p, const std::vector<std::size_t>& nn);
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

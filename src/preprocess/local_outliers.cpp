@@ -44,7 +44,7 @@ double local_density_ratio(std::size_t r, const std::vector<std::size_t>& nn, do
 /// eigenvalue of its covariance holds over 5% of the variance (a surface: near 0).
 bool is_volumetric(const DiskGrid& g, std::size_t r, const std::vector<std::size_t>& nn) {
   if (nn.size() < 4) return false;
-  const Eigen::Vector3d ev = pre::local_frame(g, g.position(g.record(r)), nn).eigenvalues;
+  const Eigen::Vector3d ev = neighbourhood::local_frame(g, g.position(g.record(r)), nn).eigenvalues;
   return ev(0) > 0.05 * ev.sum();
 }
 
@@ -53,7 +53,7 @@ bool is_volumetric(const DiskGrid& g, std::size_t r, const std::vector<std::size
 std::pair<double, double> distance_quantiles(const DiskGrid& g, std::size_t k) {
   const std::size_t n = g.size(), stride = std::max<std::size_t>(1, n / kQuantileSamples);
   std::vector<double> d((n + stride - 1) / stride);
-  tbb::parallel_for(std::size_t{0}, d.size(), [&](std::size_t i) { d[i] = pre::mean_neighbour_distance(g, i * stride, k); });
+  tbb::parallel_for(std::size_t{0}, d.size(), [&](std::size_t i) { d[i] = neighbourhood::mean_neighbour_distance(g, i * stride, k); });
   d.erase(std::remove_if(d.begin(), d.end(), [](double v) { return !(v > 0); }), d.end());
   if (d.empty()) return {0.0, 0.0};
   const auto at = [&](std::size_t i) {
@@ -74,7 +74,7 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
   const auto [low, median] = distance_quantiles(grid, params.k);
   scattered = kScatteredDistance * median;
   const double floor = std::min(scattered, params.local_ratio * low);
-  const std::vector<float> bound = pre::cell_distance_bounds(grid, params.k);
+  const std::vector<float> bound = neighbourhood::cell_distance_bounds(grid, params.k);
   std::vector<std::size_t> candidates;
   for (std::size_t r = 0; r < n; ++r)
     if (bound[r] > floor) candidates.push_back(r);
@@ -84,11 +84,11 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
   if (candidates.size() > n / 20) {
     exact.resize(n);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t r) {
-      exact[r] = static_cast<float>(pre::mean_neighbour_distance(grid, r, params.k));
+      exact[r] = static_cast<float>(neighbourhood::mean_neighbour_distance(grid, r, params.k));
     });
   }
   const auto distance = [&](std::size_t s) {
-    return exact.empty() ? pre::mean_neighbour_distance(grid, s, params.k) : static_cast<double>(exact[s]);
+    return exact.empty() ? neighbourhood::mean_neighbour_distance(grid, s, params.k) : static_cast<double>(exact[s]);
   };
   std::vector<char> outlier(n, 0);
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
@@ -117,7 +117,7 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
     const auto now = static_cast<std::size_t>(std::count(outlier.begin(), outlier.end(), 1));
     if (now == 0) break;
     removed += now;
-    DiskGrid next = pre::transform_grid(from, dir / ("round-" + std::to_string(rounds % 2)), grid_params, threads, 0,
+    DiskGrid next = neighbourhood::transform_grid(from, dir / ("round-" + std::to_string(rounds % 2)), grid_params, threads, 0,
                                         [&](std::size_t r) -> std::optional<Vec3> {
                                           if (outlier[r]) return std::nullopt;
                                           return from.position(from.record(r));

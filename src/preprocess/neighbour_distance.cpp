@@ -8,7 +8,7 @@
 
 #include <tbb/parallel_for.h>
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k) {
   const Vec3 q = g.position(g.record(r));
@@ -65,4 +65,4 @@ std::vector<float> cell_distance_bounds(const DiskGrid& g, std::size_t k, std::s
   return bound;
 }
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

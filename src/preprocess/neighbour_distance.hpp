@@ -7,7 +7,7 @@
 
 #include "crust/grid/disk_grid.hpp"
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 /// Mean distance of record r to its k nearest other records.
 double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k);
@@ -18,4 +18,4 @@ double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k);
 /// in parallel.
 std::vector<float> cell_distance_bounds(const DiskGrid& g, std::size_t k, std::size_t cell_sample = 512);
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

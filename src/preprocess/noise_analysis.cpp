@@ -25,10 +25,10 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, std::size_t k, std::size_t max
   const std::size_t n = grid.size();
   const std::size_t stride = std::max<std::size_t>(1, (n + max_samples - 1) / std::max<std::size_t>(1, max_samples));
   const std::size_t samples = (n + stride - 1) / stride;
-  std::vector<pre::JetFit> fits(samples);
-  tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t i) { fits[i] = pre::fit_jet(grid, i * stride, k); });
+  std::vector<neighbourhood::JetFit> fits(samples);
+  tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t i) { fits[i] = neighbourhood::fit_jet(grid, i * stride, k); });
   std::vector<double> residual, spacing;
-  for (const pre::JetFit& f : fits) {
+  for (const neighbourhood::JetFit& f : fits) {
     if (!f.valid) continue;
     residual.push_back(f.residual);
     spacing.push_back(f.spacing);

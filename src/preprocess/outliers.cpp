@@ -26,14 +26,14 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
     if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
       std::optional<DiskGrid> kept = remove_local_outliers(grid, dir, params, grid_params, threads, &out_stats);
       if (kept) return std::move(*kept);
-      return pre::transform_grid(grid, dir, grid_params, threads, 0,
+      return neighbourhood::transform_grid(grid, dir, grid_params, threads, 0,
                                  [&](std::size_t r) -> std::optional<Vec3> { return grid.position(grid.record(r)); });
     }
     if (params.method == OutlierMethod::statistical) {
       // Pass 1: every point's mean neighbour distance (4 bytes per point), its mean and sigma.
       std::vector<float> d(n);
-      pre::visit_grid(grid, grid_params, threads, (params.k + 1) * 24,
-                             [&](std::size_t r) { d[r] = static_cast<float>(pre::mean_neighbour_distance(grid, r, params.k)); });
+      neighbourhood::visit_grid(grid, grid_params, threads, (params.k + 1) * 24,
+                             [&](std::size_t r) { d[r] = static_cast<float>(neighbourhood::mean_neighbour_distance(grid, r, params.k)); });
       // The mean and sigma of the inliers: the outliers' own large distances would inflate
       // sigma and hide the outliers close to the surface, so the statistics are recomputed
       // over the points within the limit until it settles (sigma clipping, 5 rounds at most).
@@ -54,7 +54,7 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
         limit = next;
       }
       out_stats.mean_distance = mean, out_stats.sigma = sigma;
-      return pre::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
+      return neighbourhood::transform_grid(grid, dir, grid_params, threads, 0, [&](std::size_t r) -> std::optional<Vec3> {
         if (d[r] > limit) return ++removed, std::nullopt;
         return grid.position(grid.record(r));
       });
@@ -65,11 +65,11 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
       double sum = 0;
       std::size_t count = 0;
       const std::size_t stride = std::max<std::size_t>(1, n / 20000);
-      for (std::size_t r = 0; r < n; r += stride, ++count) sum += pre::mean_neighbour_distance(grid, r, 1);
+      for (std::size_t r = 0; r < n; r += stride, ++count) sum += neighbourhood::mean_neighbour_distance(grid, r, 1);
       radius = count ? 4 * sum / static_cast<double>(count) : 0;
     }
     out_stats.radius = radius;
-    return pre::transform_grid(grid, dir, grid_params, threads, 64, [&](std::size_t r) -> std::optional<Vec3> {
+    return neighbourhood::transform_grid(grid, dir, grid_params, threads, 64, [&](std::size_t r) -> std::optional<Vec3> {
       const Vec3 q = grid.position(grid.record(r));
       if (grid.radius_search(q, radius).size() < params.min_neighbours + 1) return ++removed, std::nullopt;
       return q;

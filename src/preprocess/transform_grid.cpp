@@ -11,7 +11,7 @@
 #include "grid/level_file.hpp"
 #include "io/positioned_file.hpp"
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 namespace fs = std::filesystem;
 
@@ -61,4 +61,4 @@ void visit_grid(const DiskGrid& grid, const GridParams& params, int threads, std
   });
 }
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

@@ -10,7 +10,7 @@
 
 #include "crust/grid/disk_grid.hpp"
 
-namespace crust::pre {
+namespace crust::neighbourhood {
 
 /// `step(r)`: the new absolute position of record r, or nullopt to drop it; called
 /// concurrently. `bytes_per_point`: what a step needs per point of a brick in flight.
@@ -22,4 +22,4 @@ DiskGrid transform_grid(const DiskGrid& grid, const std::filesystem::path& dir, 
 void visit_grid(const DiskGrid& grid, const GridParams& params, int threads, std::size_t bytes_per_point,
                 const std::function<void(std::size_t r)>& visit);
 
-}  // namespace crust::pre
+}  // namespace crust::neighbourhood

@@ -24,7 +24,7 @@ using detail::P2;
 std::optional<VertexSplitter::Quad> VertexSplitter::quad(std::uint32_t c) const {
   const std::uint32_t o = m_.opposite[c];
   if (o == kNoCorner) return std::nullopt;
-  need(o / 3);
+  require_in_region(o / 3);
   const Quad q{m_.vertex[c], m_.vertex[CornerMesh::next(c)], m_.vertex[CornerMesh::prev(c)], m_.vertex[o]};
   if (q.z == q.w || m_.vertex[CornerMesh::next(o)] != q.y || m_.vertex[CornerMesh::prev(o)] != q.x) return std::nullopt;
   return q;
@@ -57,13 +57,13 @@ void VertexSplitter::flip(std::uint32_t c) {
   const std::uint32_t o1 = CornerMesh::next(o), o2 = CornerMesh::prev(o);
   const std::uint32_t w = m_.vertex[c], x = m_.vertex[c1], y = m_.vertex[c2], z = m_.vertex[o];
   const std::uint32_t A = m_.opposite[c1], C = m_.opposite[o1];
-  put(m_.vertex[c2], z);
-  put(m_.vertex[o2], w);
+  write_undoable(m_.vertex[c2], z);
+  write_undoable(m_.vertex[o2], w);
   link(c, C);
   link(c1, o1);
   link(o, A);
-  if (m_.vertex_corner[x] == o2) put(m_.vertex_corner[x], c1);
-  if (m_.vertex_corner[y] == c2) put(m_.vertex_corner[y], o1);
+  if (m_.vertex_corner[x] == o2) write_undoable(m_.vertex_corner[x], c1);
+  if (m_.vertex_corner[y] == c2) write_undoable(m_.vertex_corner[y], o1);
 }
 
 void VertexSplitter::legalize(std::uint32_t w, const Plane2& plane) {
@@ -112,15 +112,15 @@ bool VertexSplitter::force_flip(std::uint32_t c, const Plane2& plane) {
   return true;
 }
 
-bool VertexSplitter::bad(std::uint32_t t, Vec3* direction) const {
+bool VertexSplitter::folded_over(std::uint32_t t, Vec3* direction) const {
   if (reference_) {
     const Vec3 r = (*reference_)[m_.vertex[3 * t]] + (*reference_)[m_.vertex[3 * t + 1]] + (*reference_)[m_.vertex[3 * t + 2]];
     if (direction) *direction = r;
     return norm(r) > 0 && dot(m_.triangle_normal(t), r) <= 0;
   }
-  need(t);
+  require_in_region(t);
   for (std::uint32_t i = 0; i < 3; ++i) {
-    if (m_.opposite[3 * t + i] != kNoCorner) need(m_.opposite[3 * t + i] / 3);
+    if (m_.opposite[3 * t + i] != kNoCorner) require_in_region(m_.opposite[3 * t + i] / 3);
   }
   return folded(m_, t, direction);
 }
@@ -132,7 +132,7 @@ void VertexSplitter::unfold_all() {
   for (int pass = 0; pass < 8; ++pass) {
     tbb::concurrent_vector<std::uint32_t> found;
     const auto check = [&](std::uint32_t t) {
-      if (!m_.hole(t) && bad(t)) found.push_back(t);
+      if (!m_.hole(t) && folded_over(t)) found.push_back(t);
     };
     if (pass == 0) {
       tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m_.triangles())),
@@ -147,7 +147,7 @@ void VertexSplitter::unfold_all() {
     bool any = false;
     for (const std::uint32_t t : folds) {
       Vec3 around;
-      if (!bad(t, &around)) continue;
+      if (!folded_over(t, &around)) continue;
       Plane2 plane;
       plane.n = normalized(around);
       bool fixed = false;
@@ -186,10 +186,10 @@ int VertexSplitter::folds_near(std::uint32_t c) {
   int folds = 0;
   for (int i = 0; i < (pair[0] == pair[1] ? 1 : 2); ++i) {
     const std::uint32_t t = pair[i];
-    folds += bad(t) ? 1 : 0;
+    folds += folded_over(t) ? 1 : 0;
     for (std::uint32_t k = 3 * t; k < 3 * t + 3; ++k) {
       const std::uint32_t n = m_.opposite[k];
-      if (n != kNoCorner && n / 3 != pair[0] && n / 3 != pair[1]) folds += bad(n / 3) ? 1 : 0;
+      if (n != kNoCorner && n / 3 != pair[0] && n / 3 != pair[1]) folds += folded_over(n / 3) ? 1 : 0;
     }
   }
   return folds;

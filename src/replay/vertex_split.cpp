@@ -70,18 +70,18 @@ void VertexSplitter::star(std::uint32_t v, std::vector<std::uint32_t>& out) cons
   out.clear();
   const std::uint32_t start = m_.vertex_corner[v];
   if (start == kNoCorner) return;
-  need(start / 3);
+  require_in_region(start / 3);
   for (std::uint32_t c = start; out.size() < 4096;) {
     out.push_back(c);
     c = m_.swing(c);  // reads the links of a checked triangle only
     if (c == kNoCorner) break;
     if (c == start) return;
-    need(c / 3);
+    require_in_region(c / 3);
   }
   // Open fan: prepend the corners the other way round.
   std::size_t back = 0;
   for (std::uint32_t c = m_.swing_back(start); c != kNoCorner && c != start && out.size() < 8192; c = m_.swing_back(c)) {
-    need(c / 3);
+    require_in_region(c / 3);
     out.push_back(c);
     ++back;
   }
@@ -125,11 +125,11 @@ void VertexSplitter::split_unconfined(std::uint32_t v, std::uint32_t node_a, std
       ++stats_.swapped_children;
     }
   }
-  put(m_.node[v], node_a);
+  write_undoable(m_.node[v], node_a);
   const Plane2 plane = tangent_plane(v);
   const Vec3 pb = node_pos(node_b);
   const Location at = locate(v, plane, pb);
-  put(m_.node[w], node_b);
+  write_undoable(m_.node[w], node_b);
   if (!at.boundary) {
     split_triangle(at.corner, w, t);
   } else {
@@ -181,7 +181,7 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
   }
   const std::uint32_t start = t;
   for (int step = 0; step < 64; ++step) {
-    need(t);
+    require_in_region(t);
     const std::uint32_t c = 3 * t;
     if (orient(P(c), P(c + 1), P(c + 2)) <= 0 || dot(m_.triangle_normal(t), plane.n) <= 0) {
       ++stats_.walk_blocked;
@@ -204,7 +204,7 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
   Location grow{kNoCorner, true};
   for (std::size_t i = 0; i < queue.size() && i < 512; ++i) {
     const std::uint32_t tc = 3 * queue[i];
-    need(queue[i]);
+    require_in_region(queue[i]);
     for (std::uint32_t k = tc; k < tc + 3; ++k) {
       const std::uint32_t o = m_.opposite[k];
       if (o != kNoCorner && std::find(seen.begin(), seen.end(), o / 3) == seen.end()) {
@@ -234,11 +234,11 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
 /// e; returns its corner at w.
 std::uint32_t VertexSplitter::grow_triangle(std::uint32_t e, std::uint32_t w, std::uint32_t t) {
   const std::uint32_t n = 3 * t;
-  put(m_.vertex[n], m_.vertex[CornerMesh::prev(e)]);
-  put(m_.vertex[n + 1], m_.vertex[CornerMesh::next(e)]);
-  put(m_.vertex[n + 2], w);
+  write_undoable(m_.vertex[n], m_.vertex[CornerMesh::prev(e)]);
+  write_undoable(m_.vertex[n + 1], m_.vertex[CornerMesh::next(e)]);
+  write_undoable(m_.vertex[n + 2], w);
   link(n + 2, e);
-  put(m_.vertex_corner[w], n + 2);
+  write_undoable(m_.vertex_corner[w], n + 2);
   ++stats_.boundary_growths;
   return n + 2;
 }
@@ -253,15 +253,15 @@ void VertexSplitter::split_triangle(std::uint32_t c0, std::uint32_t w, std::uint
   const std::uint32_t a = 3 * t;  // triangle (x, y, w)
   const std::uint32_t b = a + 3;  // triangle (y, v, w)
   const std::uint32_t corners[6] = {x, y, w, y, v, w};
-  for (std::uint32_t k = 0; k < 6; ++k) put(m_.vertex[a + k], corners[k]);
-  put(m_.vertex[c[2]], w);  // the reused triangle: (v, x, w)
+  for (std::uint32_t k = 0; k < 6; ++k) write_undoable(m_.vertex[a + k], corners[k]);
+  write_undoable(m_.vertex[c[2]], w);  // the reused triangle: (v, x, w)
   link(c[0], a + 1);        // edge (x, w)
   link(c[1], b + 0);        // edge (w, v)
   link(a + 0, b + 1);       // edge (y, w)
   link(a + 2, e0);          // edge (x, y)
   link(b + 2, e1);          // edge (y, v)
-  if (m_.vertex_corner[y] == c[2]) put(m_.vertex_corner[y], a + 1);
-  put(m_.vertex_corner[w], c[2]);
+  if (m_.vertex_corner[y] == c[2]) write_undoable(m_.vertex_corner[y], a + 1);
+  write_undoable(m_.vertex_corner[w], c[2]);
 }
 
 bool VertexSplitter::has_edge(std::uint32_t a, std::uint32_t b) {

@@ -69,20 +69,20 @@ class VertexSplitter {
 
   void split_unconfined(std::uint32_t v, std::uint32_t node_a, std::uint32_t node_b, std::uint32_t w, std::uint32_t t);
   /// Checks that triangle t lies in the region (throws Outside otherwise).
-  void need(std::uint32_t t) const {
+  void require_in_region(std::uint32_t t) const {
     if (region_ && !(region_->holds(m_.vertex[3 * t]) && region_->holds(m_.vertex[3 * t + 1]) &&
                      region_->holds(m_.vertex[3 * t + 2]))) {
       throw Outside{};
     }
   }
   /// Writes a slot of the corner table, logged for undoing while confined.
-  void put(std::uint32_t& slot, std::uint32_t value) {
+  void write_undoable(std::uint32_t& slot, std::uint32_t value) {
     if (region_) undo_.emplace_back(&slot, slot);
     slot = value;
   }
   void link(std::uint32_t c, std::uint32_t o) {
-    put(m_.opposite[c], o);
-    if (o != kNoCorner) put(m_.opposite[o], c);
+    write_undoable(m_.opposite[c], o);
+    if (o != kNoCorner) write_undoable(m_.opposite[o], c);
   }
   void star(std::uint32_t v, std::vector<std::uint32_t>& out) const;
   Plane2 tangent_plane(std::uint32_t v);
@@ -100,7 +100,7 @@ class VertexSplitter {
   bool flip_if_fewer_folds(std::uint32_t c);
   bool has_edge(std::uint32_t a, std::uint32_t b);
   /// Folded: against the neighbours, or with reference vertex normals, against those.
-  bool bad(std::uint32_t t, Vec3* direction = nullptr) const;
+  bool folded_over(std::uint32_t t, Vec3* direction = nullptr) const;
 
   CornerMesh& m_;
   const std::vector<Vec3>* reference_;
