@@ -1,0 +1,45 @@
+// Internal to the pipeline: the stages of a run that are the pipeline's own (see stages.hpp
+// for the list; pipeline.cpp runs them).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+
+#include "crust/grid/disk_grid.hpp"
+#include "crust/io/mesh_io.hpp"
+#include "crust/io/point_stream.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/pipeline/report.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+/// Peak private bytes per point of the in-memory stages (Delaunay, CRUST core, repair),
+/// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS),
+/// with a margin.
+inline constexpr double kCoreBytesPerPoint = 1000;
+
+/// Stage grid: the input streamed into the disk-backed grid in `workdir`.
+DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config, Report& report);
+
+/// Stage load: the grid's records as points in memory for the in-memory stages.
+PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Config& config, Report& report);
+
+/// Stage knn: every point's k nearest neighbours through the grid, brick by brick.
+void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report& report);
+
+/// How many points the in-memory stages may take: decimate.target_points, or what the memory
+/// budget allows at kCoreBytesPerPoint.
+std::uint64_t decimation_target(const Config& config);
+
+/// Stage translate_back (7.2.2): every vertex back to its raw input point where no fold follows.
+void translate_back(Mesh& mesh, PointStream& stream, Report& report);
+
+/// Stage write: the mesh into its output's temporary (moved out unless `keep_mesh`).
+void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report);
+
+/// Stage inspect: crust inspect's figures of the result, with the exact input points.
+void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report);
+
+}  // namespace crust
