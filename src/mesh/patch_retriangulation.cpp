@@ -31,7 +31,7 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 
 std::uint64_t half_edge(PointId a, PointId b) { return (std::uint64_t{a} << 32) | b; }
 
-bool contains(const Triangle& t, PointId v) { return t[0] == v || t[1] == v || t[2] == v; }
+using detail::has_vertex;
 
 bool has_half_edge(const Triangle& t, PointId a, PointId b) {
   for (int k = 0; k < 3; ++k) {
@@ -44,7 +44,7 @@ bool has_half_edge(const Triangle& t, PointId a, PointId b) {
 bool edge_outside_patch(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
                         const std::vector<FaceId>& patch, PointId a, PointId b) {
   for (const FaceId g : vt.of(a)) {
-    if (!std::binary_search(patch.begin(), patch.end(), g) && contains(triangles[g], b)) return true;
+    if (!std::binary_search(patch.begin(), patch.end(), g) && has_vertex(triangles[g], b)) return true;
   }
   return false;
 }
@@ -239,7 +239,7 @@ std::size_t folds_among(const std::vector<Vec3>& points, const std::vector<Trian
 bool edge_exists(const std::vector<Triangle>& triangles, const VertexTriangles& vt, const std::vector<FaceId>& patch,
                  PointId a, PointId b) {
   for (const FaceId g : patch) {
-    if (contains(triangles[g], a) && contains(triangles[g], b)) return true;
+    if (has_vertex(triangles[g], a) && has_vertex(triangles[g], b)) return true;
   }
   return edge_outside_patch(triangles, vt, patch, a, b);
 }

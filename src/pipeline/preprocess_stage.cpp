@@ -31,18 +31,19 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
                                      Report& report) {
   NoiseAnalysis before;
+  bool noisy = false;
   {
     StageTimer stage(report, StageId::analyse);
     before = analyse_noise(grid, params.k);
+    noisy = is_noisy(before, params);
     record(stage, before);
-    stage.count("noisy", is_noisy(before, params) ? 1 : 0);
+    stage.count("noisy", noisy ? 1 : 0);
     spdlog::info("analyse: median jet residual {:.3f} of the spacing (90th percentile {:.3f}) over {} sampled "
                  "points, {} denoise.noisy_residual = {}: {}",
-                 before.median_residual, before.p90_residual, before.sampled,
-                 is_noisy(before, params) ? "above" : "not above", params.noisy_residual,
-                 is_noisy(before, params) ? "jet denoising" : "clean, no point is moved");
+                 before.median_residual, before.p90_residual, before.sampled, noisy ? "above" : "not above",
+                 params.noisy_residual, noisy ? "jet denoising" : "clean, no point is moved");
   }
-  if (!is_noisy(before, params)) return std::nullopt;
+  if (!noisy) return std::nullopt;
   StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
   DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats);

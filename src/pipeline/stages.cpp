@@ -63,10 +63,7 @@ constexpr std::array<StageInfo, 24> kStages{{
 
 std::span<const StageInfo> stages() { return kStages; }
 
-const StageInfo& stage_info(StageId id) {
-  const StageInfo& s = kStages[static_cast<std::size_t>(id)];
-  return s;
-}
+const StageInfo& stage_info(StageId id) { return kStages[static_cast<std::size_t>(id)]; }
 
 std::string_view group_name(StageGroup group) {
   switch (group) {

@@ -25,6 +25,7 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
   DiskGrid out = [&] {
     if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
       std::optional<DiskGrid> kept = remove_local_outliers(grid, dir, params, grid_params, threads, &out_stats);
+      removed = out_stats.removed;
       if (kept) return std::move(*kept);
       return neighbourhood::transform_grid(grid, dir, grid_params, threads, 0,
                                  [&](std::size_t r) -> std::optional<Vec3> { return grid.position(grid.record(r)); });
@@ -75,8 +76,7 @@ DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
       return q;
     });
   }();
-  if (!out_stats.local_ratio) out_stats.removed = removed.load();  // the local method counted its own
-  out_stats.points_before = n, out_stats.points = out.size();
+  out_stats.points_before = n, out_stats.removed = removed.load(), out_stats.points = out.size();
   spdlog::info("outliers: removed {} of {} points", out_stats.removed, n);
   return out;
 }

@@ -1,6 +1,8 @@
 // Hole filling's sampling-gap test: a patch is kept only where the points say there is surface.
 #include "repair/gap_support.hpp"
 
+#include "repair/hole_limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -69,6 +71,13 @@ bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle
       if (!lookup.any_within(x, radius)) return false;
   }
   return true;
+}
+
+bool gap_patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
+                         const VertexTriangles& vt, const std::vector<PointId>& loop, double support,
+                         std::optional<PointLookup>& lookup) {
+  if (!lookup) lookup.emplace(points, 2 * typical_edge_length(points, triangles));
+  return patch_supported(points, triangles, first, *lookup, support * local_edge_length(points, triangles, vt, loop));
 }
 
 }  // namespace crust::detail

@@ -3,8 +3,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "crust/mesh/vertex_triangles.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust::detail {
@@ -32,5 +34,13 @@ double typical_edge_length(const std::vector<Vec3>& points, const std::vector<Tr
 /// them), not a cap over a region nobody scanned.
 bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
                      const PointLookup& lookup, double radius);
+
+/// The sampling-gap test of a patch over `loop` (its triangles from `first` on): patch_supported
+/// within `support` times the loop's local edge length (hole_limits.hpp; `vt` are the rows of
+/// the triangles before the patch). `lookup` is built on first use, over `points` with cells
+/// of twice the typical edge length, and kept for the next patch.
+bool gap_patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
+                         const VertexTriangles& vt, const std::vector<PointId>& loop, double support,
+                         std::optional<PointLookup>& lookup);
 
 }  // namespace crust::detail

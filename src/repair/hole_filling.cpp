@@ -7,15 +7,12 @@
 // every edge ends with at most two triangles.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <optional>
 #include <string>
 
 #include "crust/repair/hole_filling.hpp"
 #include "mesh/patch_retriangulation.hpp"
-#include "mesh/union_find.hpp"
 #include "repair/gap_support.hpp"
 #include "repair/hole_limits.hpp"
 #include "repair/peel_and_patch.hpp"
@@ -241,12 +238,11 @@ struct GapRule {
 // Closes a sampling-gap candidate by ear cutting and keeps the patch when it lies over points;
 // otherwise takes it back (the loop is then a boundary like any other, until the peeling pass).
 bool fill_gap(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, const VertexTriangles& vt,
-              detail::EdgeIndex& edges, const detail::TracedLoop& loop, EarEvaluation evaluation,
-              const detail::PointLookup& lookup, double support) {
-  const double radius = support * detail::local_edge_length(points, triangles, vt, loop.vertices);
+              detail::EdgeIndex& edges, const detail::TracedLoop& loop, EarEvaluation evaluation, double support,
+              std::optional<detail::PointLookup>& lookup) {
   const std::size_t first = triangles.size();
   if (detail::EarCutter(points, triangles, edges, loop, detail::hole_rules(evaluation)).run().closed &&
-      detail::patch_supported(points, triangles, first, lookup, radius))
+      detail::gap_patch_supported(points, triangles, first, vt, loop.vertices, support, lookup))
     return true;
   take_back(triangles, edges, first);
   return false;
@@ -272,9 +268,8 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     const bool hole =
         detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), improve_boundaries);
     if (!hole && improve_boundaries && loop.vertices.size() <= limits.gap_of(loop.vertices[0])) {
-      if (!lookup) lookup.emplace(points, 2 * detail::typical_edge_length(points, triangles));
       const std::size_t before = triangles.size();
-      if (fill_gap(points, triangles, vt, edges, loop, evaluation, *lookup, gaps.support)) {
+      if (fill_gap(points, triangles, vt, edges, loop, evaluation, gaps.support, lookup)) {
         stats.triangles_added += triangles.size() - before;
         ++stats.filled;
         ++stats.gaps_filled;
@@ -294,7 +289,7 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, closed_fraction, stats);
   if (improve_boundaries)
     detail::close_by_peeling(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
-                             stats);
+                             lookup, stats);
   return stats;
 }
 

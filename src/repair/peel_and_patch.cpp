@@ -8,7 +8,6 @@
 #include "crust/mesh/vertex_triangles.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
-#include "repair/gap_support.hpp"
 #include "repair/hole_limits.hpp"
 #include "repair/polyline_patch.hpp"
 #include "repair/remove_marked.hpp"
@@ -39,8 +38,8 @@ bool peelable(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
 }  // namespace
 
 void close_by_peeling(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                      std::vector<Triangle>& triangles, const PeelRules& rules, HoleFillingStats& stats) {
-  std::optional<PointLookup> lookup;
+                      std::vector<Triangle>& triangles, const PeelRules& rules, std::optional<PointLookup>& lookup,
+                      HoleFillingStats& stats) {
   for (int round = 0; round < kPeelRounds; ++round) {
     const VertexTriangles vt = vertex_triangles(triangles, points.size());
     HoleLimits limits(triangles, points.size(), rules.max_edges, rules.closed_fraction, rules.gap_fraction);
@@ -61,13 +60,9 @@ void close_by_peeling(const std::vector<Vec3>& points, const std::vector<Vec3>& 
       if (!patch.triangles.empty()) {
         const std::size_t first = triangles.size();
         triangles.insert(triangles.end(), patch.triangles.begin(), patch.triangles.end());
-        if (gap) {
-          if (!lookup) lookup.emplace(points, 2 * typical_edge_length(points, triangles));
-          const double radius = rules.gap_support * local_edge_length(points, triangles, vt, loop.vertices);
-          if (!patch_supported(points, triangles, first, *lookup, radius)) {
-            triangles.resize(first);
-            continue;
-          }
+        if (gap && !gap_patch_supported(points, triangles, first, vt, loop.vertices, rules.gap_support, lookup)) {
+          triangles.resize(first);
+          continue;
         }
         for (const Triangle& t : patch.triangles) edges.add_triangle(t);
         stats.triangles_added += patch.triangles.size();

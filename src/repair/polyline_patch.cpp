@@ -62,15 +62,14 @@ PolylinePatch polyline_patch(const std::vector<Vec3>& points, const std::vector<
     patch.push_back({v[static_cast<std::size_t>(t.first)], v[static_cast<std::size_t>(t.second)],
                      v[static_cast<std::size_t>(t.third)]});
   // Orientation: loop edge 0 (v0 -> v1) must appear in that direction, as in the ear cutting.
+  const auto has_directed = [](const Triangle& t, PointId a, PointId b) {
+    return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
+  };
+  if (std::none_of(patch.begin(), patch.end(), [&](const Triangle& t) { return has_directed(t, v[0], v[1]); }))
+    for (Triangle& t : patch) std::swap(t[1], t[2]);
   std::unordered_map<std::uint64_t, std::size_t> by_edge;
   for (std::size_t i = 0; i < patch.size(); ++i)
     for (int k = 0; k < 3; ++k) by_edge.emplace(directed(patch[i][k], patch[i][(k + 1) % 3]), i);
-  if (!by_edge.contains(directed(v[0], v[1]))) {
-    for (Triangle& t : patch) std::swap(t[1], t[2]);
-    by_edge.clear();
-    for (std::size_t i = 0; i < patch.size(); ++i)
-      for (int k = 0; k < 3; ++k) by_edge.emplace(directed(patch[i][k], patch[i][(k + 1) % 3]), i);
-  }
   // Every loop edge once in the loop's direction, against a neighbour it does not fold onto.
   PolylinePatch folds;
   double worst = 0;
