@@ -38,11 +38,11 @@ Bounds vertex_bounds(const CornerMesh& m) {
 }
 
 /// Vertices by Morton code, holes (node kNoNode) left out: `new_vertex` maps the old numbers
-/// (kNoNode for holes). Returns each new vertex's cell level against its predecessor.
+/// (kNoVertex for holes). Returns each new vertex's cell level against its predecessor.
 std::vector<std::uint8_t> reorder_vertices(CornerMesh& m, std::size_t vertex_capacity,
                                            std::vector<std::uint32_t>& new_vertex) {
   const auto nv = static_cast<std::uint32_t>(m.vertices());
-  new_vertex.assign(nv, kNoNode);
+  new_vertex.assign(nv, kNoVertex);
   std::vector<std::uint8_t> cell_level;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> key;
   key.reserve(nv);
@@ -59,7 +59,7 @@ std::vector<std::uint8_t> reorder_vertices(CornerMesh& m, std::size_t vertex_cap
     cell_level[i] = x == 0 ? 0 : static_cast<std::uint8_t>((63 - std::countl_zero(x)) / 3 + 1);
   });
   std::vector<Float3> position;
-  std::vector<std::uint32_t> node;
+  std::vector<CompactNodeId> node;
   node.reserve(std::max<std::size_t>(vertex_capacity, live));
   node.resize(live);
   if (!m.nodes) position.resize(live);
@@ -171,7 +171,7 @@ CornerMesh build_corner_mesh(const Mesh& mesh) {
   m.opposite.assign(3 * nt, kNoCorner);
   m.vertex_corner.assign(mesh.vertices.size(), kNoCorner);
   m.position.resize(mesh.vertices.size());
-  m.node.assign(mesh.vertices.size(), 0);
+  m.node.assign(mesh.vertices.size(), CompactNodeId{0});
   Bounds b;  // float32 relative to the centre, whatever the mesh's origin
   for (const Vec3& p : mesh.vertices) b.extend(p);
   const Vec3 centre = b.empty() ? Vec3{} : b.centre();

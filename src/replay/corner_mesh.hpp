@@ -16,9 +16,19 @@
 
 namespace crust::replay {
 
+/// A merge graph node as the corner table keeps it: the NodeId narrowed to 32 bits (checked
+/// once, where the table is filled), a type of its own so that a node is never taken for a
+/// vertex number.
+using CompactNodeId = StrongId<struct CompactNodeTag, std::uint32_t>;
+
 inline constexpr std::uint32_t kNoCorner = 0xffffffffu;
-inline constexpr std::uint32_t kNoVertex = 0xffffffffu;  // a hole in the triangle slots
-inline constexpr std::uint32_t kNoNode = 0xffffffffu;    // a hole in the vertex slots
+inline constexpr std::uint32_t kNoVertex = 0xffffffffu;       // a hole in the triangle slots
+inline constexpr CompactNodeId kNoNode{0xffffffffu};         // a hole in the vertex slots
+
+/// The compact id of `node`, or kNoNode when it does not fit 32 bits.
+inline CompactNodeId compact(NodeId node) {
+  return node.value < kNoNode.value ? CompactNodeId{static_cast<std::uint32_t>(node.value)} : kNoNode;
+}
 
 struct Float3 {
   float x, y, z;
@@ -27,7 +37,7 @@ struct Float3 {
 struct CornerMesh {
   std::vector<Float3> position;            // per vertex, unless `nodes` is set
   const GraphNode* nodes = nullptr;        // else the position of vertex v is nodes[node[v]]
-  std::vector<std::uint32_t> node;         // per vertex: the merge graph node it stands for
+  std::vector<CompactNodeId> node;         // per vertex: the merge graph node it stands for
   std::vector<std::uint32_t> vertex_corner;  // per vertex: one of its corners
   std::vector<std::uint32_t> vertex;       // per corner
   std::vector<std::uint32_t> opposite;     // per corner
@@ -39,7 +49,7 @@ struct CornerMesh {
   bool hole(std::uint32_t t) const { return vertex[3 * t] == kNoVertex; }
   Vec3 pos(std::uint32_t v) const {
     if (nodes) {
-      const GraphNode& g = nodes[node[v]];
+      const GraphNode& g = nodes[node[v].value];
       return {g.x, g.y, g.z};
     }
     return {position[v].x, position[v].y, position[v].z};

@@ -61,13 +61,13 @@ class IterationReplay {
 
  private:
   const Merge* merge_of(std::uint32_t v) const {
-    const std::uint64_t k = std::uint64_t{m_.node[v]} - first_;  // wraps for earlier nodes
+    const std::uint64_t k = std::uint64_t{m_.node[v].value} - first_;  // wraps for earlier nodes
     return k < merges_.size() ? &merges_[k] : nullptr;
   }
   bool split(VertexSplitter& s, const PendingSplit& p, const Region* region) {
     const Merge& mg = *merge_of(p.v);
-    return s.split(p.v, static_cast<std::uint32_t>(mg.a), static_cast<std::uint32_t>(mg.b), n_ + p.rank,
-                   t0_ + 2 * p.rank, region);
+    return s.split(p.v, replay::compact(NodeId{mg.a}), replay::compact(NodeId{mg.b}), n_ + p.rank, t0_ + 2 * p.rank,
+                   region);
   }
   /// Counts the splits per cell (rank_ at every cell start) and makes room for them: one new
   /// vertex and two triangle slots per split, holes until used.
@@ -154,7 +154,7 @@ class IterationReplay {
 Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leaves) {
   m.opposite = {};
   m.vertex_corner = {};
-  std::vector<std::uint32_t> new_vertex(m.vertices(), kNoNode);
+  std::vector<std::uint32_t> new_vertex(m.vertices(), kNoVertex);
   std::uint32_t live = 0;
   for (std::uint32_t v = 0; v < m.vertices(); ++v) {
     if (m.node[v] != kNoNode) new_vertex[v] = live++;
@@ -164,9 +164,10 @@ Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leave
   out.vertices.resize(live);
   out.vertex_input_index.resize(live);
   tbb::parallel_for(std::uint32_t{0}, static_cast<std::uint32_t>(m.vertices()), [&](std::uint32_t v) {
-    if (new_vertex[v] == kNoNode) return;
+    if (new_vertex[v] == kNoVertex) return;
     out.vertices[new_vertex[v]] = m.pos(v);
-    out.vertex_input_index[new_vertex[v]] = m.node[v] < leaves ? grid.record(m.node[v]).index : kNoInputIndex;
+    const std::uint64_t node = m.node[v].value;
+    out.vertex_input_index[new_vertex[v]] = node < leaves ? grid.record(node).index : kNoInputIndex;
   });
   m.node = {};
   out.triangles.reserve(m.triangles());
@@ -185,7 +186,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   const MergeGraphReader graph(decimation.merges);
   const io::MappedFile node_map(decimation.nodes);
   const std::uint64_t node_count = node_map.size() / sizeof(GraphNode);
-  if (node_count >= kNoNode) throw resource_error(decimation.nodes.string() + ": too many merge graph nodes for the replay");
+  if (node_count >= kNoNode.value) throw resource_error(decimation.nodes.string() + ": too many merge graph nodes for the replay");
   const std::uint64_t leaves = decimation.leaves;
   if (leaves >= kNoCorner / 6) throw resource_error(decimation.nodes.string() + ": too many points for the replay's 32-bit corner table");
 
@@ -198,13 +199,13 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
     const std::uint64_t point = reduced.vertex_input_index[v];  // the reduced point it is
     if (point >= decimation.reduced_nodes.size() || decimation.reduced_nodes[point].value >= node_count)
       throw resource_error(decimation.nodes.string() + ": a reduced vertex has no merge graph node");
-    m.node[v] = static_cast<std::uint32_t>(decimation.reduced_nodes[point].value);  // < node_count < kNoNode
+    m.node[v] = replay::compact(decimation.reduced_nodes[point]);  // < node_count < kNoNode
   }
   SplitStats stats;
   std::uint64_t retried = 0, sequential = 0;
   std::size_t peak_bytes = 0;
   const auto table_bytes = [&] {
-    return m.node.capacity() * 4 + m.vertex_corner.capacity() * 4 + m.vertex.capacity() * 4 + m.opposite.capacity() * 4;
+    return m.node.capacity() * sizeof(replay::CompactNodeId) + m.vertex_corner.capacity() * 4 + m.vertex.capacity() * 4 + m.opposite.capacity() * 4;
   };
   for (std::size_t it = graph.iterations(); it-- > 0;) {
     const std::vector<Merge> merges = graph.read(it);

@@ -43,7 +43,7 @@ std::uint64_t count_fold_overs(const CornerMesh& m) {
       std::plus<>());
 }
 
-bool VertexSplitter::split(std::uint32_t v, std::uint32_t node_a, std::uint32_t node_b, std::uint32_t w,
+bool VertexSplitter::split(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w,
                            std::uint32_t t, const Region* region) {
   if (!region) {
     split_unconfined(v, node_a, node_b, w, t);
@@ -112,11 +112,14 @@ int VertexSplitter::inversions_if_moved(const Plane2& plane, const Vec3& p) cons
   return bad;
 }
 
-void VertexSplitter::split_unconfined(std::uint32_t v, std::uint32_t node_a, std::uint32_t node_b, std::uint32_t w,
+void VertexSplitter::split_unconfined(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w,
                                       std::uint32_t t) {
   // One child takes over the vertex (and its position): a, unless moving v to a would fold
   // its star and moving it to b would not. The other is inserted where it falls.
-  const auto node_pos = [&](std::uint32_t n) { return Vec3{m_.nodes[n].x, m_.nodes[n].y, m_.nodes[n].z}; };
+  const auto node_pos = [&](CompactNodeId n) {
+    const GraphNode& g = m_.nodes[n.value];
+    return Vec3{g.x, g.y, g.z};
+  };
   {
     const Plane2 before = tangent_plane(v);
     if (star_.empty()) return;  // not in the mesh: its children are missing leaves

@@ -46,7 +46,7 @@ class VertexSplitter {
   /// boundary edge it falls in, using the triangle slots t and t + 1 (preassigned holes).
   /// Positions are those of the nodes (m.nodes). Within `region` (null: no limit): returns
   /// false, with the mesh unchanged, when the split would reach outside it.
-  bool split(std::uint32_t v, std::uint32_t node_a, std::uint32_t node_b, std::uint32_t w, std::uint32_t t,
+  bool split(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w, std::uint32_t t,
              const Region* region = nullptr);
   /// Unfolds every triangle that faces against its neighbours (sequential, whole mesh).
   void unfold_all();
@@ -67,7 +67,7 @@ class VertexSplitter {
   };
   struct Outside {};  // thrown when a confined split reaches outside its region
 
-  void split_unconfined(std::uint32_t v, std::uint32_t node_a, std::uint32_t node_b, std::uint32_t w, std::uint32_t t);
+  void split_unconfined(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w, std::uint32_t t);
   /// Checks that triangle t lies in the region (throws Outside otherwise).
   void require_in_region(std::uint32_t t) const {
     if (region_ && !(region_->holds(m_.vertex[3 * t]) && region_->holds(m_.vertex[3 * t + 1]) &&
@@ -80,6 +80,7 @@ class VertexSplitter {
     if (region_) undo_.emplace_back(&slot, slot);
     slot = value;
   }
+  void write_undoable(CompactNodeId& slot, CompactNodeId value) { write_undoable(slot.value, value.value); }
   void link(std::uint32_t c, std::uint32_t o) {
     write_undoable(m_.opposite[c], o);
     if (o != kNoCorner) write_undoable(m_.opposite[o], c);
