@@ -104,17 +104,6 @@ std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, con
   return patch;
 }
 
-namespace {
-
-/// A patch's outer loop (in order), its inner vertices (sorted; their stars lie in the patch)
-/// and the loop's successor map.
-struct PatchOutline {
-  std::vector<PointId> loop;
-  std::vector<PointId> inner;
-  std::unordered_map<PointId, PointId> outer_next;
-};
-
-/// Nothing when the patch is not a disc bounded by one loop that touches itself nowhere.
 std::optional<PatchOutline> patch_outline(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
                                           const std::vector<FaceId>& patch) {
   const auto in_patch = [&](FaceId f) { return std::binary_search(patch.begin(), patch.end(), f); };
@@ -157,7 +146,6 @@ std::optional<PatchOutline> patch_outline(const std::vector<Triangle>& triangles
   return PatchOutline{std::move(loop), std::move(inner), std::move(outer_next)};
 }
 
-}  // namespace
 
 std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>& points,
                                                          const std::vector<Triangle>& triangles,
@@ -186,6 +174,7 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
   std::vector<Cdt::Vertex_handle> handles;
   for (const PointId v : loop) {
     handles.push_back(cdt.insert(project(v)));
+    if (handles.back()->info().id != kSteiner) return std::nullopt;  // two loop vertices on one point
     handles.back()->info().id = v;
   }
   for (std::size_t i = 0; i < handles.size(); ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
@@ -214,6 +203,10 @@ std::optional<std::vector<Triangle>> retriangulate_patch(const std::vector<Vec3>
     }
   }
   return out;
+}
+
+int orientation(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
+  return static_cast<int>(CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1])));
 }
 
 namespace {

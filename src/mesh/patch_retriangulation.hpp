@@ -5,7 +5,10 @@
 // loop: a triangulation with every vertex kept and every triangle facing the plane's normal.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "crust/util/types.hpp"
@@ -22,6 +25,21 @@ std::vector<FaceId> grow_patch(const std::vector<Triangle>& triangles, const Ver
 /// with t), sorted.
 std::vector<FaceId> triangles_around(const std::vector<Triangle>& triangles, const VertexTriangles& vt, FaceId t,
                                      int rings);
+
+/// A patch's outer loop (in order: the patch lies on its left), its inner vertices (sorted;
+/// their stars lie in the patch) and the loop's successor map.
+struct PatchOutline {
+  std::vector<PointId> loop;
+  std::vector<PointId> inner;
+  std::unordered_map<PointId, PointId> outer_next;
+};
+/// Nothing when the patch is not a disc bounded by one loop that touches itself nowhere (holes
+/// of the mesh inside it are allowed).
+std::optional<PatchOutline> patch_outline(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
+                                          const std::vector<FaceId>& patch);
+
+/// 1 when a, b, c turn counter-clockwise, -1 clockwise, 0 on a line (exact predicate).
+int orientation(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c);
 
 /// The new triangles of `patch` (indices into `triangles`, a consistently oriented mesh with
 /// its vertex rows `vt`), or nothing when the patch cannot be re-triangulated in the plane

@@ -18,6 +18,7 @@ void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats&
   stage.count(p + "filled", static_cast<double>(h.filled));
   stage.count(p + "partly_filled", static_cast<double>(h.partly_filled));
   stage.count(p + "patch_filled", static_cast<double>(h.patch_filled));
+  stage.count(p + "embedding_filled", static_cast<double>(h.embedding_filled));
   stage.count(p + "left_open", static_cast<double>(h.left_open));
   stage.count(p + "gaps_filled", static_cast<double>(h.gaps_filled));
   stage.count(p + "gaps_unsupported", static_cast<double>(h.gaps_unsupported));

@@ -12,9 +12,9 @@
 #include <string>
 
 #include "crust/repair/hole_filling.hpp"
-#include "mesh/patch_retriangulation.hpp"
 #include "repair/gap_support.hpp"
 #include "repair/hole_limits.hpp"
+#include "repair/patch_closing.hpp"
 #include "repair/peel_and_patch.hpp"
 #include "repair/boundary_loops.hpp"
 #include "repair/ear_cutting.hpp"
@@ -193,40 +193,6 @@ void take_back(std::vector<Triangle>& triangles, detail::EdgeIndex& edges, std::
   triangles.resize(first);
 }
 
-/// Holes that ear cutting left open (at a sharp corner both diagonals of the last quad may
-/// exist already): the triangles around such a hole, 1 to 3 rings, are re-triangulated
-/// together with it in the plane of their summed normals.
-void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                      std::vector<Triangle>& triangles, std::size_t max_edges, double closed_fraction,
-                      HoleFillingStats& stats) {
-  VertexTriangles vt = vertex_triangles(triangles, points.size());
-  detail::HoleLimits limits(triangles, points.size(), max_edges, closed_fraction);
-  for (const detail::TracedLoop& loop : detail::trace_loops(points, normals, triangles, vt)) {
-    if (!detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true)) continue;
-    std::vector<FaceId> patch = triangles_at(vt, loop.vertices);
-    for (int rings = 1; rings <= 3; ++rings, patch = grow_patch(triangles, vt, patch)) {
-      Vec3 normal{0, 0, 0};
-      for (const FaceId f : patch) normal += detail::triangle_normal(points[triangles[f][0]], points[triangles[f][1]], points[triangles[f][2]]);
-      const std::optional<std::vector<Triangle>> r = retriangulate_patch(points, triangles, vt, patch, normal);
-      if (r && r->size() > patch.size()) {
-        for (std::size_t i = 0; i < r->size(); ++i) {
-          if (i < patch.size()) {
-            triangles[patch[i]] = (*r)[i];
-          } else {
-            triangles.push_back((*r)[i]);
-          }
-        }
-        stats.triangles_added += r->size() - patch.size();
-        --stats.partly_filled;
-        ++stats.filled;
-        ++stats.patch_filled;
-        vt = vertex_triangles(triangles, points.size());
-        break;
-      }
-    }
-  }
-}
-
 // Sampling gaps: loops beyond the hole limit, up to `fraction` times the square root of their
 // component's triangle count, that ear cutting closes with every new triangle near the points
 // (within `support` local edge lengths); 0 = off.
@@ -286,7 +252,9 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     stats.triangles_added += cut.triangles_added;
     if (hole) ++(cut.closed ? stats.filled : stats.partly_filled);
   }
-  if (stats.partly_filled > 0) close_by_patches(points, normals, triangles, max_edges, closed_fraction, stats);
+  if (stats.partly_filled > 0 || stats.gaps_unsupported > 0)
+    detail::close_by_patches(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
+                             lookup, stats);
   if (improve_boundaries)
     detail::close_by_peeling(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
                              lookup, stats);

@@ -38,7 +38,7 @@ bool peelable(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
 }  // namespace
 
 void close_by_peeling(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                      std::vector<Triangle>& triangles, const PeelRules& rules, std::optional<PointLookup>& lookup,
+                      std::vector<Triangle>& triangles, const ClosingRules& rules, std::optional<PointLookup>& lookup,
                       HoleFillingStats& stats) {
   for (int round = 0; round < kPeelRounds; ++round) {
     const VertexTriangles vt = vertex_triangles(triangles, points.size());

@@ -8,16 +8,11 @@
 
 #include "crust/repair/hole_filling.hpp"
 #include "repair/gap_support.hpp"
+#include "repair/patch_closing.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust::detail {
 
-struct PeelRules {
-  std::size_t max_edges = 50;   // holes (see HoleLimits)
-  double closed_fraction = 0;   // RepairParams::max_hole_fraction
-  double gap_fraction = 0;      // RepairParams::max_gap_fraction: candidates need support
-  double gap_support = 1.5;     // RepairParams::gap_support
-};
 
 /// Each round traces the loops, closes every hole or supported gap candidate whose polyline
 /// patch fits the mesh, and peels, for each loop where the patch would fold onto few of its
@@ -27,7 +22,7 @@ struct PeelRules {
 /// Rounds stop when nothing was peeled, after kPeelRounds at most. Updates `stats`; `lookup`
 /// is the gap test's, shared with the ear-cutting pass (gap_patch_supported).
 void close_by_peeling(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-                      std::vector<Triangle>& triangles, const PeelRules& rules, std::optional<PointLookup>& lookup,
+                      std::vector<Triangle>& triangles, const ClosingRules& rules, std::optional<PointLookup>& lookup,
                       HoleFillingStats& stats);
 
 inline constexpr int kPeelRounds = 8;

@@ -31,6 +31,7 @@ struct HoleFillingStats {
   std::size_t left_open = 0;         // larger than max_hole_edges (boundaries: shape improvement only)
   std::size_t triangles_added = 0;
   std::size_t patch_filled = 0;      // of the filled: closed by re-triangulating the patch around
+  std::size_t embedding_filled = 0;  // of those: closed in a plane embedding of a crumpled patch
   std::size_t gaps_filled = 0;       // of the filled: sampling gaps beyond max_hole_edges
   std::size_t gaps_unsupported = 0;  // gap candidates ear cutting did not close over the points
   std::size_t polyline_filled = 0;   // loops still open after ear cutting, closed by a polyline patch
