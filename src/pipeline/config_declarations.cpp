@@ -159,7 +159,9 @@ std::vector<KeyDecl> repair_keys() {
                "0 = off"),
       real_key("repair.gap_support", [](Config& c) -> double& { return c.repair.gap_support; }, 0.1, 100.0,
                "a sampling gap's patch is kept when the centre and edge midpoints of every new triangle are within this "
-               "many local edge lengths of a point (of the points reconstructed, used or not)"),
+               "many local edge lengths of a point (of the points reconstructed, used or not); 4: a round gap up to 8 "
+               "edges across closes without points under it (its perimeter, about 25 edges, half the thesis's 50), a "
+               "wider one only over points"),
       int_key("repair.stray_component_vertices",
               [](Config& c) -> int& { return c.repair.stray_component_vertices; }, 0, 1000000,
               "components with fewer vertices, in a mesh with one at least 10 times larger, are stray clusters and "

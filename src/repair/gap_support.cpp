@@ -73,9 +73,28 @@ bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle
   return true;
 }
 
+bool faces_like_its_corners(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
+                            const VertexTriangles& vt) {
+  const auto normal = [&](const Triangle& t) { return cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]); };
+  const auto vertex_normal = [&](PointId v) {
+    Vec3 n{0, 0, 0};
+    for (const FaceId f : vt.of(v)) n += normalized(normal(triangles[f]));
+    return n;
+  };
+  double agreeing = 0, total = 0;
+  for (std::size_t f = first; f < triangles.size(); ++f) {
+    const Triangle& t = triangles[f];
+    const Vec3 n = normal(t);
+    total += norm(n);
+    if (dot(n, vertex_normal(t[0]) + vertex_normal(t[1]) + vertex_normal(t[2])) > 0) agreeing += norm(n);
+  }
+  return agreeing > 0.5 * total;
+}
+
 bool gap_patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
                          const VertexTriangles& vt, const std::vector<PointId>& loop, double support,
                          std::optional<PointLookup>& lookup) {
+  if (!faces_like_its_corners(points, triangles, first, vt)) return false;
   if (!lookup) lookup.emplace(points, 2 * typical_edge_length(points, triangles));
   return patch_supported(points, triangles, first, *lookup, support * local_edge_length(points, triangles, vt, loop));
 }

@@ -35,9 +35,19 @@ double typical_edge_length(const std::vector<Vec3>& points, const std::vector<Tr
 bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
                      const PointLookup& lookup, double radius);
 
-/// The sampling-gap test of a patch over `loop` (its triangles from `first` on): patch_supported
-/// within `support` times the loop's local edge length (hole_limits.hpp; `vt` are the rows of
-/// the triangles before the patch). `lookup` is built on first use, over `points` with cells
+/// Whether the patch (triangles from `first` on) faces the way the mesh does at its corners:
+/// more than half of its area in triangles whose normal agrees with the summed unit normals
+/// of the mesh triangles at their three corners (`vt` are the rows before the patch). The
+/// closure of an open sheet's rim, by ear cutting or in an embedding, doubles the sheet back
+/// onto itself, over points everywhere, but facing against it; a cap over a gap in a curved
+/// part faces like the surface at its corners even where the whole ring around it does not.
+bool faces_like_its_corners(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
+                            const VertexTriangles& vt);
+
+/// The sampling-gap test of a patch over `loop` (its triangles from `first` on): it faces like
+/// the mesh at its corners (faces_like_its_corners) and is patch_supported within `support` times
+/// the loop's local edge length (hole_limits.hpp; `vt` are the rows of the triangles before
+/// the patch). `lookup` is built on first use, over `points` with cells
 /// of twice the typical edge length, and kept for the next patch.
 bool gap_patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
                          const VertexTriangles& vt, const std::vector<PointId>& loop, double support,

@@ -37,29 +37,33 @@ bool still_open(const std::vector<Triangle>& triangles, const VertexTriangles& v
 }
 
 /// Whether the triangles `fill` (closing holes of `triangles`, `vt` its rows) may stay: none
-/// is degenerate, and they do not turn back against the mesh all around, i.e. at least one
-/// edge they share with the mesh turns by at most the hole fold limit. An embedding
-/// guarantees the topology only: the rim of a flat disc, coned and filled, would lie back
-/// onto the disc along every rim edge. In a crumpled region the neighbours themselves are
-/// folded, so a fill that turns against some of them is still the best closure there (the
-/// noisy dragon: 21 more loops closed for 35 more folded triangles, with 144 before).
+/// is degenerate, and they do not turn back against the mesh all around (at least one edge
+/// they share with the mesh turns by at most the hole fold limit). An embedding guarantees
+/// the topology only: the rim of a flat disc, coned and filled, would lie back onto the disc
+/// along every rim edge. In a crumpled region the neighbours themselves are folded, so a fill
+/// that turns against some of them is still the best closure there (the noisy dragon: 21
+/// more loops closed for 35 more folded triangles, with 144 before). Sampling-gap candidates,
+/// larger, must also face like the mesh at their corners (gap_patch_supported): the ears of
+/// an embedding fill curl along a rim, so that the rim of a sheet is refused by its facing,
+/// not by its folds.
 bool fill_fits(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const VertexTriangles& vt,
                const std::vector<Triangle>& fill) {
   const auto normal = [&](const Triangle& t) { return triangle_normal(points[t[0]], points[t[1]], points[t[2]]); };
-  bool lies_on_some = false;
+  std::size_t shared = 0, folded = 0;
   for (const Triangle& t : fill) {
     const Vec3 n = normal(t);
     if (!(norm(n) > 0)) return false;
-    for (int k = 0; k < 3 && !lies_on_some; ++k) {
+    for (int k = 0; k < 3; ++k) {
       const PointId a = t[k], b = t[(k + 1) % 3];
       for (const FaceId g : vt.of(a))
-        if (has_vertex(triangles[g], b) && accurate_angle(n, normal(triangles[g])) <= kHoleFoldLimit)
-          lies_on_some = true;
+        if (has_vertex(triangles[g], b)) {
+          ++shared;
+          folded += accurate_angle(n, normal(triangles[g])) > kHoleFoldLimit ? 1 : 0;
+        }
     }
   }
-  return lies_on_some;
+  return folded < shared;
 }
-
 
 /// Patches around a hole, 1 to 3 rings: whole vertex rings (grow_patch) and rings grown as
 /// discs (disc_patches), the whole rings first or last, none twice.

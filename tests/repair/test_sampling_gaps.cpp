@@ -4,6 +4,9 @@
 
 #include "crust/repair/hole_filling.hpp"
 #include "crust/mesh/mesh_topology.hpp"
+#include "mesh/disc_patch.hpp"
+#include "mesh/embedded_hole_fill.hpp"
+#include "repair/boundary_loops.hpp"
 #include "support/meshes.hpp"
 
 namespace crust {
@@ -74,6 +77,37 @@ TEST(SamplingGaps, ALargerSupportRadiusClosesTheUnscannedSquareToo) {
   params.gap_support = 10;
   fill(mesh, params);
   EXPECT_EQ(analyze_topology(mesh).boundary_loops, 1u);
+}
+
+TEST(SamplingGaps, TheRimOfAnOpenSheetStaysOpenWhateverTheSupport) {
+  // A sheet with one side bent up steeply (and a rim that zigzags a little in height, so that
+  // a fill has no flat triangle): coned and filled in an embedding, its rim would double the
+  // sheet back onto itself, over points everywhere and, along the bent side, not even folded
+  // by more than the limit. The fill faces against the sheet: refused.
+  constexpr std::size_t n = 30;
+  Mesh mesh = test::square_grid(n, n);
+  for (std::size_t j = 0; j <= n; ++j) mesh.vertices[j * (n + 1)].z = 2.0 / n;
+  for (std::size_t k = 0; k <= n; k += 2) {  // no three rim vertices on a line
+    mesh.vertices[k].z += 0.1 / n;
+    mesh.vertices[n * (n + 1) + k].z += 0.1 / n;
+    mesh.vertices[k * (n + 1) + n].z += 0.1 / n;
+  }
+  const VertexTriangles vt = vertex_triangles(mesh.triangles, mesh.vertices.size());
+  const std::vector<detail::TracedLoop> loops = detail::trace_loops(mesh.vertices, {}, mesh.triangles, vt);
+  ASSERT_EQ(loops.size(), 1u);
+  const std::vector<std::vector<FaceId>> discs = disc_patches(mesh.triangles, vt, loops[0].vertices, 3);
+  ASSERT_FALSE(discs.empty());
+  ASSERT_TRUE(fill_holes_in_embedding(mesh.vertices, mesh.triangles, vt, discs[0]))
+      << "the embedding does close the rim: the test is about refusing that";
+  RepairParams params;
+  params.max_gap_fraction = 4;  // the rim (120 edges) is a gap candidate
+  params.gap_support = 100;     // and supported
+  const HoleFillingStats s = fill(mesh, params);
+  EXPECT_EQ(s.gaps_unsupported, 1u) << "a candidate, refused";
+  const Topology t = analyze_topology(mesh);
+  EXPECT_EQ(t.boundary_loops, 1u);
+  EXPECT_EQ(t.euler_characteristic, 1);
+  EXPECT_EQ(mesh.triangles.size(), 2 * n * n);
 }
 
 }  // namespace

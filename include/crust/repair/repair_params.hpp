@@ -17,11 +17,13 @@ struct RepairParams {
   // default: 0.15 also fills the real holes of scans whose bottom was never seen).
   double max_hole_fraction = 0;
   // Sampling gaps: loops beyond max_hole_edges, up to this times sqrt(T) edges, are closed
-  // by ear cutting when every new triangle stays within gap_support local edge lengths of a
-  // point (points there: a gap; none: a region nobody scanned, or an open scan's rim, stays
-  // open). 0 = off.
+  // (ear cutting, else in a plane embedding of the patch around) when every new triangle
+  // stays within gap_support local edge lengths of a point (points there: a gap; none: a
+  // region nobody scanned, or an open scan's rim, stays open). 0 = off. gap_support 4: a
+  // round gap up to 8 edges across closes without points under it (perimeter about 25
+  // edges, half the thesis's 50-edge limit); wider ones only over points.
   double max_gap_fraction = 1.0;
-  double gap_support = 1.5;
+  double gap_support = 4.0;
   EarEvaluation ear_evaluation = EarEvaluation::neighbour_angle;  // 9.3, Fig. 9.19
   // Components with fewer vertices, beside one at least 10 times larger, are stray clusters
   // and removed (0 = keep every component).
