@@ -62,7 +62,8 @@ int effective_threads(const Config& config) {
   return config.run.threads > 0 ? config.run.threads : static_cast<int>(tbb::info::default_concurrency());
 }
 
-Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source) {
+Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source,
+                        std::vector<std::uint64_t>* stray_points) {
   const int threads = effective_threads(config);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   PreparedPoints prepared;
@@ -83,7 +84,10 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
     if (e.kind() != Error::Kind::geometry) throw;
     throw geometry_error(source + ": " + e.what());
   }
-  repair_mesh(prepared.positions, crust.normals, crust.triangles, config.repair, report);
+  std::vector<PointId> stray_vertices;
+  repair_mesh(prepared.positions, crust.normals, crust.triangles, config.repair, report, &stray_vertices);
+  if (stray_points)
+    for (const PointId p : stray_vertices) stray_points->push_back(prepared.input_index[p]);
   StageTimer stage(report, StageId::assemble);
   Mesh mesh = assemble_mesh(prepared, crust.triangles);
   stage.count("vertices", static_cast<double>(mesh.vertices.size()));
@@ -113,6 +117,7 @@ struct RunContext {
   bool denoised = false;                       // denoise moved points
   std::optional<DecimationResult> decimation{};  // decimate
   Mesh mesh{};                                 // load .. assemble, then replay .. write
+  std::vector<std::uint64_t> stray_points{};   // of the reduced set: not joined back by the replay
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
 };
 
@@ -161,7 +166,7 @@ constexpr RunStep kRunSteps[] = {
      "boundary_filter hole_filling stray_components assemble",
      [](const RunContext&) { return true; },
      [](RunContext& r) {
-       r.mesh = r.decimation ? reconstruct_points(r.decimation->reduced, r.config, r.report, r.source)
+       r.mesh = r.decimation ? reconstruct_points(r.decimation->reduced, r.config, r.report, r.source, &r.stray_points)
                              : reconstruct_points(load_cloud(r.grid(), r.stream, r.config, r.report), r.config,
                                                   r.report, r.source);
      }},
@@ -170,7 +175,7 @@ constexpr RunStep kRunSteps[] = {
        if (r.config.decimate.replay) {
          StageTimer stage(r.report, StageId::replay);
          ReplayStats stats;
-         r.mesh = replay_merges(r.mesh, *r.decimation, r.grid(), {}, &stats);
+         r.mesh = replay_merges(r.mesh, *r.decimation, r.grid(), {}, &stats, &r.stray_points);
          record(stage, stats);
        } else {
          r.mesh.vertex_input_index.clear();  // merged points stand for no single input point

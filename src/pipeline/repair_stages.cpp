@@ -30,7 +30,7 @@ void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats&
 }  // namespace
 
 void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, std::vector<Triangle>& triangles,
-                 const RepairParams& params, Report& report) {
+                 const RepairParams& params, Report& report, std::vector<PointId>* stray_vertices) {
   const auto boundary = [&](StageTimer& stage) {
     stage.count("boundary_edges", static_cast<double>(count_boundary_edges(triangles, points.size())));
   };
@@ -59,8 +59,8 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
   }
   if (params.stray_component_vertices > 0) {
     StageTimer stage(report, StageId::stray_components);
-    const StrayComponentStats s = remove_stray_components(triangles, points.size(),
-                                                          static_cast<std::size_t>(params.stray_component_vertices));
+    const StrayComponentStats s = remove_stray_components(
+        triangles, points.size(), static_cast<std::size_t>(params.stray_component_vertices), stray_vertices);
     stage.count("components", static_cast<double>(s.components));
     stage.count("removed", static_cast<double>(s.removed));
     stage.count("stray_points", static_cast<double>(s.vertices));

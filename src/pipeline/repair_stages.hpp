@@ -13,7 +13,8 @@ namespace crust {
 
 /// Repairs `triangles` (over `points`, with unit point normals of arbitrary sign) in place;
 /// records one report stage per step with its counts and the boundary edges left after it.
+/// With `stray_vertices`, receives the vertices of the stray components removed.
 void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, std::vector<Triangle>& triangles,
-                 const RepairParams& params, Report& report);
+                 const RepairParams& params, Report& report, std::vector<PointId>* stray_vertices = nullptr);
 
 }  // namespace crust

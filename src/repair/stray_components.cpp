@@ -8,7 +8,7 @@
 namespace crust {
 
 StrayComponentStats remove_stray_components(std::vector<Triangle>& triangles, std::size_t vertex_count,
-                                            std::size_t max_vertices) {
+                                            std::size_t max_vertices, std::vector<PointId>* stray_vertices) {
   StrayComponentStats stats;
   UnionFind sets(vertex_count);
   std::vector<bool> used(vertex_count, false);
@@ -34,6 +34,7 @@ StrayComponentStats remove_stray_components(std::vector<Triangle>& triangles, st
     if (!used[v] || !stray(v)) continue;
     ++stats.vertices;
     if (sets.is_root(v)) ++stats.removed;
+    if (stray_vertices) stray_vertices->push_back(v);
   }
   const auto end = std::remove_if(triangles.begin(), triangles.end(), [&](const Triangle& t) { return stray(t[0]); });
   stats.triangles = static_cast<std::size_t>(triangles.end() - end);

@@ -12,6 +12,7 @@
 #include "crust/decimate/merge_graph.hpp"
 #include "io/mapped_file.hpp"
 #include "replay/corner_mesh.hpp"
+#include "replay/rejoin.hpp"
 #include "replay/vertex_split.hpp"
 
 namespace crust {
@@ -179,10 +180,40 @@ Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leave
   return out;
 }
 
+/// The merge graph nodes of the reduced points that are no vertex of `reduced` (left out by
+/// the extraction or the filters, or merged as duplicates) and not in `left_out`, in point
+/// order.
+std::vector<replay::CompactNodeId> points_not_in(const Mesh& reduced, const DecimationResult& decimation,
+                                                  const std::vector<std::uint64_t>* left_out) {
+  std::vector<bool> present(decimation.reduced_nodes.size(), false);
+  for (const std::uint64_t point : reduced.vertex_input_index)
+    if (point < present.size()) present[point] = true;
+  if (left_out)
+    for (const std::uint64_t point : *left_out)
+      if (point < present.size()) present[point] = true;  // not to be joined
+  std::vector<replay::CompactNodeId> out;
+  for (std::size_t point = 0; point < present.size(); ++point)
+    if (!present[point]) out.push_back(replay::compact(decimation.reduced_nodes[point]));
+  return out;
+}
+
+/// The median edge length of (up to 10,000 evenly spread) triangles of the corner table.
+double median_edge_length(const CornerMesh& m) {
+  std::vector<double> lengths;
+  const std::size_t step = std::max<std::size_t>(1, m.triangles() / 10000);
+  for (std::size_t t = 0; t < m.triangles(); t += step) {
+    if (m.hole(static_cast<std::uint32_t>(t))) continue;
+    lengths.push_back(norm(m.pos(m.vertex[3 * t + 1]) - m.pos(m.vertex[3 * t])));
+  }
+  if (lengths.empty()) return 0;
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
+  return lengths[lengths.size() / 2];
+}
+
 }  // namespace
 
 Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
-                   const ReplayParams& params, ReplayStats* stats_out) {
+                   const ReplayParams& params, ReplayStats* stats_out, const std::vector<std::uint64_t>* left_out) {
   const MergeGraphReader graph(decimation.merges);
   const io::MappedFile node_map(decimation.nodes);
   const std::uint64_t node_count = node_map.size() / sizeof(GraphNode);
@@ -202,6 +233,8 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
     m.node[v] = replay::compact(decimation.reduced_nodes[point]);  // < node_count < kNoNode
   }
   SplitStats stats;
+  const replay::RejoinResult rejoined =
+      replay::rejoin(m, points_not_in(reduced, decimation, left_out), 8 * median_edge_length(m), stats);
   std::uint64_t retried = 0, sequential = 0;
   std::size_t peak_bytes = 0;
   const auto table_bytes = [&] {
@@ -233,7 +266,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
     *stats_out = {out.vertices.size(), out.triangles.size(), stats.splits, retried, sequential, stats.flips,
                   stats.blocked_flips, stats.unfold_flips, stats.boundary_growths, stats.walk_blocked,
                   stats.swapped_children, stats.sector_misses, folds,
-                  leaves - std::min<std::uint64_t>(leaves, out.vertices.size()),
+                  leaves - std::min<std::uint64_t>(leaves, out.vertices.size()), rejoined.joined, rejoined.not_placed,
                   static_cast<double>(peak_bytes) / static_cast<double>(std::max<std::size_t>(1, out.vertices.size()))};
   }
   return out;

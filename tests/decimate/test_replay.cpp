@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <tuple>
 #include <cmath>
@@ -117,6 +118,70 @@ TEST(Replay, OpenTerrainKeepsItsSingleBoundaryLoop) {
   // The reduced terrain's ragged boundary (after boundary filtering) keeps a few inverted
   // triangles through the replay: at most 1 in 10,000.
   EXPECT_LE(count_fold_overs(r.mesh), r.reduced_folds + r.mesh.triangles.size() / 10000);
+}
+
+/// The reduced mesh without the triangles at the vertices `drop` (as if the extraction or the
+/// filters had left them out), and without every vertex that then has no triangle.
+Mesh without_vertices(const Mesh& mesh, const std::function<bool(PointId)>& drop) {
+  Mesh out;
+  out.origin = mesh.origin;
+  std::vector<PointId> renumbered(mesh.vertices.size(), kNone);
+  for (const Triangle& t : mesh.triangles) {
+    if (drop(t[0]) || drop(t[1]) || drop(t[2])) continue;
+    Triangle kept{};
+    for (int k = 0; k < 3; ++k) {
+      if (renumbered[t[k]] == kNone) {
+        renumbered[t[k]] = static_cast<PointId>(out.vertices.size());
+        out.vertices.push_back(mesh.vertices[t[k]]);
+        out.vertex_input_index.push_back(mesh.vertex_input_index[t[k]]);
+      }
+      kept[k] = renumbered[t[k]];
+    }
+    out.triangles.push_back(kept);
+  }
+  return out;
+}
+
+TEST(Replay, ReducedPointsLeftOutOfTheMeshAreJoinedBackWithEveryPointUnderThem) {
+  test::TempDir dir("replay_rejoin");
+  const std::vector<Vec3> points = test::sphere_uniform(60000, 1.0, {}, 21);
+  const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
+  const Config config;
+  const DecimationResult d = decimate(grid, dir.path(), 6000, config.decimate, config.grid, 2);
+  Report report;
+  const Mesh full = reconstruct_points(d.reduced, config, report, "reduced");
+  ASSERT_EQ(full.vertices.size(), d.reduced.positions.size()) << "every reduced point a vertex to start with";
+  // Scattered single vertices (every 97th) and a whole cap (z > 0.9) left out.
+  const Mesh reduced = without_vertices(full, [&](PointId v) {
+    return v % 97 == 0 || (full.origin + full.vertices[v]).z > 0.9;
+  });
+  const std::size_t left_out = full.vertices.size() - reduced.vertices.size();
+  ASSERT_GT(left_out, 100u);
+  ASSERT_GT(analyze_topology(reduced).boundary_loops, 10u) << "holes where they were";
+  // The holes stay (a joined point hangs on the rim it is nearest to; hole filling is the
+  // repair's, before the replay), but no point is missing any more.
+  ReplayStats stats;
+  const Mesh mesh = replay_merges(reduced, d, grid, {}, &stats);
+  EXPECT_EQ(stats.rejoined, left_out);
+  EXPECT_EQ(stats.not_placed, 0u);
+  EXPECT_EQ(stats.missing_leaves, 0u);
+  expect_every_point_a_vertex(mesh, points, 2.0);
+  const Topology t = analyze_topology(mesh);
+  EXPECT_EQ(t.nonmanifold_edges, 0u);
+  EXPECT_EQ(t.inconsistent_edges + t.duplicate_triangles, 0u);
+  EXPECT_EQ(t.components, 1u) << "every joined point hangs on the mesh";
+  EXPECT_LE(t.boundary_loops, analyze_topology(reduced).boundary_loops) << "joining opens no hole";
+  EXPECT_LE(count_fold_overs(mesh), mesh.triangles.size() / 10000) << "at most 1 in 10,000 inverted";
+
+  // Points removed as stray components stay out, with every original point under them.
+  std::vector<bool> in_mesh(d.reduced.positions.size(), false);
+  for (const std::uint64_t p : reduced.vertex_input_index) in_mesh[p] = true;
+  const std::vector<std::uint64_t> stray{static_cast<std::uint64_t>(std::find(in_mesh.begin(), in_mesh.end(), false) - in_mesh.begin())};
+  ReplayStats without;
+  const Mesh kept_out = replay_merges(reduced, d, grid, {}, &without, &stray);
+  EXPECT_EQ(without.rejoined, left_out - 1);
+  EXPECT_GE(without.missing_leaves, 1u);
+  EXPECT_EQ(kept_out.vertices.size() + without.missing_leaves, points.size());
 }
 
 // Small regions, so that every level runs in parallel and many splits reach outside their

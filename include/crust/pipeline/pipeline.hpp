@@ -15,7 +15,10 @@ namespace crust {
 
 /// Reconstructs a mesh from points as read from `source`. Vertices that no triangle uses
 /// are dropped (counted in the report); vertex_input_index maps vertices to file indices.
-Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source);
+/// With `stray_points`, receives the cloud's input_index of the points removed as stray
+/// components (outliers, to be left out of the replay too).
+Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& report, const std::string& source,
+                        std::vector<std::uint64_t>* stray_points = nullptr);
 
 /// Reads INPUT, reconstructs and writes OUTPUT. Fills `report`; with `inspect`, also its
 /// inspection of the result (crust inspect's figures, with the input); with a

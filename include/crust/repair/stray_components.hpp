@@ -18,8 +18,9 @@ struct StrayComponentStats {
 };
 
 /// Removes every component with fewer than `max_vertices` vertices while the largest
-/// component has at least 10 times as many. Triangle order is kept otherwise.
+/// component has at least 10 times as many. Triangle order is kept otherwise. With
+/// `stray_vertices`, appends the removed components' vertices to it (in order).
 StrayComponentStats remove_stray_components(std::vector<Triangle>& triangles, std::size_t vertex_count,
-                                            std::size_t max_vertices);
+                                            std::size_t max_vertices, std::vector<PointId>* stray_vertices = nullptr);
 
 }  // namespace crust

@@ -26,12 +26,16 @@ struct ReplayParams {
 };
 
 /// What the replay did (the report's stage "replay"): splits, flips, sector misses,
-/// fold-overs left, leaves missing because their reduced point was not in the mesh, splits
-/// retried and done sequentially, the corner table's peak bytes per vertex.
+/// fold-overs left, splits retried and done sequentially, the corner table's peak bytes per
+/// vertex; reduced points that were not in the mesh and were joined back into it from their
+/// nearest vertex (`rejoined`) or could not be placed (`not_placed`: no vertex within 8
+/// median edge lengths, or on the same point as one), and the original points that are no
+/// vertex (`missing_leaves`: under those not placed, or under reduced points left out on
+/// purpose, such as stray components).
 struct ReplayStats {
   std::uint64_t vertices = 0, triangles = 0, splits = 0, splits_retried = 0, splits_sequential = 0, flips = 0,
                 blocked_flips = 0, unfold_flips = 0, boundary_growths = 0, walks_blocked = 0, swapped_children = 0,
-                sector_misses = 0, fold_overs = 0, missing_leaves = 0;
+                sector_misses = 0, fold_overs = 0, missing_leaves = 0, rejoined = 0, not_placed = 0;
   double bytes_per_vertex = 0;
   template <class F>
   void each(F&& f) const {
@@ -39,16 +43,20 @@ struct ReplayStats {
     f("splits_sequential", splits_sequential), f("flips", flips), f("blocked_flips", blocked_flips);
     f("unfold_flips", unfold_flips), f("boundary_growths", boundary_growths), f("walks_blocked", walks_blocked);
     f("swapped_children", swapped_children), f("sector_misses", sector_misses), f("fold_overs", fold_overs);
-    f("missing_leaves", missing_leaves), f("bytes_per_vertex", bytes_per_vertex);
+    f("missing_leaves", missing_leaves), f("rejoined", rejoined), f("not_placed", not_placed);
+    f("bytes_per_vertex", bytes_per_vertex);
   }
 };
 
-/// `reduced`: the reconstruction of the decimated points, vertex_input_index = merge graph
-/// node of each vertex. Returns the mesh of the original points: vertex_input_index = file
-/// index (through `grid`, the first grid), positions relative to grid.origin(). `stats`,
-/// when given, receives what it did.
+/// `reduced`: the reconstruction of the decimated points, vertex_input_index = the reduced
+/// point of each vertex (its node is decimation.reduced_nodes[point]). Reduced points that
+/// are not vertices are joined back into the mesh first (see ReplayStats), except those in
+/// `left_out` (e.g. removed as stray components). Returns the mesh of the original points:
+/// vertex_input_index = file index (through `grid`, the first grid), positions relative to
+/// grid.origin(). `stats`, when given, receives what it did.
 Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
-                   const ReplayParams& params = {}, ReplayStats* stats = nullptr);
+                   const ReplayParams& params = {}, ReplayStats* stats = nullptr,
+                   const std::vector<std::uint64_t>* left_out = nullptr);
 
 struct FoldRepair {
   std::uint64_t before = 0, after = 0, flips = 0;  // fold-overs before and after, edge flips made
