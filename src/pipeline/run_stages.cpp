@@ -196,6 +196,7 @@ void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const C
     if (key == "vertices") value = vertices;
     if (key == "triangles") value = triangles;
   }
+  account_points(report);
 }
 
 /// crust inspect's figures of the result, with the exact input points.

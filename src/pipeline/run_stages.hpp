@@ -39,6 +39,13 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report);
 /// Stage write: the mesh into its output's temporary (moved out unless `keep_mesh`).
 void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report);
 
+/// Every input point accounted for, into the report's summary: `not_vertex_nonfinite`,
+/// `_outlier`, `_duplicate` (exact duplicates merged), `_stray` (in stray components),
+/// `_not_placed` (left out by the reconstruction or not placed by the replay), `_decimated`
+/// (a preview without replay) and `_unaccounted` (the rest: 0), from the counts of the
+/// stages that ran; logged.
+void account_points(Report& report);
+
 /// Stage inspect: crust inspect's figures of the result, with the exact input points.
 void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report);
 

@@ -197,6 +197,19 @@ std::vector<replay::CompactNodeId> points_not_in(const Mesh& reduced, const Deci
   return out;
 }
 
+/// The original points under the reduced points `left_out` (their nodes' weights).
+std::uint64_t leaves_under(const std::vector<std::uint64_t>* left_out, const DecimationResult& decimation,
+                           const GraphNode* nodes, std::uint64_t node_count) {
+  std::uint64_t leaves = 0;
+  if (!left_out) return 0;
+  for (const std::uint64_t point : *left_out) {
+    if (point >= decimation.reduced_nodes.size()) continue;
+    const std::uint64_t node = decimation.reduced_nodes[point].value;
+    if (node < node_count) leaves += nodes[node].weight;
+  }
+  return leaves;
+}
+
 /// The median edge length of (up to 10,000 evenly spread) triangles of the corner table.
 double median_edge_length(const CornerMesh& m) {
   std::vector<double> lengths;
@@ -267,6 +280,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
                   stats.blocked_flips, stats.unfold_flips, stats.boundary_growths, stats.walk_blocked,
                   stats.swapped_children, stats.sector_misses, folds,
                   leaves - std::min<std::uint64_t>(leaves, out.vertices.size()), rejoined.joined, rejoined.not_placed,
+                  leaves_under(left_out, decimation, static_cast<const GraphNode*>(node_map.data()), node_count),
                   static_cast<double>(peak_bytes) / static_cast<double>(std::max<std::size_t>(1, out.vertices.size()))};
   }
   return out;

@@ -31,11 +31,12 @@ struct ReplayParams {
 /// nearest vertex (`rejoined`) or could not be placed (`not_placed`: no vertex within 8
 /// median edge lengths, or on the same point as one), and the original points that are no
 /// vertex (`missing_leaves`: under those not placed, or under reduced points left out on
-/// purpose, such as stray components).
+/// purpose, such as stray components; `left_out_leaves` of them are under those).
 struct ReplayStats {
   std::uint64_t vertices = 0, triangles = 0, splits = 0, splits_retried = 0, splits_sequential = 0, flips = 0,
                 blocked_flips = 0, unfold_flips = 0, boundary_growths = 0, walks_blocked = 0, swapped_children = 0,
-                sector_misses = 0, fold_overs = 0, missing_leaves = 0, rejoined = 0, not_placed = 0;
+                sector_misses = 0, fold_overs = 0, missing_leaves = 0, rejoined = 0, not_placed = 0,
+                left_out_leaves = 0;
   double bytes_per_vertex = 0;
   template <class F>
   void each(F&& f) const {
@@ -44,6 +45,7 @@ struct ReplayStats {
     f("unfold_flips", unfold_flips), f("boundary_growths", boundary_growths), f("walks_blocked", walks_blocked);
     f("swapped_children", swapped_children), f("sector_misses", sector_misses), f("fold_overs", fold_overs);
     f("missing_leaves", missing_leaves), f("rejoined", rejoined), f("not_placed", not_placed);
+    f("left_out_leaves", left_out_leaves);
     f("bytes_per_vertex", bytes_per_vertex);
   }
 };
