@@ -1,5 +1,6 @@
 // Draco (.drc) meshes through libdraco: encoding for write_mesh, decoding for read_mesh and
 // read_points. Draco stores float32 positions; the origin is added back before encoding.
+#include <draco/attributes/attribute_quantization_transform.h>
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
@@ -178,6 +179,19 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
       faces->push_back({face[0].value(), face[1].value(), face[2].value()});
     }
   }
+}
+
+double read_draco_position_step(const std::string& file, std::string_view data) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(data.data(), data.size());
+  draco::Decoder decoder;
+  decoder.SetSkipAttributeTransform(draco::GeometryAttribute::POSITION);  // keep the quantized values
+  auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
+  if (!decoded.ok()) throw input_error(file, "not a Draco mesh: " + decoded.status().error_msg_string());
+  const draco::PointAttribute* position = decoded.value()->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  draco::AttributeQuantizationTransform quantization;
+  if (!position || !quantization.InitFromAttribute(*position) || quantization.quantization_bits() <= 0) return 0;
+  return static_cast<double>(quantization.range()) / static_cast<double>((1u << quantization.quantization_bits()) - 1);
 }
 
 std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view data) {

@@ -54,4 +54,10 @@ Mesh read_mesh(const std::filesystem::path& path) {
   return mesh;
 }
 
+double mesh_position_step(const std::filesystem::path& path) {
+  if (io::lowercase_extension(path) != ".drc") return 0;
+  const io::FileBuffer buffer = io::load_file(path);
+  return io::read_draco_position_step(path.string(), buffer.view());
+}
+
 }  // namespace crust

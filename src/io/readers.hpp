@@ -47,6 +47,10 @@ void read_las(const std::string& file, std::string_view data, PointSink& points)
 void read_draco(const std::string& file, std::string_view data, PointSink& vertices,
                 Faces faces);
 
+/// The quantization step of a Draco file's positions (the grid spacing its decoded vertices
+/// lie on, from the attribute's quantization transform); 0 when they are not quantized.
+double read_draco_position_step(const std::string& file, std::string_view data);
+
 /// The normal attribute of a Draco file, one per point in read_draco's order; empty when the
 /// file has none.
 std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view data);

@@ -93,7 +93,7 @@ class ToleranceGrid {
 
 }  // namespace
 
-double used_input_fraction(const Mesh& mesh, const std::vector<Vec3>& points) {
+double used_input_fraction(const Mesh& mesh, const std::vector<Vec3>& points, double tolerance) {
   if (points.empty()) return 0.0;
   const std::vector<Vec3> vertices = referenced_positions(mesh);
   std::vector<std::uint8_t> hit(points.size(), 0);
@@ -102,7 +102,7 @@ double used_input_fraction(const Mesh& mesh, const std::vector<Vec3>& points) {
   std::size_t hits = static_cast<std::size_t>(std::count(hit.begin(), hit.end(), std::uint8_t{1}));
   Bounds bounds;
   for (const Vec3& v : vertices) bounds.extend(v);
-  const double tol = kRelativeTolerance * bounds.diagonal();
+  const double tol = std::max(kRelativeTolerance * bounds.diagonal(), tolerance);
   if (hits < points.size() && tol > 0) {
     const ToleranceGrid grid(vertices, bounds, tol);
     parallel_each(points.size(), [&](std::size_t i) {

@@ -204,7 +204,8 @@ Inspection inspect_mesh(const Mesh& mesh, const InspectOptions& options) {
   const std::vector<HalfEdge> h = sorted_half_edges(mesh);
   result.largest_loops = largest_loops(mesh, h);
   result.components = component_summaries(mesh, h);
-  if (options.input_points) result.used_input_fraction = used_input_fraction(mesh, *options.input_points);
+  if (options.input_points)
+    result.used_input_fraction = used_input_fraction(mesh, *options.input_points, options.input_tolerance);
   if (options.reference_mesh || options.reference_points) {
     result.distances = surface_distances(mesh, options.reference_mesh,
                                          options.reference_mesh ? nullptr : options.reference_points,

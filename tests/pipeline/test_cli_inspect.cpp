@@ -51,6 +51,26 @@ TEST(CliInspect, JsonWithPointsAndAMeshReference) {
     EXPECT_TRUE(has(r.out, key)) << key << "\n" << r.out;
 }
 
+TEST(CliInspect, PointsOnAQuantizedDracoMeshAreMatchedWithinItsStep) {
+  const Files files;
+  const std::vector<Vec3> points = test::sphere_uniform(3000, 1.0, {12.5, -3.0, 7.25}, 41);
+  test::write_xyz(files.path("sphere.xyz"), points);
+  const auto made = run_cli({"reconstruct", files.path("sphere.xyz"), files.path("sphere.drc")});
+  ASSERT_EQ(made.status, 0) << made.err;
+  EXPECT_GT(mesh_position_step(files.path("sphere.drc")), 0.0) << "positions are quantized";
+  EXPECT_EQ(mesh_position_step(files.path("sphere.xyz")), 0.0);
+  const auto r = run_cli({"inspect", files.path("sphere.drc"), "--points", files.path("sphere.xyz"), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "\"used_input_fraction\": 1")) << "every point is a vertex, on the .drc's grid\n" << r.out;
+  // A point moved by much more than the step is not a vertex any more.
+  std::vector<Vec3> moved = points;
+  for (std::size_t i = 0; i < moved.size(); i += 2) moved[i].x += 0.01;
+  test::write_xyz(files.path("moved.xyz"), moved);
+  const auto m = run_cli({"inspect", files.path("sphere.drc"), "--points", files.path("moved.xyz"), "--json"});
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_TRUE(has(m.out, "\"used_input_fraction\": 0.5")) << m.out;
+}
+
 TEST(CliInspect, PointReferenceAndObjMesh) {
   const Files files;
   write_text(files.path("tetra.obj"),

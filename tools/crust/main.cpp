@@ -98,6 +98,7 @@ int run_inspect(const InspectArgs& a) {
   if (!a.points.empty()) {
     input = crust::read_points(a.points).positions;
     options.input_points = &input;
+    options.input_tolerance = crust::mesh_position_step(a.mesh);  // a .drc: vertices on its quantization grid
   }
   Reference reference;
   if (!a.reference.empty()) load_reference(a.reference, reference, options);

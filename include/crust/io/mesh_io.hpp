@@ -32,6 +32,11 @@ void write_mesh(const AtomicOutput& output, const Mesh& mesh, const OutputParams
 /// relative to it.
 Mesh read_mesh(const std::filesystem::path& path);
 
+/// The spacing of the grid a quantized mesh file's vertices lie on (a .drc's position
+/// quantization step: each vertex within half a step of its point per coordinate); 0 for
+/// formats that store positions as they are.
+double mesh_position_step(const std::filesystem::path& path);
+
 /// True when the writers know the extension of `path`.
 bool is_supported_mesh_format(const std::filesystem::path& path);
 /// The writers' extensions, for messages: ".ply, .off, .obj, .drc".

@@ -40,6 +40,7 @@ struct Inspection {
 
 struct InspectOptions {
   const std::vector<Vec3>* input_points = nullptr;  // absolute coordinates
+  double input_tolerance = 0;  // a point within this of a vertex is used (a quantized file's step)
   const Mesh* reference_mesh = nullptr;             // either a mesh ...
   const std::vector<Vec3>* reference_points = nullptr;  // ... or points (absolute coordinates)
   std::size_t samples = 200000;
