@@ -140,6 +140,11 @@ constexpr RunStep kRunSteps[] = {
        r.input_grid.emplace(grid_stage(r.stream, r.workdir, r.config, r.report));
        const std::filesystem::path output = r.mesh_output.target();
        check_free_space(output.parent_path(), estimated_mesh_bytes(output, r.input_grid->size()), output.string());
+       // The work files still to come: the grid is there already.
+       const double work = kWorkBytesPerPoint * static_cast<double>(r.input_grid->size());
+       const auto have = static_cast<double>(directory_bytes(r.workdir));
+       if (work > have)
+         check_free_space(r.workdir, static_cast<std::uint64_t>(work - have), "the work files of " + r.source);
      }},
     {"outliers analyse denoise", [](const RunContext&) { return true; },
      [](RunContext& r) {
@@ -227,8 +232,13 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   const AtomicOutput* report_output = report_path.empty() ? nullptr : &outputs.add(report_path);
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
   RunContext run{config, report, stream, work.path(), input.string(), mesh_output, inspect, sampler};
-  for (const RunStep& step : kRunSteps)
-    if (step.applies(run)) step.run(run);
+  std::uint64_t workdir_peak = 0;  // after each step (files are written and removed within steps too)
+  for (const RunStep& step : kRunSteps) {
+    if (!step.applies(run)) continue;
+    step.run(run);
+    workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
+  }
+  record_work_directory_peak(report, workdir_peak);
   if (report_output) report.write_json(*report_output);
   outputs.commit(0);  // from here an interrupt changes nothing: exit 0
   // Test hook (tests/pipeline/test_data_safety.cpp): hold the finished run to interrupt it here.

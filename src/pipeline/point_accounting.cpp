@@ -3,6 +3,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "crust/util/memory.hpp"
+
 namespace crust {
 
 namespace {
@@ -46,6 +48,14 @@ void account_points(Report& report) {
                decimated > 0 ? fmt::format(", {} merged by the decimation (no replay)", decimated) : "");
   if (unaccounted != 0)
     spdlog::warn("points: {} of the input's points are neither vertices nor counted for a reason", unaccounted);
+}
+
+void record_work_directory_peak(Report& report, std::uint64_t bytes) {
+  const double points = report.count("grid", "points_in_file", 0);
+  const double per_point = points > 0 ? static_cast<double>(bytes) / points : 0;
+  report.summary.insert(report.summary.end(),
+                        {{"workdir_peak_bytes", static_cast<double>(bytes)}, {"workdir_bytes_per_point", per_point}});
+  spdlog::info("work directory: peak {} ({:.0f} bytes per input point)", format_byte_size(bytes), per_point);
 }
 
 }  // namespace crust

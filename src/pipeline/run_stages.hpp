@@ -19,6 +19,10 @@ namespace crust {
 /// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS),
 /// with a margin.
 inline constexpr double kCoreBytesPerPoint = 1000;
+/// The work directory's peak per input point, for the free-space check at the start:
+/// measured after each step at 48 (noisy dragon, 200k), 72 (bunny merged scans) and 119 bytes
+/// (the same decimated to 100k: the merge graph and the levels' grids), with a margin.
+inline constexpr double kWorkBytesPerPoint = 160;
 
 /// Stage grid: the input streamed into the disk-backed grid in `workdir`.
 DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config, Report& report);
@@ -45,6 +49,10 @@ void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const C
 /// (a preview without replay) and `_unaccounted` (the rest: 0), from the counts of the
 /// stages that ran; logged.
 void account_points(Report& report);
+
+/// The work directory's peak size (`bytes`, measured after each run step) into the summary
+/// (`workdir_peak_bytes`, `workdir_bytes_per_point` of the points in the file); logged.
+void record_work_directory_peak(Report& report, std::uint64_t bytes);
 
 /// Stage inspect: crust inspect's figures of the result, with the exact input points.
 void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report);

@@ -8,6 +8,7 @@
 
 #include "crust/io/mesh_io.hpp"
 #include "crust/pipeline/pipeline.hpp"
+#include "pipeline/run_stages.hpp"
 #include "support/cli.hpp"
 #include "support/test_data.hpp"
 #include "support/surfaces.hpp"
@@ -59,6 +60,11 @@ TEST(PointAccounting, EveryPointIsAVertexOrHasAReason) {
   reconstruct_file(dir / "in.xyz", dir / "out.ply", Config{}, report);
   expect_every_point_accounted_for(report, read_mesh(dir / "out.ply"), static_cast<double>(points.size()));
   EXPECT_EQ(summary(report, "not_vertex_duplicate"), 50.0);
+  // The work directory's peak is measured, and within what the free-space check assumes.
+  EXPECT_GT(summary(report, "workdir_peak_bytes"), 0.0);
+  EXPECT_LE(summary(report, "workdir_bytes_per_point"), kWorkBytesPerPoint);
+  EXPECT_NEAR(summary(report, "workdir_bytes_per_point") * static_cast<double>(points.size()),
+              summary(report, "workdir_peak_bytes"), 1.0);
 }
 
 TEST(PointAccounting, AfterDecimationAndReplayToo) {
@@ -77,6 +83,7 @@ TEST(PointAccounting, AfterDecimationAndReplayToo) {
   reconstruct_file(dir / "in.xyz", dir / "preview.ply", config, preview);
   expect_every_point_accounted_for(preview, read_mesh(dir / "preview.ply"), static_cast<double>(points.size()));
   EXPECT_GT(summary(preview, "not_vertex_decimated"), 10000.0);
+  EXPECT_LE(summary(report, "workdir_bytes_per_point"), kWorkBytesPerPoint) << "with the merge graph";
 }
 
 }  // namespace

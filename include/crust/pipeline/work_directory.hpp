@@ -14,6 +14,9 @@ std::filesystem::path default_work_directory(const std::filesystem::path& output
 /// The file that marks a directory as crust's and holds the lock.
 inline constexpr const char* kWorkLockFile = "crust.lock";
 
+/// The bytes of the regular files under `dir` (0 when it cannot be read).
+std::uint64_t directory_bytes(const std::filesystem::path& dir);
+
 class WorkDirectory {
  public:
   /// Takes `path` for this run:
