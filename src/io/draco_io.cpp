@@ -1,9 +1,11 @@
 // Draco (.drc) meshes through libdraco: encoding for write_mesh, decoding for read_mesh and
-// read_points. Draco stores float32 positions; the origin is added back before encoding.
+// read_points. Draco stores float32 positions: absolute ones (the origin added back before
+// encoding) unless that loses precision, then relative ones with the offset as metadata.
 #include <draco/attributes/attribute_quantization_transform.h>
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
+#include <draco/metadata/geometry_metadata.h>
 
 #include <algorithm>
 #include <array>
@@ -23,6 +25,8 @@ namespace {
 using Float3 = std::array<float, 3>;
 
 constexpr int kNormalBits = 10;
+/// The Draco metadata entry holding the offset of recentred positions (3 doubles).
+constexpr const char* kOriginEntry = "crust_origin";
 
 Float3 to_float(const Vec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
@@ -80,11 +84,12 @@ void warn_about_edgebreaker_losses(const std::string& file, const Mesh& mesh) {
   }
 }
 
-/// The Draco form of `mesh`: absolute float32 positions, optional normals, the triangles.
-std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals) {
+/// The Draco form of `mesh`: float32 positions relative to `offset` (zero: absolute),
+/// optional normals, the triangles; a non-zero offset is the metadata entry kOriginEntry.
+std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals, const Vec3& offset) {
   std::vector<Float3> positions;
   positions.reserve(mesh.vertices.size());
-  for (const Vec3& v : mesh.vertices) positions.push_back(to_float(mesh.origin + v));
+  for (const Vec3& v : mesh.vertices) positions.push_back(to_float(mesh.origin - offset + v));
   auto out = std::make_unique<draco::Mesh>();
   out->set_num_points(static_cast<std::uint32_t>(positions.size()));
   add_attribute(*out, draco::GeometryAttribute::POSITION, positions);
@@ -95,7 +100,29 @@ std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals) {
     out->SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
                  {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
   }
+  if (!(offset == Vec3{})) {
+    auto metadata = std::make_unique<draco::GeometryMetadata>();
+    metadata->AddEntryDoubleArray(kOriginEntry, {offset.x, offset.y, offset.z});
+    out->AddMetadata(std::move(metadata));
+  }
   return out;
+}
+
+/// Where absolute float32 positions would lose more than a tenth of the quantization step
+/// (a scan far from its coordinate origin: 6,000 km away, float32 keeps about 0.5 m), the
+/// positions are stored relative to the mesh's origin instead; zero otherwise.
+Vec3 precision_offset(const Mesh& mesh, int position_bits) {
+  Bounds b;
+  for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
+  if (b.empty()) return {};
+  double largest = 0, extent = 0;
+  for (int i = 0; i < 3; ++i) {
+    largest = std::max({largest, std::fabs(b.min[i]), std::fabs(b.max[i])});
+    extent = std::max(extent, b.max[i] - b.min[i]);
+  }
+  const double step = extent / static_cast<double>((std::uint64_t{1} << position_bits) - 1);
+  const double float_spacing = std::ldexp(1.0, std::ilogb(std::max(largest, 1e-300)) - 23);
+  return float_spacing > 0.1 * step ? mesh.origin : Vec3{};
 }
 
 void check_params(const std::string& file, const OutputParams& params) {
@@ -142,7 +169,12 @@ std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams
   const bool has_vertices = !mesh.vertices.empty(), has_triangles = !mesh.triangles.empty();
   const int speed = 10 - params.draco_compression_level;
   if (speed < 10 && has_triangles) warn_about_edgebreaker_losses(file, mesh);
-  const std::unique_ptr<draco::Mesh> out = to_draco(mesh, normals);
+  const Vec3 offset = precision_offset(mesh, params.draco_position_bits);
+  if (!(offset == Vec3{}))
+    spdlog::info("{}: positions recentred by ({}, {}, {}) to keep their precision in float32; the offset is the "
+                 "Draco metadata entry '{}' (add it to every position)",
+                 file, offset.x, offset.y, offset.z, kOriginEntry);
+  const std::unique_ptr<draco::Mesh> out = to_draco(mesh, normals, offset);
   if (release) mesh = {};
   draco::Encoder encoder;
   encoder.SetSpeedOptions(speed, speed);
@@ -170,7 +202,12 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
   if (!position || position->num_components() != 3) {
     throw input_error(file, "the Draco file has no 3D position attribute");
   }
-  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p);
+  Vec3 offset{};
+  std::vector<double> origin;
+  if (const draco::GeometryMetadata* metadata = cloud->GetMetadata();
+      metadata && metadata->GetEntryDoubleArray(kOriginEntry, &origin) && origin.size() == 3)
+    offset = {origin[0], origin[1], origin[2]};
+  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p + offset);
   const auto* mesh = dynamic_cast<const draco::Mesh*>(cloud.get());
   if (faces && mesh) {
     faces->reserve(mesh->num_faces());

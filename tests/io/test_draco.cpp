@@ -145,6 +145,30 @@ TEST_F(DracoTest, FarTorusRoundTrip) {
   EXPECT_LE(worst, error_bound(mesh, OutputParams{}.draco_position_bits));
 }
 
+TEST_F(DracoTest, AScanWithUtmSizedCoordinatesKeepsItsPrecision) {
+  // 6,000 km from the coordinate origin float32 keeps about 0.5 m: the positions are stored
+  // relative to the mesh's origin, the offset as metadata, and read back exactly.
+  const Mesh mesh = far_torus({6.4e6, 5.2e6, 300.0});
+  const int bits = OutputParams{}.draco_position_bits;
+  Bounds bounds;
+  for (const Vec3& p : absolute(mesh)) bounds.extend(p);
+  const Vec3 size = bounds.max - bounds.min;
+  const double step = std::max({size.x, size.y, size.z}) / std::ldexp(1.0, bits);
+  ASSERT_GT(error_bound(mesh, bits), 100 * step) << "absolute float32 would lose far more than a step";
+  const Mesh back = round_trip(dir_ / "utm.drc", mesh);
+  ASSERT_EQ(back.vertices.size(), mesh.vertices.size());
+  const std::vector<PointId> match = match_vertices(mesh, back, step);  // exactly one original each
+  ASSERT_EQ(match.size(), back.vertices.size()) << "every decoded vertex within the quantization step of its point";
+  Triangles mapped = back.triangles;
+  for (Triangle& t : mapped)
+    for (PointId& v : t) v = match[v];
+  EXPECT_EQ(canonical_faces(mapped), canonical_faces(mesh.triangles));
+  // A mesh near the coordinate origin keeps absolute positions (nothing for a viewer to undo).
+  const Mesh near = far_torus({1.0, 2.0, 3.0});
+  const Mesh near_back = round_trip(dir_ / "near.drc", near);
+  EXPECT_LE(expect_same_mesh(near, near_back, bits), error_bound(near, bits));
+}
+
 TEST_F(DracoTest, MoreBitsGiveSmallerErrors) {
   const Mesh mesh = far_torus({0, 0, 0});  // no float rounding at a large magnitude
   OutputParams coarse, fine;
