@@ -88,7 +88,7 @@ bool faces_like_its_corners(const std::vector<Vec3>& points, const std::vector<T
     total += norm(n);
     if (dot(n, vertex_normal(t[0]) + vertex_normal(t[1]) + vertex_normal(t[2])) > 0) agreeing += norm(n);
   }
-  return agreeing > 0.5 * total;
+  return agreeing > 0.25 * total;
 }
 
 bool gap_patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,

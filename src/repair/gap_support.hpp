@@ -36,7 +36,7 @@ bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle
                      const PointLookup& lookup, double radius);
 
 /// Whether the patch (triangles from `first` on) faces the way the mesh does at its corners:
-/// more than half of its area in triangles whose normal agrees with the summed unit normals
+/// more than a quarter of its area in triangles whose normal agrees with the summed unit normals
 /// of the mesh triangles at their three corners (`vt` are the rows before the patch). The
 /// closure of an open sheet's rim, by ear cutting or in an embedding, doubles the sheet back
 /// onto itself, over points everywhere, but facing against it; a cap over a gap in a curved
