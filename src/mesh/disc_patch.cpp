@@ -4,6 +4,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "mesh/fold_test.hpp"
+
 namespace crust {
 
 namespace {
@@ -61,7 +63,6 @@ class Disc {
     std::sort(out.begin(), out.end());
     return out;
   }
-  const std::unordered_set<PointId>& vertices() const { return vertices_; }
 
  private:
   void link(PointId a, PointId b) { next_[a] = b, prev_[b] = a; }
@@ -73,7 +74,7 @@ class Disc {
   /// be shared with the rest of the mesh.
   bool shared(PointId a, PointId b, FaceId f) const {
     for (const FaceId g : vt_.of(a))
-      if (g != f && (triangles_[g][0] == b || triangles_[g][1] == b || triangles_[g][2] == b)) return true;
+      if (g != f && detail::has_vertex(triangles_[g], b)) return true;
     return false;
   }
   /// Whether every triangle at v is in the disc once f has joined.

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "mesh/fold_test.hpp"
 #include "mesh/patch_retriangulation.hpp"
 
 namespace crust {
@@ -120,7 +121,7 @@ std::optional<std::unordered_map<PointId, Uv>> embed(const std::vector<Vec3>& po
 }
 
 Vec3 unit_normal(const std::vector<Vec3>& points, const Triangle& t) {
-  return normalized(cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]));
+  return normalized(detail::triangle_normal_of(points, t));
 }
 
 /// Triangulates a hole that is a simple polygon in the embedding by clipping ears: an ear is

@@ -1,6 +1,7 @@
 // Hole filling's sampling-gap test: a patch is kept only where the points say there is surface.
 #include "repair/gap_support.hpp"
 
+#include "mesh/fold_test.hpp"
 #include "repair/hole_limits.hpp"
 
 #include <algorithm>
@@ -75,7 +76,7 @@ bool patch_supported(const std::vector<Vec3>& points, const std::vector<Triangle
 
 bool faces_like_its_corners(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t first,
                             const VertexTriangles& vt) {
-  const auto normal = [&](const Triangle& t) { return cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]); };
+  const auto normal = [&](const Triangle& t) { return triangle_normal_of(points, t); };
   const auto vertex_normal = [&](PointId v) {
     Vec3 n{0, 0, 0};
     for (const FaceId f : vt.of(v)) n += normalized(normal(triangles[f]));

@@ -66,18 +66,23 @@ bool fill_fits(const std::vector<Vec3>& points, const std::vector<Triangle>& tri
 }
 
 /// Patches around a hole, 1 to 3 rings: whole vertex rings (grow_patch) and rings grown as
-/// discs (disc_patches), the whole rings first or last, none twice.
-std::vector<std::vector<FaceId>> patches_around(const std::vector<Triangle>& triangles, const VertexTriangles& vt,
-                                                const std::vector<PointId>& loop, bool whole_rings_first) {
-  std::vector<std::vector<FaceId>> rings;
-  std::vector<FaceId> ring = triangles_at(vt, loop);
-  for (int r = 1; r <= 3; ++r, ring = grow_patch(triangles, vt, ring)) rings.push_back(ring);
-  std::vector<std::vector<FaceId>> discs = disc_patches(triangles, vt, loop, 3);
-  std::vector<std::vector<FaceId>>& first = whole_rings_first ? rings : discs;
-  for (std::vector<FaceId>& p : whole_rings_first ? discs : rings)
-    if (std::find(first.begin(), first.end(), p) == first.end()) first.push_back(std::move(p));
-  return first;
-}
+/// discs (disc_patches).
+struct PatchesAround {
+  std::vector<std::vector<FaceId>> rings, discs;
+
+  PatchesAround(const std::vector<Triangle>& triangles, const VertexTriangles& vt, const std::vector<PointId>& loop)
+      : discs(disc_patches(triangles, vt, loop, 3)) {
+    std::vector<FaceId> ring = triangles_at(vt, loop);
+    for (int r = 1; r <= 3; ++r, ring = grow_patch(triangles, vt, ring)) rings.push_back(ring);
+  }
+  /// All of them, the whole rings first or last, none twice.
+  std::vector<std::vector<FaceId>> in_order(bool whole_rings_first) const {
+    std::vector<std::vector<FaceId>> out = whole_rings_first ? rings : discs;
+    for (const std::vector<FaceId>& p : whole_rings_first ? discs : rings)
+      if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+    return out;
+  }
+};
 
 /// The planar re-triangulation of a patch around a hole (replaced in place), the first of
 /// `patches` (growing) that fits; false when none does.
@@ -127,16 +132,16 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     if (!still_open(triangles, vt, loop.vertices)) continue;
     const bool hole = is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true);
     if (hole) {
-      if (!close_in_plane(points, triangles, vt, patches_around(triangles, vt, loop.vertices, true), stats) &&
-          !close_in_embedding(points, triangles, vt, patches_around(triangles, vt, loop.vertices, false), loop.vertices,
-                              0, lookup, stats))
+      const PatchesAround around(triangles, vt, loop.vertices);  // the planar attempt leaves the mesh as it is
+      if (!close_in_plane(points, triangles, vt, around.in_order(true), stats) &&
+          !close_in_embedding(points, triangles, vt, around.in_order(false), loop.vertices, 0, lookup, stats))
         continue;
       --stats.partly_filled;
       ++stats.patch_filled;
     } else {
       if (rules.gap_fraction <= 0 || loop.vertices.size() > limits.gap_of(loop.vertices[0])) continue;
-      if (!close_in_embedding(points, triangles, vt, patches_around(triangles, vt, loop.vertices, false), loop.vertices,
-                              rules.gap_support, lookup, stats))
+      if (!close_in_embedding(points, triangles, vt, PatchesAround(triangles, vt, loop.vertices).in_order(false),
+                              loop.vertices, rules.gap_support, lookup, stats))
         continue;
       --stats.left_open;
       --stats.gaps_unsupported;

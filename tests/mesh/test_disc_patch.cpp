@@ -67,7 +67,9 @@ TEST(DiscPatch, OnAThinTubeEveryPatchStaysADiscWhereWholeRingsWrapAround) {
   for (std::size_t r = 0; r < patches.size(); ++r) {
     const std::vector<FaceId>& patch = patches[r];
     EXPECT_TRUE(std::is_sorted(patch.begin(), patch.end()));
-    if (r > 0) EXPECT_GT(patch.size(), patches[r - 1].size()) << "each ring adds triangles";
+    if (r > 0) {
+      EXPECT_GT(patch.size(), patches[r - 1].size()) << "each ring adds triangles";
+    }
     const std::optional<PatchOutline> outline = patch_outline(m.triangles, vt, patch);
     ASSERT_TRUE(outline) << "ring " << r + 1 << " is a disc around the hole";
     // A disc with the hole inside is an annulus: V - E + F = 0.
