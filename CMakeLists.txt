@@ -33,6 +33,8 @@ find_package(spdlog CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(draco CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
 # OpenVDB ships a find module (Debian: lib/<multiarch>/cmake/OpenVDB); it also carries its own
 # FindTBB, so it is added to the module path only after TBB has been found through its config.
 set(CRUST_OPENVDB_HINTS)
@@ -71,7 +73,8 @@ foreach(line IN LISTS CRUST_LAYER_LINES)
   endforeach()
   target_link_libraries(crust_${layer}
     PUBLIC spdlog::spdlog TBB::tbb TBB::tbbmalloc
-    PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus draco::draco OpenVDB::openvdb)
+    PRIVATE CGAL::CGAL Eigen3::Eigen tomlplusplus::tomlplusplus draco::draco OpenVDB::openvdb
+            TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
   if(TARGET CGAL::TBB_support)
     target_link_libraries(crust_${layer} PRIVATE CGAL::TBB_support)
   endif()

@@ -30,7 +30,7 @@ list(REMOVE_ITEM CRUST_UNIT_TEST_SOURCES ${CRUST_CLI_TEST_SOURCES} ${CRUST_E2E_T
 add_library(crust_test_support STATIC ${CRUST_TEST_SUPPORT_SOURCES})
 target_include_directories(crust_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(crust_test_support PRIVATE ${CRUST_WARNINGS})
-target_link_libraries(crust_test_support PUBLIC crust_all GTest::gtest)
+target_link_libraries(crust_test_support PUBLIC crust_all GTest::gtest nlohmann_json::nlohmann_json)
 # Paths the tests need: the CLI binary and the extracted CGAL example data.
 target_compile_definitions(crust_test_support PUBLIC
   CRUST_CLI_PATH="$<TARGET_FILE:crust>"

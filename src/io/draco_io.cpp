@@ -27,6 +27,8 @@ using Float3 = std::array<float, 3>;
 constexpr int kNormalBits = 10;
 /// The Draco metadata entry holding the offset of recentred positions (3 doubles).
 constexpr const char* kOriginEntry = "crust_origin";
+/// The metadata entry of a tile's scale (1 double): positions are stored in grid units.
+constexpr const char* kScaleEntry = "crust_scale";
 
 Float3 to_float(const Vec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
@@ -194,6 +196,40 @@ std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams
   return {buffer.data(), buffer.size()};
 }
 
+std::string encode_draco_tile(const std::string& file, const GridTile& tile, int compression_level) {
+  draco::Mesh out;
+  std::vector<Float3> positions;
+  positions.reserve(tile.grid.size());
+  const auto f = [](std::int32_t g) { return static_cast<float>(g); };
+  for (const auto& g : tile.grid) positions.push_back({f(g[0]), f(g[1]), f(g[2])});
+  out.set_num_points(static_cast<std::uint32_t>(positions.size()));
+  add_attribute(out, draco::GeometryAttribute::POSITION, positions);
+  out.SetNumFaces(tile.triangles.size());
+  for (std::size_t i = 0; i < tile.triangles.size(); ++i) {
+    const Triangle& t = tile.triangles[i];
+    out.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(i)),
+                {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  }
+  auto metadata = std::make_unique<draco::GeometryMetadata>();
+  metadata->AddEntryDoubleArray(kOriginEntry, {tile.corner.x, tile.corner.y, tile.corner.z});
+  metadata->AddEntryDoubleArray(kScaleEntry, {tile.step});
+  out.AddMetadata(std::move(metadata));
+  std::int32_t span = 1;
+  for (int i = 0; i < 3; ++i) span = std::max(span, tile.high[i]);
+  int bits = 1;
+  while (bits < 30 && ((std::int64_t{1} << bits) - 1) < span) ++bits;
+  const Float3 origin{0, 0, 0};
+  const auto range = static_cast<float>((std::int64_t{1} << bits) - 1);  // one quantum per grid step
+  draco::Encoder encoder;
+  const int speed = 10 - compression_level;
+  encoder.SetSpeedOptions(speed, speed);
+  encoder.SetAttributeExplicitQuantization(draco::GeometryAttribute::POSITION, bits, 3, origin.data(), range);
+  draco::EncoderBuffer buffer;
+  const draco::Status status = encoder.EncodeMeshToBuffer(out, &buffer);
+  if (!status.ok()) throw resource_error(file + ": Draco encoding failed: " + status.error_msg_string());
+  return {buffer.data(), buffer.size()};
+}
+
 void read_draco(const std::string& file, std::string_view data, PointSink& vertices,
                 Faces faces) {
   const std::unique_ptr<draco::PointCloud> cloud = decode(file, data);
@@ -203,11 +239,16 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
     throw input_error(file, "the Draco file has no 3D position attribute");
   }
   Vec3 offset{};
-  std::vector<double> origin;
-  if (const draco::GeometryMetadata* metadata = cloud->GetMetadata();
-      metadata && metadata->GetEntryDoubleArray(kOriginEntry, &origin) && origin.size() == 3)
-    offset = {origin[0], origin[1], origin[2]};
-  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p + offset);
+  double scale = 1;
+  std::vector<double> origin, scales;
+  if (const draco::GeometryMetadata* metadata = cloud->GetMetadata()) {
+    if (metadata->GetEntryDoubleArray(kOriginEntry, &origin) && origin.size() == 3)
+      offset = {origin[0], origin[1], origin[2]};
+    if (metadata->GetEntryDoubleArray(kScaleEntry, &scales) && scales.size() == 1 && std::isfinite(scales[0]) &&
+        scales[0] > 0)
+      scale = scales[0];
+  }
+  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p * scale + offset);
   const auto* mesh = dynamic_cast<const draco::Mesh*>(cloud.get());
   if (faces && mesh) {
     faces->reserve(mesh->num_faces());

@@ -1,5 +1,6 @@
 // read_mesh: a .ply, .off, .obj or .drc mesh, recentred on the bounding-box centre of its vertices.
 #include "crust/io/mesh_io.hpp"
+#include "crust/io/tileset.hpp"
 
 #include <string>
 
@@ -38,6 +39,7 @@ RawMesh read_raw(const std::filesystem::path& path) {
 }  // namespace
 
 Mesh read_mesh(const std::filesystem::path& path) {
+  if (is_tileset_path(path)) return read_tileset(path);
   RawMesh raw = read_raw(path);
   Bounds bounds;
   for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
@@ -55,6 +57,7 @@ Mesh read_mesh(const std::filesystem::path& path) {
 }
 
 double mesh_position_step(const std::filesystem::path& path) {
+  if (is_tileset_path(path)) return tileset_position_step(path);
   if (io::lowercase_extension(path) != ".drc") return 0;
   const io::FileBuffer buffer = io::load_file(path);
   return io::read_draco_position_step(path.string(), buffer.view());

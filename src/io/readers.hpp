@@ -4,6 +4,7 @@
 // drop non-finite points (PointStream) or recentre (read_mesh).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -62,6 +63,24 @@ std::vector<Vec3> read_draco_normals(const std::string& file, std::string_view d
 /// (config) for parameters out of range, (resource) when Draco fails; both name `file`.
 /// With `release`, the mesh's arrays are freed once Draco has its copy (before encoding).
 std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams& params, bool release = false);
+
+/// One tile of a tiled output on the tileset's quantization grid (tile_split.cpp): vertex
+/// positions are `corner + grid * step` exactly, `grid` counted from the tile's lowest grid
+/// point (0 .. high per axis, below 2^24), with `step` a power of two.
+struct GridTile {
+  Vec3 corner;  // the tile's lowest grid point, in the input's coordinates
+  double step = 0;
+  std::vector<std::array<std::int32_t, 3>> grid;
+  std::vector<Triangle> triangles;
+  std::array<std::int32_t, 3> high{};  // the grid's bounds over the tile's vertices
+};
+
+/// A tile as .drc data, lossless: positions in grid units (small integers, exact in float32
+/// and quantized by Draco with a step of exactly 1; Draco's options keep explicit quantization
+/// parameters as 6-decimal text, which only integers survive), with the metadata entries
+/// crust_origin (the corner) and crust_scale (the step) that crust's reader applies, so that
+/// a seam vertex decodes to the same position in every tile.
+std::string encode_draco_tile(const std::string& file, const GridTile& tile, int compression_level);
 
 /// Appends the fan triangulation (p0, pi, pi+1) of a polygon.
 inline void fan_triangulate(const std::vector<PointId>& polygon, std::vector<Triangle>& out) {

@@ -185,6 +185,12 @@ std::vector<KeyDecl> output_keys() {
                "Draco (.drc) output: also store vertex normals"),
       bool_key("output.input_index", [](Config& c) -> bool& { return c.output.input_index; },
                ".ply output: a vertex property input_index with the file index of each vertex's input point"),
+      bool_key("output.tiles", [](Config& c) -> bool& { return c.output.tiles; },
+               ".drc output: write a 3D Tiles 1.1 tileset instead (the directory named after the output without its "
+               "extension: tileset.json, tiles/NNNN.glb with KHR_draco_mesh_compression and tiles/NNNN.drc); also "
+               "done when encoding one .drc would not fit grid.memory_budget"),
+      int_key("output.tile_max_faces", [](Config& c) -> std::size_t& { return c.output.tile_max_faces; }, 1,
+              1000000000, "tiled output: triangles per tile at most (tiles are spatial regions)"),
   };
 }
 

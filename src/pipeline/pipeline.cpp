@@ -109,7 +109,7 @@ struct RunContext {
   PointStream& stream;
   std::filesystem::path workdir;
   std::string source;                          // the input, for messages
-  const AtomicOutput& mesh_output;
+  AtomicOutput& mesh_output;
   bool inspect;
   PrivateMemorySampler& sampler;
   std::optional<DiskGrid> input_grid{};        // grid
@@ -228,7 +228,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   // Every output gets its temporary now: one that cannot be written fails before the work;
   // all of them are renamed into place together at the end, or none.
   OutputSet outputs;
-  const AtomicOutput& mesh_output = outputs.add(output);
+  AtomicOutput& mesh_output = outputs.add(output);
   const AtomicOutput* report_output = report_path.empty() ? nullptr : &outputs.add(report_path);
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
   RunContext run{config, report, stream, work.path(), input.string(), mesh_output, inspect, sampler};

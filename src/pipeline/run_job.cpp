@@ -1,5 +1,6 @@
 // Runs the items of a job file, one after another; a failure is logged and the batch goes on.
 #include "crust/pipeline/job.hpp"
+#include "crust/pipeline/work_directory.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -80,7 +81,8 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
 
 bool up_to_date(const JobItem& item) {
   std::error_code ec;
-  const auto out = std::filesystem::last_write_time(item.output, ec);
+  const std::filesystem::path tiles = item.output.parent_path() / item.output.stem() / "tileset.json";
+  const auto out = std::filesystem::last_write_time(std::filesystem::exists(item.output, ec) ? item.output : tiles, ec);
   if (ec) return false;
   const auto in = std::filesystem::last_write_time(item.input, ec);
   return !ec && out >= in;
@@ -160,12 +162,14 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       Config item_config = config;
       item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items.size()).string();
       reconstruct_file(item.input, item.output, item_config, report, !item.report.empty(), item.report);
-      spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), item.output.string(),
+      spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), report.output,
                    report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
       row.points = report.count("prepare", "points", 0);
       row.triangles = report.count("write", "triangles", 0);
       row.peak = static_cast<double>(report.peak_rss_bytes);
-      row.bytes = static_cast<double>(std::filesystem::file_size(item.output));
+      const std::filesystem::path written = report.output;  // the tileset's directory when tiled
+      row.bytes = static_cast<double>(std::filesystem::is_directory(written) ? directory_bytes(written)
+                                                                             : std::filesystem::file_size(written));
     } catch (const Error& e) {
       ++failed;
       row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";

@@ -2,6 +2,7 @@
 // target, the translation back, writing and inspecting.
 #include "pipeline/run_stages.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <mutex>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "crust/grid/brick_iteration.hpp"
 #include "crust/io/restore_positions.hpp"
+#include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/mesh/mesh_queries.hpp"
 #include "crust/pipeline/pipeline.hpp"
@@ -180,12 +182,44 @@ void translate_back(Mesh& mesh, PointStream& stream, Report& report) {
   stage.count("fold_overs_final", static_cast<double>(fold_over_triangles(mesh).size()));
 }
 
+namespace {
+
+/// Bytes Draco's encoder holds per triangle while it encodes one mesh: an upper estimate from
+/// its structures (its copy of the mesh, the corner table, the quantized and predicted
+/// positions, the output), about half a vertex per triangle.
+constexpr double kDracoBytesPerFace = 190;
+
+/// Why a .drc output is written as a tileset ("" when it is one file).
+std::string tiles_reason(const std::filesystem::path& target, const Mesh& mesh, const Config& config) {
+  std::string extension = target.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".drc") return "";
+  if (config.output.tiles) return "output.tiles = true";
+  const std::uint64_t budget = resolve_memory_budget(config.grid.memory_budget);
+  const double needed = kDracoBytesPerFace * static_cast<double>(mesh.triangles.size());
+  if (needed <= static_cast<double>(budget)) return "";
+  return "one .drc would need about " + format_byte_size(static_cast<std::uint64_t>(needed)) +
+         " to encode, beyond grid.memory_budget " + format_byte_size(budget);
+}
+
+}  // namespace
+
 /// The mesh into its output's temporary; counts: what was written (after decimation and replay).
-void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report) {
+void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report) {
   StageTimer stage(report, StageId::write);
   const auto vertices = static_cast<double>(mesh.vertices.size());
   const auto triangles = static_cast<double>(mesh.triangles.size());
-  if (keep_mesh) {
+  if (const std::string why = tiles_reason(output.target(), mesh, config); !why.empty()) {
+    const std::filesystem::path file = output.target(), dir = file.parent_path() / file.stem();
+    output.become_directory(dir);
+    const TilesetStats tiles = write_tileset(output.temp_path(), mesh, config.output);
+    spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles instead ({}): {}/tileset.json, position step {}",
+                 file.string(), tiles.tiles, why, dir.string(), tiles.position_step);
+    stage.count("tiles", static_cast<double>(tiles.tiles));
+    stage.count("bytes", static_cast<double>(tiles.bytes));
+    report.output = dir.string();
+    if (!keep_mesh) mesh = {};
+  } else if (keep_mesh) {
     write_mesh(output, mesh, config.output);
   } else {
     write_mesh(output, std::move(mesh), config.output);  // freed early: a lower peak

@@ -41,7 +41,7 @@ std::uint64_t decimation_target(const Config& config);
 void translate_back(Mesh& mesh, PointStream& stream, Report& report);
 
 /// Stage write: the mesh into its output's temporary (moved out unless `keep_mesh`).
-void write_stage(const AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report);
+void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report);
 
 /// Every input point accounted for, into the report's summary: `not_vertex_nonfinite`,
 /// `_outlier`, `_duplicate` (exact duplicates merged), `_stray` (in stray components),

@@ -32,7 +32,7 @@ void remove_stale_temporaries(const std::filesystem::path& target) {
     if (name.rfind(prefix, 0) != 0) continue;
     const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
     if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
-      std::filesystem::remove(entry.path(), ec);
+      std::filesystem::remove_all(entry.path(), ec);
   }
 }
 
@@ -58,14 +58,33 @@ AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(tar
 AtomicOutput::~AtomicOutput() {
   if (!committed_) {
     std::error_code ec;
-    std::filesystem::remove(temp_, ec);
+    std::filesystem::remove_all(temp_, ec);
   }
   release_cleanup(slot_);
+}
+
+void AtomicOutput::become_directory(std::filesystem::path target) {
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);
+  release_cleanup(slot_);
+  target_ = std::move(target);
+  directory_ = true;
+  remove_stale_temporaries(target_);
+  temp_ = target_.parent_path() /
+          (temp_prefix(target_) + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
+  slot_ = register_cleanup(temp_, Cleanup::tree);
+  if (!std::filesystem::create_directory(temp_, ec) || ec)
+    throw resource_error(target_.string() + ": cannot write the output here (" + ec.message() + ")");
 }
 
 void AtomicOutput::commit() {
   if (committed_) return;
   std::error_code ec;
+  if (directory_ && std::filesystem::is_directory(target_, ec)) {
+    if (!std::filesystem::exists(target_ / "tileset.json", ec))
+      throw resource_error(target_.string() + ": a directory that is not an earlier tileset is in the way");
+    std::filesystem::remove_all(target_, ec);
+  }
   std::filesystem::rename(temp_, target_, ec);
   if (ec) {
     throw resource_error(target_.string() + ": cannot move the finished output into place (" +

@@ -1,6 +1,8 @@
 // Parameters of the mesh output.
 #pragma once
 
+#include <cstddef>
+
 namespace crust {
 
 struct OutputParams {
@@ -10,6 +12,11 @@ struct OutputParams {
   /// .ply: a vertex property `input_index` (uint, or double beyond 2^32 - 1) with the file
   /// index of the input point each vertex is, when known.
   bool input_index = true;
+  /// .drc: write a 3D Tiles 1.1 tileset (directory named after the output without its
+  /// extension) instead of one file; also done when one file would not fit the memory budget.
+  bool tiles = false;
+  std::size_t tile_max_faces = 1000000;  // triangles per tile at most
+
 };
 
 }  // namespace crust

@@ -25,11 +25,17 @@ class AtomicOutput {
   const std::filesystem::path& target() const { return target_; }
   /// Renames the temporary onto the target. Throws crust::Error (resource) on failure.
   void commit();
+  /// Makes the output a directory `target` instead (a tiled output): the file's temporary is
+  /// removed and a temporary directory beside `target` takes its place; commit() replaces a
+  /// directory already at `target` only when it holds a tileset.json (an earlier tiled output).
+  void become_directory(std::filesystem::path target);
+  bool is_directory() const { return directory_; }
 
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  bool directory_ = false;
   int slot_ = -1;  // registration for removal on Ctrl-C (crust/interrupt.hpp)
 };
 

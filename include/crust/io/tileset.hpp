@@ -1,0 +1,41 @@
+// Tiled output: a mesh as a 3D Tiles 1.1 tileset (tileset.json, one .glb per tile with the
+// KHR_draco_mesh_compression extension, and the same tile as a plain .drc), for meshes
+// whose single Draco file would not fit the memory budget or a viewer's limits. Every tile
+// is a spatial region of at most OutputParams::tile_max_faces triangles; tiles store their
+// positions relative to their own centre, which the tile's transform (and each .drc's
+// metadata entry crust_origin) adds back in double precision; all tiles share one
+// quantization grid, so that a vertex on a seam decodes to the same position in every tile.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+
+#include "crust/io/output_params.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+struct TilesetStats {
+  std::size_t tiles = 0;
+  std::uint64_t bytes = 0;     // of every file written
+  double position_step = 0;    // the shared quantization grid's spacing
+};
+
+/// Writes the tileset of `mesh` into the directory `dir` (created if missing; its
+/// tileset.json and tiles/ are what it writes): tiles encoded in parallel. Throws
+/// crust::Error (resource) naming the file that could not be written.
+TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params);
+
+/// Reads a tileset written by write_tileset (the path of its tileset.json or its directory):
+/// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).
+/// Throws crust::Error (input) naming the file for a missing or malformed tileset or tile.
+Mesh read_tileset(const std::filesystem::path& path);
+
+/// Whether `path` names a tileset (a tileset.json, or a directory holding one).
+bool is_tileset_path(const std::filesystem::path& path);
+
+/// The spacing of the tileset's quantization grid (tileset.json's extras), 0 if unknown.
+double tileset_position_step(const std::filesystem::path& path);
+
+}  // namespace crust

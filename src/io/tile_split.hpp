@@ -1,0 +1,28 @@
+// The split of a mesh into the tiles of a tiled output (tile_split.cpp): spatial regions of
+// at most a given number of triangles, each with its vertices on the tileset's shared
+// quantization grid.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "io/readers.hpp"
+
+namespace crust::io {
+
+/// The grid every tile's vertices are snapped to: spacing a power of two, at most the
+/// spacing `bits` bits give over the mesh's largest extent (and at least 2^-23 of it, so that
+/// a tile's coordinates stay exact in float32); grid points are multiples of the spacing in
+/// the input's coordinates, so a tile centre plus a tile coordinate is exact in double.
+double tile_grid_step(const Mesh& mesh, int bits);
+
+/// Triangle ids per tile: split at the median triangle centre along the longest axis of the
+/// centres, recursively, until each part has at most `max_faces` triangles; tiles in the
+/// order of the splits (neighbours in space are near in the list).
+std::vector<std::vector<FaceId>> split_into_tiles(const Mesh& mesh, std::size_t max_faces);
+
+/// The tile of `faces`: its vertices (those the triangles use, in increasing id order) on the
+/// grid of `step`, counted from the lowest grid point of their bounds.
+GridTile make_grid_tile(const Mesh& mesh, const std::vector<FaceId>& faces, double step);
+
+}  // namespace crust::io

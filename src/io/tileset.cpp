@@ -1,0 +1,243 @@
+// The tileset writer and reader (see tileset.hpp). glTF through tinygltf, tileset.json
+// through nlohmann::json, the tiles' Draco data through draco_io.cpp.
+#include "crust/io/tileset.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+
+#include <spdlog/spdlog.h>
+
+#include "crust/util/error.hpp"
+#include "io/mapped_file.hpp"
+#include "io/point_sink.hpp"
+#include <string_view>
+#include "io/readers.hpp"
+#include "io/tile_split.hpp"
+
+namespace crust {
+
+namespace {
+
+using nlohmann::json;
+
+/// What tileset.json says of one tile.
+struct TileEntry {
+  std::string glb, drc;
+  Vec3 corner;                      // the tile's lowest grid point
+  std::array<double, 3> high{};     // its extent in grid steps
+  std::size_t vertices = 0, faces = 0;
+};
+
+void write_file(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (out.fail()) throw resource_error(path.string() + ": writing the tile failed; is the disk full?");
+}
+
+/// One glTF 2.0 binary file whose only mesh is the tile's Draco data (KHR_draco_mesh_compression):
+/// positions in grid units, z-up like the tileset, turned y-up by the node (3D Tiles turns
+/// glTF content back to z-up).
+std::string tile_glb(const std::string& drc, const io::GridTile& tile) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "crust";
+  tinygltf::Buffer buffer;
+  buffer.data.assign(drc.begin(), drc.end());
+  model.buffers.push_back(std::move(buffer));
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteLength = drc.size();
+  model.bufferViews.push_back(view);
+  tinygltf::Accessor positions;
+  positions.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  positions.type = TINYGLTF_TYPE_VEC3;
+  positions.count = tile.grid.size();
+  for (int i = 0; i < 3; ++i) {
+    positions.minValues.push_back(0);
+    positions.maxValues.push_back(tile.high[i]);
+  }
+  tinygltf::Accessor indices;
+  indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  indices.type = TINYGLTF_TYPE_SCALAR;
+  indices.count = 3 * tile.triangles.size();
+  model.accessors = {positions, indices};
+  tinygltf::Primitive primitive;
+  primitive.attributes["POSITION"] = 0;
+  primitive.indices = 1;
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  tinygltf::Value::Object draco_attributes{{"POSITION", tinygltf::Value(0)}};
+  primitive.extensions["KHR_draco_mesh_compression"] = tinygltf::Value(tinygltf::Value::Object{
+      {"bufferView", tinygltf::Value(0)}, {"attributes", tinygltf::Value(draco_attributes)}});
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(primitive);
+  model.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.matrix = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1};  // z-up to y-up
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  model.extensionsUsed = {"KHR_draco_mesh_compression"};
+  model.extensionsRequired = {"KHR_draco_mesh_compression"};
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, out, false, true)) throw resource_error("glTF encoding failed");
+  return out.str();
+}
+
+json box(const Vec3& centre, const std::array<double, 3>& half) {
+  return json::array({centre.x, centre.y, centre.z, half[0], 0, 0, 0, half[1], 0, 0, 0, half[2]});
+}
+
+/// The tileset: a root without content over every tile (refine ADD); each tile's transform
+/// scales its grid units by the step and moves them to its corner (double precision), and its
+/// bounding box is in those grid units.
+json tileset_json(const std::vector<TileEntry>& tiles, const Mesh& mesh, double step) {
+  Bounds b;
+  for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
+  const double diagonal = std::max(b.diagonal(), step);
+  json children = json::array();
+  for (const TileEntry& t : tiles) {
+    const Vec3 c{t.high[0] / 2, t.high[1] / 2, t.high[2] / 2};
+    std::array<double, 3> half{};
+    for (int i = 0; i < 3; ++i) half[i] = std::max(t.high[i] / 2, 0.5);
+    children.push_back({{"transform", {step, 0, 0, 0, 0, step, 0, 0, 0, 0, step, 0, t.corner.x, t.corner.y, t.corner.z, 1}},
+                        {"boundingVolume", {{"box", box(c, half)}}},
+                        {"geometricError", 0},
+                        {"content", {{"uri", t.glb}}},
+                        {"extras", {{"drc", t.drc}, {"vertices", t.vertices}, {"faces", t.faces}}}});
+  }
+  std::array<double, 3> half{};
+  for (int i = 0; i < 3; ++i) half[i] = b.empty() ? step : std::max((b.max[i] - b.min[i]) / 2, step);
+  return {{"asset", {{"version", "1.1"}, {"generator", "crust"}}},
+          {"geometricError", diagonal},
+          {"extras", {{"crust", {{"position_step", step}, {"tiles", tiles.size()}}}}},
+          {"root",
+           {{"boundingVolume", {{"box", box(b.empty() ? Vec3{} : b.centre(), half)}}},
+            {"geometricError", diagonal},
+            {"refine", "ADD"},
+            {"children", children}}}};
+}
+
+}  // namespace
+
+TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir / "tiles", ec);
+  if (ec) throw resource_error(dir.string() + ": cannot create the tileset directory (" + ec.message() + ")");
+  const double step = io::tile_grid_step(mesh, params.draco_position_bits);
+  const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
+  std::vector<TileEntry> tiles(parts.size());
+  std::vector<std::uint64_t> bytes(parts.size(), 0);
+  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t i) {
+    const io::GridTile tile = io::make_grid_tile(mesh, parts[i], step);
+    std::ostringstream name;
+    name << "tiles/" << std::setw(4) << std::setfill('0') << i;
+    TileEntry& e = tiles[i];
+    e.glb = name.str() + ".glb";
+    e.drc = name.str() + ".drc";
+    e.corner = tile.corner;
+    e.vertices = tile.grid.size();
+    e.faces = tile.triangles.size();
+    for (int k = 0; k < 3; ++k) e.high[k] = tile.high[k];
+    const std::string drc = io::encode_draco_tile((dir / e.drc).string(), tile, params.draco_compression_level);
+    write_file(dir / e.drc, drc);
+    const std::string glb = tile_glb(drc, tile);
+    write_file(dir / e.glb, glb);
+    bytes[i] = drc.size() + glb.size();
+  });
+  const std::string text = tileset_json(tiles, mesh, step).dump(1);
+  write_file(dir / "tileset.json", text);
+  TilesetStats stats;
+  stats.tiles = tiles.size();
+  stats.position_step = step;
+  stats.bytes = text.size();
+  for (const std::uint64_t b : bytes) stats.bytes += b;
+  return stats;
+}
+
+namespace {
+
+std::filesystem::path tileset_file(const std::filesystem::path& path) {
+  return std::filesystem::is_directory(path) ? path / "tileset.json" : path;
+}
+
+json parse_tileset(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw input_error(file.string(), "cannot open the tileset");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw input_error(file.string(), std::string("not a tileset: ") + e.what());
+  }
+}
+
+/// Shared vertices once: a position seen in an earlier tile is that vertex again.
+PointId weld(std::unordered_map<std::string, PointId>& index, std::vector<Vec3>& positions, const Vec3& p) {
+  const std::string key(reinterpret_cast<const char*>(&p), sizeof(Vec3));
+  const auto [it, fresh] = index.try_emplace(key, static_cast<PointId>(positions.size()));
+  if (fresh) positions.push_back(p);
+  return it->second;
+}
+
+}  // namespace
+
+Mesh read_tileset(const std::filesystem::path& path) {
+  const std::filesystem::path file = tileset_file(path);
+  const json doc = parse_tileset(file);
+  if (!doc.contains("root") || !doc["root"].contains("children"))
+    throw input_error(file.string(), "not a crust tileset: no root.children");
+  std::unordered_map<std::string, PointId> index;
+  std::vector<Vec3> positions;
+  Mesh mesh;
+  for (const json& child : doc["root"]["children"]) {
+    if (!child.contains("extras") || !child["extras"].contains("drc"))
+      throw input_error(file.string(), "a tile without extras.drc (not written by crust)");
+    const std::filesystem::path drc = file.parent_path() / child["extras"]["drc"].get<std::string>();
+    const io::MappedFile data(drc);
+    io::PointSink sink;
+    std::vector<Triangle> faces;
+    io::read_draco(drc.string(), std::string_view(static_cast<const char*>(data.data()), data.size()), sink, &faces);
+    std::vector<PointId> local;
+    for (const Vec3& p : sink.take()) local.push_back(weld(index, positions, p));
+    for (const Triangle& t : faces) {
+      if (t[0] >= local.size() || t[1] >= local.size() || t[2] >= local.size())
+        throw input_error(drc.string(), "a triangle refers to a missing vertex");
+      mesh.triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+    }
+  }
+  Bounds b;
+  for (const Vec3& p : positions) b.extend(p);
+  mesh.origin = b.empty() ? Vec3{} : b.centre();
+  mesh.vertices.reserve(positions.size());
+  for (const Vec3& p : positions) mesh.vertices.push_back(p - mesh.origin);
+  return mesh;
+}
+
+bool is_tileset_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return std::filesystem::exists(path / "tileset.json", ec);
+  return path.filename() == "tileset.json";
+}
+
+double tileset_position_step(const std::filesystem::path& path) {
+  const json doc = parse_tileset(tileset_file(path));
+  const auto& extras = doc.value("extras", json::object());
+  if (!extras.contains("crust")) return 0;
+  return extras["crust"].value("position_step", 0.0);
+}
+
+}  // namespace crust
