@@ -1,6 +1,7 @@
 // The reconstruction pipeline.
 #include "crust/pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <optional>
@@ -66,6 +67,9 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
                         std::vector<std::uint64_t>* stray_points) {
   const int threads = effective_threads(config);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  // what the in-memory stages take per point, measured (the decimation target assumes kCoreBytesPerPoint)
+  const std::uint64_t private_before = current_private_bytes();
+  const PrivateMemorySampler core_memory(10);
   PreparedPoints prepared;
   {
     StageTimer stage(report, StageId::prepare);
@@ -93,7 +97,14 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
   stage.count("vertices", static_cast<double>(mesh.vertices.size()));
   stage.count("triangles", static_cast<double>(mesh.triangles.size()));
   stage.count("unused_points", static_cast<double>(prepared.positions.size() - mesh.vertices.size()));
+  const double core_bytes_per_point =
+      static_cast<double>(std::max(core_memory.peak(), private_before) - private_before) /
+      static_cast<double>(std::max<std::size_t>(prepared.positions.size(), 1));
+  spdlog::info("{}: the in-memory stages took {:.0f} bytes per point above the {} held before them (the decimation "
+               "target assumes {:.0f})",
+               source, core_bytes_per_point, format_byte_size(private_before), kCoreBytesPerPoint);
   report.summary = {{"points_in_file", static_cast<double>(cloud.points_in_file)},
+                    {"core_bytes_per_point", core_bytes_per_point},
                     {"points", static_cast<double>(prepared.positions.size())},
                     {"vertices", static_cast<double>(mesh.vertices.size())},
                     {"triangles", static_cast<double>(mesh.triangles.size())}};

@@ -15,9 +15,10 @@
 
 namespace crust {
 
-/// Peak private bytes per point of the in-memory stages (Delaunay, CRUST core, repair),
-/// measured on 1M and 4M points (docs/BENCHMARKS.md: 804-843 bytes per point of peak RSS),
-/// with a margin.
+/// Peak private bytes per point of the in-memory stages (prepare to assemble), as every run
+/// measures and logs them (summary key core_bytes_per_point; docs/BENCHMARKS.md, "Bytes per
+/// point of the in-memory stages"): 730-888 on sampled, merged-scan, room and decimated inputs
+/// of 0.3-1M points; this is the largest with a margin of 12%.
 inline constexpr double kCoreBytesPerPoint = 1000;
 /// The work directory's peak per input point, for the free-space check at the start:
 /// measured after each step at 48 (noisy dragon, 200k), 72 (bunny merged scans) and 119 bytes
