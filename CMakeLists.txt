@@ -24,6 +24,25 @@ endif()
 
 option(CRUST_BUILD_TESTS "Build the GoogleTest suite" ON)
 
+# Sanitizer builds (tools/test --sanitize): e.g. -DCRUST_SANITIZE=address,undefined or thread.
+# Every error stops the program (-fno-sanitize-recover), so a test that triggers one fails.
+set(CRUST_SANITIZE "" CACHE STRING "Sanitizers to build with (address,undefined | thread), empty for none")
+# Fuzzing (tools/fuzz): clang's libFuzzer; our code also built with ASan + UBSan.
+option(CRUST_FUZZ "Build the readers' libFuzzer targets (clang only)" OFF)
+if(CRUST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CRUST_FUZZ needs clang (CXX=clang++), libFuzzer is part of it (Debian: libfuzzer-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(NOT CRUST_SANITIZE)
+    set(CRUST_SANITIZE address,undefined)
+  endif()
+endif()
+if(CRUST_SANITIZE)
+  add_compile_options(-fsanitize=${CRUST_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CRUST_SANITIZE} -fno-sanitize-recover=all)
+endif()
+
 # --- dependencies (all Debian packages, see tools/setup) --------------------
 find_package(TBB CONFIG REQUIRED COMPONENTS tbb tbbmalloc)
 find_package(CGAL CONFIG REQUIRED)
@@ -101,4 +120,9 @@ endif()
 if(CRUST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The readers' fuzz targets: libFuzzer executables with CRUST_FUZZ, corpus replays under ctest otherwise.
+if(CRUST_BUILD_TESTS OR CRUST_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

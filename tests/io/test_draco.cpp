@@ -265,6 +265,23 @@ TEST_F(DracoTest, CorruptFilesAreInputErrors) {
   EXPECT_TRUE(test::io::contains(message, "truncated.drc"));
 }
 
+TEST_F(DracoTest, AHeaderClaimingMorePointsThanTheFileCanHoldAllocatesNothing) {
+  // a real Draco point cloud (kd-tree) with its point count raised to 2^26 + 1: found by
+  // fuzzing (tests/fuzz/corpus/draco/claims_67M_points.drc), the decoder took 1.5 GB for it
+  const std::string seed =
+      test::io::read_file(std::filesystem::path(CRUST_SOURCE_DIR) / "tests/fuzz/corpus/draco/claims_67M_points.drc");
+  ASSERT_GT(seed.size(), 15u);
+  test::io::write_file(dir_ / "claims.drc", seed);
+  const std::string message = error_message([&] { read_points(dir_ / "claims.drc"); });
+  EXPECT_TRUE(test::io::contains(message, "claims.drc")) << message;
+  EXPECT_TRUE(test::io::contains(message, "the Draco header claims 67108865 points")) << message;
+  // the same file with an honest count still decodes its points
+  Mesh cloud;  // no triangles: a Draco point cloud
+  cloud.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  write_mesh(dir_ / "cloud.drc", cloud);
+  EXPECT_EQ(read_points(dir_ / "cloud.drc").positions.size(), 4u);
+}
+
 TEST_F(DracoTest, MissingDirectoryThrowsAndLeavesNothing) {
   const auto target = dir_ / "no_such_dir" / "m.drc";
   const std::string message =
