@@ -234,12 +234,13 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
   graph.close();
   nodes.close();
   result.reduced = reduced_points(grid, *current, result.reduced_nodes);
+  const std::uint64_t reduced = current->size();  // before the level goes (current may be it)
   if (level) {  // the reduced points are in memory now: the last level's files go
     level.reset();
     std::error_code ec;
     fs::remove_all(workdir / ("level-" + std::to_string(level_dir ^ 1)), ec);
   }
-  result.stats = {before, current->size(), target, result.iterations, next_id - grid.size()};
+  result.stats = {before, reduced, target, result.iterations, next_id - grid.size()};
   return result;
 }
 

@@ -71,6 +71,8 @@ struct CutResult {
 class EarCutter {
  public:
   static constexpr std::size_t kEnclosureWindow = 32;
+  /// Loops of up to this many vertices left by the cutting are closed by a fan (close_by_fan).
+  static constexpr std::size_t kFanCloseVertices = 8;
 
   EarCutter(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, EdgeIndex& edges,
             const TracedLoop& loop, const EarRules& rules);
@@ -102,6 +104,7 @@ class EarCutter {
   bool pop_best(std::uint32_t& s);
   void cut(std::uint32_t s);
   bool close_last_triangle();
+  bool close_by_fan();
 
   const std::vector<Vec3>& points_;
   std::vector<Triangle>& triangles_;

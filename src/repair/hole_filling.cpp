@@ -167,6 +167,53 @@ bool EarCutter::close_last_triangle() {
   return true;
 }
 
+/// A loop of a few vertices left when every ear folds or encloses (a crumpled patch in noise):
+/// closed by the fan from the vertex whose fan folds onto the fewest neighbours (then the
+/// least), when its new edges are new to the mesh, no triangle is degenerate and not every
+/// edge it shares with the mesh is folded (as fill_fits asks of patches). False: left open.
+bool EarCutter::close_by_fan() {
+  std::vector<std::uint32_t> ring;
+  for (std::uint32_t s = some_alive_, k = 0; k < alive_count_; s = next_[s], ++k) ring.push_back(s);
+  const std::size_t n = ring.size();
+  if (n == 3 && (face_out_[ring[0]] == face_out_[ring[1]] || face_out_[ring[1]] == face_out_[ring[2]] ||
+                 face_out_[ring[2]] == face_out_[ring[0]]))
+    return false;  // the triangle would duplicate its only neighbour
+  std::size_t best_folded = 3 * n, best_apex = n;
+  double best_worst = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const PointId apex = vertex_[ring[a]];
+    std::size_t folded = 0, shared = 0;
+    double worst = 0;
+    bool valid = true;
+    for (std::size_t k = 1; k + 1 < n && valid; ++k) {
+      const std::uint32_t i = ring[(a + k) % n], j = ring[(a + k + 1) % n];
+      if (k + 1 < n - 1 && edges_.contains(apex, vertex_[j])) valid = false;  // an inner fan edge
+      const Vec3 normal = triangle_normal(points_[apex], points_[vertex_[i]], points_[vertex_[j]]);
+      if (!(norm(normal) > 0) || vertex_[i] == apex || vertex_[j] == apex) valid = false;
+      std::vector<FaceId> against{face_out_[i]};  // the mesh across the fan's loop edges
+      if (k == 1) against.push_back(face_out_[ring[a]]);
+      if (k + 2 == n) against.push_back(face_out_[j]);
+      for (const FaceId f : against) {
+        const double fold = accurate_angle(normal, face_normal(f));
+        ++shared;
+        folded += fold > rules_.fold_limit ? 1 : 0;
+        worst = std::max(worst, fold);
+      }
+    }
+    if (!valid || folded >= shared) continue;
+    if (folded < best_folded || (folded == best_folded && worst < best_worst))
+      best_folded = folded, best_worst = worst, best_apex = a;
+  }
+  if (best_apex == n) return false;
+  const PointId apex = vertex_[ring[best_apex]];
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const Triangle t{apex, vertex_[ring[(best_apex + k) % n]], vertex_[ring[(best_apex + k + 1) % n]]};
+    triangles_.push_back(t);
+    edges_.add_triangle(t);
+  }
+  return true;
+}
+
 CutResult EarCutter::run() {
   CutResult result;
   if (alive_count_ < 3) return result;
@@ -179,6 +226,9 @@ CutResult EarCutter::run() {
   }
   if (rules_.close && alive_count_ == 3 && close_last_triangle()) {
     ++result.triangles_added;
+    result.closed = true;
+  } else if (rules_.close && alive_count_ >= 3 && alive_count_ <= kFanCloseVertices && close_by_fan()) {
+    result.triangles_added += alive_count_ - 2;
     result.closed = true;
   }
   return result;

@@ -108,12 +108,18 @@ TEST(AutoPreprocess, TwoMisalignedLayersOfOneSurfaceBecomeOneSheet) {
   Config none;
   none.denoise.method = DenoiseMethod::none;
   Report raw_report;
-  const Topology raw = analyze_topology(reconstruct_via_file(layers, dir, raw_report, none));
+  const Mesh raw_mesh = reconstruct_via_file(layers, dir, raw_report, none);
+  const Topology raw = analyze_topology(raw_mesh);
   Report report;
   const Mesh mesh = reconstruct_via_file(layers, dir, report);
   EXPECT_EQ(report.count("analyse", "noisy"), 1.0);
   const Topology t = analyze_topology(mesh);
-  EXPECT_LT(t.boundary_loops, raw.boundary_loops) << "raw layers leave holes where they cross";
+  // raw, the layers leave holes where they cross (hole filling now closes them, crumpled:
+  // folded triangles); denoised, they are one sheet
+  EXPECT_GT(raw_report.count("hole_filling", "holes"), 10 * report.count("hole_filling", "holes") + 10)
+      << "raw layers leave holes where they cross";
+  EXPECT_LE(t.boundary_loops, raw.boundary_loops);
+  EXPECT_LT(10 * test::count_fold_overs(mesh), test::count_fold_overs(raw_mesh) + 10);
   test::expect_open_oriented_manifold(t, 1);
   double worst = 0, sum = 0;
   for (const Vec3& v : mesh.vertices) {

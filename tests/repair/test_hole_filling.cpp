@@ -492,3 +492,59 @@ TEST(HoleFilling, ExistingChordAcrossTheHoleIsNotUsedAgain) {
 
 }  // namespace
 }  // namespace crust
+
+namespace crust {
+namespace {
+
+/// The inner loop of a planar ring around the regular `n`-gon of radius 1, cut with rules
+/// under which no ear is ever valid (every one blunt): only the closing fan can close it.
+struct StuckHole {
+  Mesh mesh;
+  std::vector<Triangle> triangles;
+  detail::CutResult cut;
+  explicit StuckHole(std::size_t n) {
+    std::vector<Vec3> hole;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double a = 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+      hole.push_back({std::cos(a), std::sin(a), 0});
+    }
+    mesh = planar_ring(hole, {0, 0, 0});
+    const VertexTriangles vt = vertex_triangles(mesh.triangles, mesh.vertices.size());
+    const auto loops = detail::trace_loops(mesh.vertices, {}, mesh.triangles, vt);
+    const auto inner = std::find_if(loops.begin(), loops.end(), [&](const auto& l) { return l.vertices[0] < n; });
+    EXPECT_NE(inner, loops.end());
+    triangles = mesh.triangles;
+    detail::EdgeIndex edges(triangles, vt);
+    detail::EarRules rules = detail::hole_rules(EarEvaluation::angle);
+    rules.max_inner_angle = 0.01;  // every ear is blunt
+    detail::EarCutter cutter(mesh.vertices, triangles, edges, *inner, rules);
+    EXPECT_EQ(cutter.rejection(0), detail::EarRejection::blunt);
+    cut = cutter.run();
+  }
+};
+
+TEST(HoleFilling, ALoopOfAFewVerticesWithoutAValidEarClosesByAFan) {
+  for (const std::size_t n : {4u, 6u, 8u}) {
+    StuckHole h(n);
+    ASSERT_TRUE(h.cut.closed) << n;
+    EXPECT_EQ(h.cut.triangles_added, n - 2);
+    Mesh m = h.mesh;
+    m.triangles = h.triangles;
+    for (std::size_t f = h.mesh.triangles.size(); f < m.triangles.size(); ++f)
+      EXPECT_GT(normalized(normal_of(m, m.triangles[f])).z, 1 - 1e-12) << "the fan faces like the ring";
+    const double polygon = 0.5 * static_cast<double>(n) * std::sin(2 * std::numbers::pi / static_cast<double>(n));
+    EXPECT_NEAR(total_area(m), 3 * polygon + polygon, 1e-9);  // ring (4 - 1 polygons) + the hole, once
+    const Topology t = analyze_topology(m);
+    EXPECT_EQ(t.boundary_loops, 1u) << "only the outer rim is left";
+    expect_manifold_and_oriented(t);
+  }
+}
+
+TEST(HoleFilling, ALargerLoopWithoutAValidEarStaysOpen) {
+  StuckHole h(detail::EarCutter::kFanCloseVertices + 2);
+  EXPECT_FALSE(h.cut.closed);
+  EXPECT_EQ(h.triangles.size(), h.mesh.triangles.size()) << "nothing added";
+}
+
+}  // namespace
+}  // namespace crust
