@@ -24,6 +24,7 @@ void record_holes(StageTimer& stage, const char* prefix, const HoleFillingStats&
   stage.count(p + "gaps_unsupported", static_cast<double>(h.gaps_unsupported));
   stage.count(p + "polyline_filled", static_cast<double>(h.polyline_filled));
   stage.count(p + "triangles_peeled", static_cast<double>(h.triangles_peeled));
+  stage.count(p + "fan_closed", static_cast<double>(h.fan_closed));
   stage.count(p + "triangles_added", static_cast<double>(h.triangles_added));
 }
 

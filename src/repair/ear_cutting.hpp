@@ -35,6 +35,7 @@ struct EarRules {
   double max_inner_angle = std::numbers::pi;  // ears must be sharper than this
   std::size_t min_vertices = 3;                // cutting stops when the loop has this many
   bool close = true;                           // then add the last triangle (holes only)
+  bool fan_close = false;                      // a few vertices left without a valid ear: close_by_fan
 };
 
 /// Holes (up to max_hole_edges edges): cut until closed.
@@ -71,7 +72,8 @@ struct CutResult {
 class EarCutter {
  public:
   static constexpr std::size_t kEnclosureWindow = 32;
-  /// Loops of up to this many vertices left by the cutting are closed by a fan (close_by_fan).
+  /// With rules.fan_close, loops of up to this many vertices left by the cutting are closed by
+  /// a fan (close_by_fan): hole filling's last pass, after the patches and the peeling.
   static constexpr std::size_t kFanCloseVertices = 8;
 
   EarCutter(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, EdgeIndex& edges,

@@ -227,7 +227,8 @@ CutResult EarCutter::run() {
   if (rules_.close && alive_count_ == 3 && close_last_triangle()) {
     ++result.triangles_added;
     result.closed = true;
-  } else if (rules_.close && alive_count_ >= 3 && alive_count_ <= kFanCloseVertices && close_by_fan()) {
+  } else if (rules_.close && rules_.fan_close && alive_count_ >= 3 && alive_count_ <= kFanCloseVertices &&
+             close_by_fan()) {
     result.triangles_added += alive_count_ - 2;
     result.closed = true;
   }
@@ -254,14 +255,48 @@ struct GapRule {
 // Closes a sampling-gap candidate by ear cutting and keeps the patch when it lies over points;
 // otherwise takes it back (the loop is then a boundary like any other, until the peeling pass).
 bool fill_gap(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, const VertexTriangles& vt,
-              detail::EdgeIndex& edges, const detail::TracedLoop& loop, EarEvaluation evaluation, double support,
+              detail::EdgeIndex& edges, const detail::TracedLoop& loop, const detail::EarRules& rules, double support,
               std::optional<detail::PointLookup>& lookup) {
   const std::size_t first = triangles.size();
-  if (detail::EarCutter(points, triangles, edges, loop, detail::hole_rules(evaluation)).run().closed &&
+  if (detail::EarCutter(points, triangles, edges, loop, rules).run().closed &&
       detail::gap_patch_supported(points, triangles, first, vt, loop.vertices, support, lookup))
     return true;
   take_back(triangles, edges, first);
   return false;
+}
+
+struct FanPass {
+  std::size_t max_edges;
+  EarEvaluation evaluation;
+  double closed_fraction;
+  GapRule gaps;
+};
+
+// The last pass: holes and sampling-gap candidates still open after the patches and the
+// peeling are cut again with the closing fan allowed (EarCutter::close_by_fan; a gap's patch
+// must still lie over the points); what does not close is taken back.
+void close_by_fans(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, std::vector<Triangle>& triangles,
+                   const FanPass& pass, std::optional<detail::PointLookup>& lookup, HoleFillingStats& stats) {
+  const VertexTriangles vt = vertex_triangles(triangles, points.size());
+  detail::HoleLimits limits(triangles, points.size(), pass.max_edges, pass.closed_fraction, pass.gaps.fraction);
+  const std::vector<detail::TracedLoop> loops = detail::trace_loops(points, normals, triangles, vt);
+  detail::EdgeIndex edges(triangles, vt);
+  detail::EarRules rules = detail::hole_rules(pass.evaluation);
+  rules.fan_close = true;
+  for (const detail::TracedLoop& loop : loops) {
+    const std::size_t first = triangles.size();
+    bool closed = false;
+    if (detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true)) {
+      closed = detail::EarCutter(points, triangles, edges, loop, rules).run().closed;
+      if (!closed) take_back(triangles, edges, first);
+    } else if (loop.vertices.size() <= limits.gap_of(loop.vertices[0])) {
+      closed = fill_gap(points, triangles, vt, edges, loop, rules, pass.gaps.support, lookup);
+    }
+    if (!closed) continue;
+    ++stats.filled;
+    ++stats.fan_closed;
+    stats.triangles_added += triangles.size() - first;
+  }
 }
 
 // With `improve_boundaries` (9.3 proper), loops are holes when both their edge count and
@@ -285,7 +320,7 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
         detail::is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), improve_boundaries);
     if (!hole && improve_boundaries && loop.vertices.size() <= limits.gap_of(loop.vertices[0])) {
       const std::size_t before = triangles.size();
-      if (fill_gap(points, triangles, vt, edges, loop, evaluation, gaps.support, lookup)) {
+      if (fill_gap(points, triangles, vt, edges, loop, detail::hole_rules(evaluation), gaps.support, lookup)) {
         stats.triangles_added += triangles.size() - before;
         ++stats.filled;
         ++stats.gaps_filled;
@@ -305,9 +340,11 @@ HoleFillingStats fill(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   if (stats.partly_filled > 0 || stats.gaps_unsupported > 0)
     detail::close_by_patches(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
                              lookup, stats);
-  if (improve_boundaries)
+  if (improve_boundaries) {
     detail::close_by_peeling(points, normals, triangles, {max_edges, closed_fraction, gaps.fraction, gaps.support},
                              lookup, stats);
+    close_by_fans(points, normals, triangles, {max_edges, evaluation, closed_fraction, gaps}, lookup, stats);
+  }
   return stats;
 }
 

@@ -517,6 +517,7 @@ struct StuckHole {
     detail::EdgeIndex edges(triangles, vt);
     detail::EarRules rules = detail::hole_rules(EarEvaluation::angle);
     rules.max_inner_angle = 0.01;  // every ear is blunt
+    rules.fan_close = true;
     detail::EarCutter cutter(mesh.vertices, triangles, edges, *inner, rules);
     EXPECT_EQ(cutter.rejection(0), detail::EarRejection::blunt);
     cut = cutter.run();

@@ -36,6 +36,7 @@ struct HoleFillingStats {
   std::size_t gaps_unsupported = 0;  // gap candidates ear cutting did not close over the points
   std::size_t polyline_filled = 0;   // loops still open after ear cutting, closed by a polyline patch
   std::size_t triangles_peeled = 0;  // crumpled triangles removed so that a patch fits (see peel_and_patch)
+  std::size_t fan_closed = 0;        // of the filled: closed in the last pass, the few vertices left without a valid ear by a fan
 };
 
 /// Fills holes of up to params.max_hole_edges edges in place (counted both as edges and as
