@@ -79,10 +79,18 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
   check_run_paths(paths);
 }
 
+/// What an earlier run wrote for the item: its output, or the tileset a .drc output became.
+std::filesystem::path written_output(const JobItem& item) {
+  std::error_code ec;
+  const std::filesystem::path tiles = item.output.parent_path() / item.output.stem();
+  if (!std::filesystem::exists(item.output, ec) && std::filesystem::exists(tiles / "tileset.json", ec)) return tiles;
+  return item.output;
+}
+
 bool up_to_date(const JobItem& item) {
   std::error_code ec;
-  const std::filesystem::path tiles = item.output.parent_path() / item.output.stem() / "tileset.json";
-  const auto out = std::filesystem::last_write_time(std::filesystem::exists(item.output, ec) ? item.output : tiles, ec);
+  const std::filesystem::path written = written_output(item);
+  const auto out = std::filesystem::last_write_time(std::filesystem::is_directory(written, ec) ? written / "tileset.json" : written, ec);
   if (ec) return false;
   const auto in = std::filesystem::last_write_time(item.input, ec);
   return !ec && out >= in;
@@ -144,7 +152,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
   for (const auto& item : items) {
     Outcome row{item.input.filename().string(), "ok"};
     if (!force && up_to_date(item)) {
-      spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), item.output.string());
+      spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
       row.status = "skipped";
       rows.push_back(row);
       continue;

@@ -91,5 +91,18 @@ TEST(CliTiles, AMeshBeyondTheMemoryBudgetIsTiledWithoutAsking) {
   EXPECT_TRUE(std::filesystem::is_regular_file(files.path("c.drc"))) << "a mesh that fits stays one file";
 }
 
+TEST(CliTiles, AJobSkipsAnInputWhoseTilesetIsNewer) {
+  const Files files;
+  test::write_xyz(files.path("s.xyz"), test::sphere_uniform(2000, 1.0, {}, 3));
+  test::write_text(files.path("job.toml"), "inputs = [\"s.xyz\"]\n[output]\npath = \"out/{stem}.drc\"\ntiles = true\n"
+                                           "tile_max_faces = 1000\n");
+  const auto first = run_cli({"run", files.path("job.toml")});
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_TRUE(std::filesystem::exists(files.dir / "out" / "s" / "tileset.json"));
+  const auto second = run_cli({"run", files.path("job.toml")});
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_TRUE(has(second.err, (files.dir / "out" / "s").string() + " is newer, skipped")) << second.err;
+}
+
 }  // namespace
 }  // namespace crust
