@@ -206,7 +206,8 @@ class Extractor {
     } else {
       std::optional<FaceId> walked;
       if (params_.extraction_rule == ExtractionRule::first_tetrahedron) walked = walk_first_tetrahedron(t, u, v, e, options);
-      const auto length = [&](const Triangle& ts) { return norm(points_[ts[2]] - points_[u]) + norm(points_[ts[2]] - points_[v]); };
+      const Vec3 pu = points_[u], pv = points_[v];  // (clang 14 cannot capture structured bindings)
+      const auto length = [&](const Triangle& ts) { return norm(points_[ts[2]] - pu) + norm(points_[ts[2]] - pv); };
       for (std::size_t i = 0; i < options.size(); ++i) {
         if (walked) {
           if (options[i].first == *walked) best = i;
