@@ -164,6 +164,7 @@ bool ElementReader<Source>::read_polygon(const PlyProperty& p, std::uint64_t ver
 
 template <class Source>
 void ElementReader<Source>::skip_element(const PlyElement& e) {
+  if (e.properties.empty()) return;  // records without data (fuzzing: a count of 10^13 looped for hours)
   if constexpr (Source::kBinary) {
     if (!e.has_lists()) {
       const std::uint64_t complete = src_.skip_records(e.record_size(), e.count);
