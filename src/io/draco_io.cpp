@@ -10,13 +10,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include "crust/util/error.hpp"
+#include "io/draco_header.hpp"
 #include "io/readers.hpp"
 
 namespace crust::io {
@@ -65,6 +65,16 @@ void add_attribute(draco::Mesh& out, draco::GeometryAttribute::Type type,
   }
 }
 
+/// The triangles as the mesh's faces.
+void set_faces(draco::Mesh& out, const std::vector<Triangle>& triangles) {
+  out.SetNumFaces(triangles.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const Triangle& t = triangles[f];
+    out.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
+                {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  }
+}
+
 /// Warns about what Draco's Edgebreaker encoder (every compression level but 0) leaves out:
 /// triangles with a repeated vertex and vertices used by no triangle.
 void warn_about_edgebreaker_losses(const std::string& file, const Mesh& mesh) {
@@ -97,12 +107,7 @@ std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals, const Vec3
   out->set_num_points(static_cast<std::uint32_t>(positions.size()));
   add_attribute(*out, draco::GeometryAttribute::POSITION, positions);
   if (normals) add_attribute(*out, draco::GeometryAttribute::NORMAL, vertex_normals(mesh));
-  out->SetNumFaces(mesh.triangles.size());
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    out->SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
-                 {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
-  }
+  set_faces(*out, mesh.triangles);
   if (!(offset == Vec3{})) {
     auto metadata = std::make_unique<draco::GeometryMetadata>();
     metadata->AddEntryDoubleArray(kOriginEntry, {offset.x, offset.y, offset.z});
@@ -139,105 +144,8 @@ void check_params(const std::string& file, const OutputParams& params) {
   }
 }
 
-/// Points or triangles a Draco file may hold per byte: far more than Draco's best compression
-/// of real data (about 1-2 bits per triangle of connectivity), so that only a header's claim
-/// beyond what the file could carry is refused.
-constexpr std::uint64_t kDracoElementsPerByte = 256;
-
-/// Reads Draco's header fields (draco_header.cpp of the bitstream spec, versions 2.x).
-class DracoCursor {
- public:
-  explicit DracoCursor(std::string_view data) : data_(data) {}
-  bool byte(std::uint8_t& v) {
-    if (at_ >= data_.size()) return false;
-    v = static_cast<std::uint8_t>(data_[at_++]);
-    return true;
-  }
-  bool varint(std::uint64_t& v) {
-    v = 0;
-    for (int shift = 0; shift < 64; shift += 7) {
-      std::uint8_t b = 0;
-      if (!byte(b)) return false;
-      v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
-      if (!(b & 0x80)) return true;
-    }
-    return false;
-  }
-  bool skip(std::uint64_t n) {
-    if (n > data_.size() - at_) return false;
-    at_ += n;
-    return true;
-  }
-  bool int32(std::int32_t& v) {
-    if (data_.size() - at_ < 4) return false;
-    std::memcpy(&v, data_.data() + at_, 4);
-    at_ += 4;
-    return true;
-  }
-  /// One metadata block: entries (name, value) and nested blocks (name, block).
-  bool metadata(int depth = 0) {
-    std::uint64_t entries = 0, children = 0;
-    std::uint8_t name = 0;
-    if (depth > 32 || !varint(entries)) return false;
-    for (std::uint64_t e = 0; e < entries; ++e) {
-      std::uint64_t size = 0;
-      if (!byte(name) || !skip(name) || !varint(size) || !skip(size)) return false;
-    }
-    if (!varint(children)) return false;
-    for (std::uint64_t c = 0; c < children; ++c)
-      if (!byte(name) || !skip(name) || !metadata(depth + 1)) return false;
-    return true;
-  }
-
- private:
-  std::string_view data_;
-  std::size_t at_ = 0;
-};
-
-/// Refuses a Draco file whose header claims more points or triangles than its size can hold:
-/// the decoder allocates for the claimed counts first (found by fuzzing, tests/fuzz/corpus/draco:
-/// a 1 KB point cloud claiming 67M points took 1.5 GB, a mesh claiming 50M triangles 600 MB).
-/// Bitstreams before 2.0 (Draco before 1.3, 2018), whose fields differ, are refused.
-void check_claimed_sizes(const std::string& file, std::string_view data) {
-  if (data.size() < 11 || data.substr(0, 5) != "DRACO") return;  // the decoder says what is wrong
-  const auto major = static_cast<std::uint8_t>(data[5]), minor = static_cast<std::uint8_t>(data[6]);
-  const auto type = static_cast<std::uint8_t>(data[7]), method = static_cast<std::uint8_t>(data[8]);
-  const auto flags = static_cast<std::uint16_t>(static_cast<std::uint8_t>(data[9]) |
-                                                static_cast<std::uint8_t>(data[10]) << 8);
-  if (major < 2)
-    throw input_error(file, "Draco bitstream " + std::to_string(major) + "." + std::to_string(minor) +
-                                " (written by Draco before 1.3) is not read: encode it again with a recent draco_encoder");
-  DracoCursor in(data);
-  in.skip(11);
-  std::uint64_t attribute_blocks = 0, id = 0, vertices = 0, faces = 0;
-  if (flags & 0x8000) {  // metadata: attribute blocks (id, block), then the geometry's block
-    if (!in.varint(attribute_blocks)) return;
-    for (std::uint64_t a = 0; a < attribute_blocks; ++a)
-      if (!in.varint(id) || !in.metadata()) return;
-    if (!in.metadata()) return;
-  }
-  const auto refuse = [&](std::uint64_t claimed, const char* what) {
-    if (claimed > kDracoElementsPerByte * data.size())
-      throw input_error(file, "the Draco header claims " + std::to_string(claimed) + " " + what +
-                                  ", more than a file of " + std::to_string(data.size()) + " bytes can hold");
-  };
-  if (type == 0) {  // point cloud: an int32 count for both methods
-    std::int32_t points = 0;
-    if (in.int32(points)) refuse(points < 0 ? std::uint64_t{1} << 40 : static_cast<std::uint64_t>(points), "points");
-    return;
-  }
-  if (type != 1 || major != 2) return;
-  std::uint8_t traversal = 0;
-  std::uint64_t new_vertices = 0;
-  if (method == 1 && (!in.byte(traversal) || (minor < 2 && !in.varint(new_vertices)))) return;  // edgebreaker
-  if (method == 1 ? !(in.varint(vertices) && in.varint(faces)) : !(minor >= 2 && in.varint(faces) && in.varint(vertices)))
-    return;
-  refuse(faces, "triangles");
-  refuse(vertices, "vertices");
-}
-
 std::unique_ptr<draco::PointCloud> decode(const std::string& file, std::string_view data) {
-  check_claimed_sizes(file, data);
+  check_draco_claimed_sizes(file, data);
   draco::DecoderBuffer buffer;
   buffer.Init(data.data(), data.size());
   draco::Decoder decoder;
@@ -248,13 +156,18 @@ std::unique_ptr<draco::PointCloud> decode(const std::string& file, std::string_v
   return std::move(decoded).value();
 }
 
-/// The values of a float attribute, one per point; empty when `attribute` is null.
+/// Whether an attribute's values convert to numbers (fuzzing: converting a bool "position" of
+/// value 2 is undefined behaviour inside Draco).
+bool is_numeric(const draco::PointAttribute& attribute) {
+  const draco::DataType type = attribute.data_type();
+  return type != draco::DT_BOOL && type != draco::DT_INVALID && type < draco::DT_TYPES_COUNT;
+}
+
+/// The values of a numeric attribute, one per point; empty when `attribute` is null or not numeric.
 std::vector<Vec3> point_values(const draco::PointCloud& cloud,
                                const draco::PointAttribute* attribute) {
   std::vector<Vec3> values;
-  if (!attribute || attribute->data_type() == draco::DT_BOOL || attribute->data_type() == draco::DT_INVALID ||
-      attribute->data_type() >= draco::DT_TYPES_COUNT)
-    return values;
+  if (!attribute || !is_numeric(*attribute)) return values;
   values.reserve(cloud.num_points());
   for (draco::PointIndex p(0); p < cloud.num_points(); ++p) {
     std::array<double, 3> v{};
@@ -305,12 +218,7 @@ std::string encode_draco_tile(const std::string& file, const GridTile& tile, int
   for (const auto& g : tile.grid) positions.push_back({f(g[0]), f(g[1]), f(g[2])});
   out.set_num_points(static_cast<std::uint32_t>(positions.size()));
   add_attribute(out, draco::GeometryAttribute::POSITION, positions);
-  out.SetNumFaces(tile.triangles.size());
-  for (std::size_t i = 0; i < tile.triangles.size(); ++i) {
-    const Triangle& t = tile.triangles[i];
-    out.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(i)),
-                {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
-  }
+  set_faces(out, tile.triangles);
   auto metadata = std::make_unique<draco::GeometryMetadata>();
   metadata->AddEntryDoubleArray(kOriginEntry, {tile.corner.x, tile.corner.y, tile.corner.z});
   metadata->AddEntryDoubleArray(kScaleEntry, {tile.step});
@@ -339,9 +247,7 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
   if (!position || position->num_components() != 3) {
     throw input_error(file, "the Draco file has no 3D position attribute");
   }
-  if (position->data_type() == draco::DT_BOOL || position->data_type() == draco::DT_INVALID ||
-      position->data_type() >= draco::DT_TYPES_COUNT)  // fuzzing: a bool "position" of value 2 is undefined behaviour
-    throw input_error(file, "the Draco position attribute is not numeric");
+  if (!is_numeric(*position)) throw input_error(file, "the Draco position attribute is not numeric");
   Vec3 offset{};
   double scale = 1;
   std::vector<double> origin, scales;

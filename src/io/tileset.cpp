@@ -9,18 +9,15 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unordered_map>
-
-#include <spdlog/spdlog.h>
 
 #include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
 #include "io/point_sink.hpp"
-#include <string_view>
 #include "io/readers.hpp"
 #include "io/tile_split.hpp"
 

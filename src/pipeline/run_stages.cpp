@@ -2,7 +2,6 @@
 // target, the translation back, writing and inspecting.
 #include "pipeline/run_stages.hpp"
 
-#include <cctype>
 #include <chrono>
 #include <mutex>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/replay/replay.hpp"
 #include "crust/util/memory.hpp"
+#include "io/file_buffer.hpp"
 #include "mesh/patch_retriangulation.hpp"
 
 namespace crust {
@@ -191,9 +191,7 @@ constexpr double kDracoBytesPerFace = 190;
 
 /// Why a .drc output is written as a tileset ("" when it is one file).
 std::string tiles_reason(const std::filesystem::path& target, const Mesh& mesh, const Config& config) {
-  std::string extension = target.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".drc") return "";
+  if (io::lowercase_extension(target) != ".drc") return "";
   if (config.output.tiles) return "output.tiles = true";
   const std::uint64_t budget = resolve_memory_budget(config.grid.memory_budget);
   const double needed = kDracoBytesPerFace * static_cast<double>(mesh.triangles.size());

@@ -36,6 +36,12 @@ void remove_stale_temporaries(const std::filesystem::path& target) {
   }
 }
 
+/// A new temporary's path beside `target`: `.<name>.tmp-<pid>-<n>`.
+std::filesystem::path fresh_temporary(const std::filesystem::path& target) {
+  return target.parent_path() /
+         (temp_prefix(target) + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
+}
+
 }  // namespace
 
 AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(target)) {
@@ -43,8 +49,7 @@ AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(tar
   if (std::filesystem::is_directory(target_, ec))
     throw resource_error(target_.string() + ": the output path is a directory");
   remove_stale_temporaries(target_);
-  temp_ = target_.parent_path() /
-          (temp_prefix(target_) + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
+  temp_ = fresh_temporary(target_);
   slot_ = register_cleanup(temp_, Cleanup::file);
   const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) {
@@ -70,8 +75,7 @@ void AtomicOutput::become_directory(std::filesystem::path target) {
   target_ = std::move(target);
   directory_ = true;
   remove_stale_temporaries(target_);
-  temp_ = target_.parent_path() /
-          (temp_prefix(target_) + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
+  temp_ = fresh_temporary(target_);
   slot_ = register_cleanup(temp_, Cleanup::tree);
   if (!std::filesystem::create_directory(temp_, ec) || ec)
     throw resource_error(target_.string() + ": cannot write the output here (" + ec.message() + ")");

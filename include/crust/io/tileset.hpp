@@ -2,9 +2,10 @@
 // KHR_draco_mesh_compression extension, and the same tile as a plain .drc), for meshes
 // whose single Draco file would not fit the memory budget or a viewer's limits. Every tile
 // is a spatial region of at most OutputParams::tile_max_faces triangles; tiles store their
-// positions relative to their own centre, which the tile's transform (and each .drc's
-// metadata entry crust_origin) adds back in double precision; all tiles share one
-// quantization grid, so that a vertex on a seam decodes to the same position in every tile.
+// positions in grid units from their own lowest grid point, which the tile's transform (and
+// each .drc's metadata entries crust_scale and crust_origin) scales and moves back in double
+// precision; all tiles share one quantization grid, so that a vertex on a seam decodes to the
+// same position in every tile.
 #pragma once
 
 #include <cstddef>

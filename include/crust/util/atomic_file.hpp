@@ -29,7 +29,6 @@ class AtomicOutput {
   /// removed and a temporary directory beside `target` takes its place; commit() replaces a
   /// directory already at `target` only when it holds a tileset.json (an earlier tiled output).
   void become_directory(std::filesystem::path target);
-  bool is_directory() const { return directory_; }
 
  private:
   std::filesystem::path target_;
