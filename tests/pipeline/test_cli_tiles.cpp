@@ -11,15 +11,15 @@
 
 #include "crust/io/mesh_io.hpp"
 #include "support/cli.hpp"
+#include "support/cli_checks.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"
 
 namespace crust {
 namespace {
 
+using test::has;
 using test::run_cli;
-
-bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
 struct Files {
   test::TempDir dir{"cli-tiles"};
