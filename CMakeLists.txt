@@ -103,6 +103,24 @@ add_library(crust_all INTERFACE)
 target_link_libraries(crust_all INTERFACE crust_pipeline)
 target_include_directories(crust_all INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 
+# --- the HTML report's viewer (src/viewer: three.js and 3d-tiles-renderer from npm) ---------
+# One script, build/viewer/crust-report.js, that every report.html inlines (html_report.hpp).
+find_program(CRUST_NPM npm)
+option(CRUST_VIEWER "Bundle the HTML report's viewer (npm ci into build/viewer, then esbuild)" ON)
+set(CRUST_VIEWER_BUNDLE ${PROJECT_BINARY_DIR}/viewer/crust-report.js)
+if(CRUST_VIEWER AND CRUST_NPM AND EXISTS ${PROJECT_SOURCE_DIR}/src/viewer/build.sh)
+  file(GLOB CRUST_VIEWER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/viewer/*.js
+       ${PROJECT_SOURCE_DIR}/src/viewer/*.mjs ${PROJECT_SOURCE_DIR}/src/viewer/package*.json
+       ${PROJECT_SOURCE_DIR}/src/viewer/build.sh)
+  add_custom_command(OUTPUT ${CRUST_VIEWER_BUNDLE}
+                     COMMAND ${PROJECT_SOURCE_DIR}/src/viewer/build.sh ${PROJECT_BINARY_DIR}/viewer
+                     DEPENDS ${CRUST_VIEWER_SOURCES} COMMENT "Bundling the report viewer (src/viewer)")
+  add_custom_target(viewer ALL DEPENDS ${CRUST_VIEWER_BUNDLE})
+elseif(CRUST_VIEWER)
+  message(WARNING "npm not found: HTML reports will have no viewer (tools/setup installs npm)")
+endif()
+target_compile_definitions(crust_pipeline PRIVATE CRUST_VIEWER_BUNDLE="${CRUST_VIEWER_BUNDLE}")
+
 # --- the command line -------------------------------------------------------
 file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/*.cpp)
 add_executable(crust ${CRUST_CLI_SOURCES})

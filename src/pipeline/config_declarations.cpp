@@ -17,6 +17,9 @@ std::vector<KeyDecl> job_keys() {
                  "a top-level `output = \"...\"` means the same"),
       string_key("report", [](Config& c) -> std::string& { return c.job.report; },
                  "job: JSON report file pattern ({stem} as in output); empty for none"),
+      string_key("html", [](Config& c) -> std::string& { return c.job.html; },
+                 "job: the HTML report of the run (relative to the job file), with crust-run.json beside it; "
+                 "empty = report.html in the directory of the first output; \"none\" for no page"),
       int_key("run.threads", [](Config& c) -> int& { return c.run.threads; }, 0, 1024,
               "worker threads; 0 = all hardware threads"),
       string_key("run.workdir", [](Config& c) -> std::string& { return c.run.workdir; },

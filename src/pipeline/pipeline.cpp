@@ -224,7 +224,7 @@ constexpr RunStep kRunSteps[] = {
 
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect, const std::filesystem::path& report_path) {
-  PrivateMemorySampler sampler;
+  PrivateMemorySampler sampler(20, report.started);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,  // every stage, not only the core
                             static_cast<std::size_t>(effective_threads(config)));
   report.input = input.string();
@@ -250,6 +250,8 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
     workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
   }
   record_work_directory_peak(report, workdir_peak);
+  report.memory_budget_bytes = resolve_memory_budget(config.grid.memory_budget);
+  report.memory = sampler.series();
   if (report_output) report.write_json(*report_output);
   outputs.commit(0);  // from here an interrupt changes nothing: exit 0
   // Test hook (tests/pipeline/test_data_safety.cpp): hold the finished run to interrupt it here.

@@ -65,10 +65,22 @@ std::string Report::to_json() const {
       << ",\n  \"peak_rss_bytes\": " << peak_rss_bytes << ",\n  \"peak_private_bytes\": " << peak_private_bytes;
   for (const auto& [k, v] : summary) out << ",\n  " << json_string(k) << ": " << json_number(v);
   if (!inspection_json.empty()) out << ",\n  \"inspection\": " << inspection_json;
+  if (memory_budget_bytes > 0) out << ",\n  \"memory_budget_bytes\": " << memory_budget_bytes;
+  if (!memory.seconds.empty()) {
+    const auto row = [&out](const char* key, const auto& values, const char* end) {
+      out << "\"" << key << "\": [";
+      for (std::size_t i = 0; i < values.size(); ++i) out << (i ? ", " : "") << json_number(static_cast<double>(values[i]));
+      out << "]" << end;
+    };
+    out << ",\n  \"memory_samples\": {";
+    row("seconds", memory.seconds, ", ");
+    row("private_bytes", memory.private_bytes, ", ");
+    row("rss_bytes", memory.rss_bytes, "}");
+  }
   out << ",\n  \"stages\": [";
   for (std::size_t i = 0; i < stages.size(); ++i) {
     out << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(stages[i].name)
-        << ", \"seconds\": " << json_number(stages[i].seconds);
+        << ", \"start\": " << json_number(stages[i].start) << ", \"seconds\": " << json_number(stages[i].seconds);
     json_counts(out, stages[i].counts);
     out << "}";
   }
@@ -110,6 +122,7 @@ std::string json_quote(std::string_view text) { return json_string(std::string(t
 
 StageTimer::StageTimer(Report& report, StageId id) : report_(report), start_(std::chrono::steady_clock::now()) {
   record_.name = std::string(stage_info(id).name);
+  record_.start = std::chrono::duration<double>(start_ - report_.started).count();
   if (report_.progress) report_.progress->begin(record_.name);
 }
 

@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <fnmatch.h>
+#include <fstream>
+#include <sstream>
 #include <spdlog/spdlog.h>
 
+#include "crust/pipeline/html_report.hpp"
+#include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
+#include "crust/util/memory.hpp"
 #include "crust/pipeline/path_checks.hpp"
 #include "crust/pipeline/pipeline.hpp"
 
@@ -65,6 +70,17 @@ std::filesystem::path item_work_directory(const JobItem& item, const Config& con
   return dir;
 }
 
+/// The job's HTML report: job.html relative to the job file, report.html beside the first
+/// output by default, none for "none".
+std::filesystem::path html_report_path(const std::filesystem::path& job_file, const Config& config,
+                                       const std::vector<JobItem>& items) {
+  if (config.job.html == "none" || items.empty()) return {};
+  if (config.job.html.empty()) return items.front().output.parent_path() / "report.html";
+  return resolve(job_file.parent_path(), config.job.html);
+}
+
+std::filesystem::path run_json_path(const std::filesystem::path& html) { return html.parent_path() / kRunJsonName; }
+
 /// Before any work: no output, report or log of the job lands on an input or on the job file.
 void check_job_paths(const std::filesystem::path& job_file, const Config& config, const std::vector<JobItem>& items) {
   RunPaths paths;
@@ -76,6 +92,10 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
     paths.work_directories.push_back(item_work_directory(item, config, job_file.parent_path(), items.size()));
   }
   if (!config.job.log.empty()) paths.writes.push_back({"log", resolve(job_file.parent_path(), config.job.log)});
+  if (const std::filesystem::path html = html_report_path(job_file, config, items); !html.empty()) {
+    paths.writes.push_back({"HTML report", html});
+    paths.writes.push_back({"run JSON", run_json_path(html)});
+  }
   check_run_paths(paths);
 }
 
@@ -96,17 +116,41 @@ bool up_to_date(const JobItem& item) {
   return !ec && out >= in;
 }
 
-struct Outcome {
-  std::string input, status;
-  double points = 0, triangles = 0, seconds = 0, peak = 0, bytes = 0;
-};
-
-void log_summary(const std::vector<Outcome>& rows) {
+void log_summary(const std::vector<RunItemRecord>& rows) {
   spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}", "input", "status", "points", "triangles",
                "seconds", "peak MiB", "output MiB");
-  for (const Outcome& r : rows)
-    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}", r.input, r.status, r.points,
-                 r.triangles, r.seconds, r.peak / (1 << 20), r.bytes / (1 << 20));
+  for (const RunItemRecord& r : rows)
+    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}",
+                 std::filesystem::path(r.input).filename().string(), r.status, r.points, r.triangles, r.seconds,
+                 r.peak_rss_bytes / (1 << 20), r.output_bytes / (1 << 20));
+}
+
+/// The item's JSON report from an earlier run, for a skipped item's row of the HTML report.
+std::string earlier_report(const JobItem& item) {
+  std::error_code ec;
+  if (item.report.empty() || !std::filesystem::exists(item.report, ec)) return {};
+  std::ifstream in(item.report, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// crust-run.json and the page beside it.
+void write_run_reports(const std::filesystem::path& html, const std::filesystem::path& job_file, const Config& config,
+                       std::vector<RunItemRecord> rows) {
+  RunRecord run{std::filesystem::absolute(job_file).string(), resolve_memory_budget(config.grid.memory_budget),
+                std::move(rows)};
+  const std::string json = run_json(run);
+  AtomicOutput file(run_json_path(html));
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+    out << json;
+    out.flush();
+    if (!out) throw resource_error(file.target().string() + ": cannot write the run's JSON");
+  }
+  file.commit();
+  write_html_report(html, json, file.target().string());
+  spdlog::info("report: {}", html.string());
 }
 
 }  // namespace
@@ -147,13 +191,18 @@ std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, co
 
 int run_job(const std::filesystem::path& job_file, const Config& config, bool force, Progress* progress) {
   const std::vector<JobItem> items = checked_job_items(job_file, config);
-  std::vector<Outcome> rows;
+  const std::filesystem::path html = html_report_path(job_file, config, items);
+  std::vector<RunItemRecord> rows;
   int failed = 0;
   for (const auto& item : items) {
-    Outcome row{item.input.filename().string(), "ok"};
+    RunItemRecord row;
+    row.input = std::filesystem::absolute(item.input).string();  // crust report works from anywhere
+    row.output = std::filesystem::absolute(written_output(item)).string();
+    row.status = "ok";
     if (!force && up_to_date(item)) {
       spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
       row.status = "skipped";
+      row.report_json = earlier_report(item);
       rows.push_back(row);
       continue;
     }
@@ -169,18 +218,21 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       report.progress = progress;
       Config item_config = config;
       item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items.size()).string();
-      reconstruct_file(item.input, item.output, item_config, report, !item.report.empty(), item.report);
+      reconstruct_file(item.input, item.output, item_config, report, !item.report.empty() || !html.empty(),
+                       item.report);
       spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), report.output,
                    report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
       row.points = report.count("prepare", "points", 0);
       row.triangles = report.count("write", "triangles", 0);
-      row.peak = static_cast<double>(report.peak_rss_bytes);
-      const std::filesystem::path written = report.output;  // the tileset's directory when tiled
-      row.bytes = static_cast<double>(std::filesystem::is_directory(written) ? directory_bytes(written)
-                                                                             : std::filesystem::file_size(written));
+      row.peak_rss_bytes = static_cast<double>(report.peak_rss_bytes);
+      row.output = std::filesystem::absolute(report.output).string();  // the tileset's directory when tiled
+      row.output_bytes = static_cast<double>(std::filesystem::is_directory(row.output) ? directory_bytes(row.output)
+                                                                                       : std::filesystem::file_size(row.output));
+      row.report_json = report.to_json();
     } catch (const Error& e) {
       ++failed;
       row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";
+      row.error = e.what();
       if (e.kind() == Error::Kind::busy) {
         spdlog::warn("{}: skipped: {}", item.input.string(), e.what());
       } else {
@@ -191,6 +243,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
     rows.push_back(row);
   }
   if (rows.size() > 1 || failed) log_summary(rows);
+  if (!html.empty()) write_run_reports(html, job_file, config, std::move(rows));
   return failed;
 }
 

@@ -97,15 +97,37 @@ std::string format_byte_size(std::uint64_t bytes) {
   return text;
 }
 
-PrivateMemorySampler::PrivateMemorySampler(int interval_ms) {
+PrivateMemorySampler::PrivateMemorySampler(int interval_ms, std::chrono::steady_clock::time_point start)
+    : start_(start) {
   peak_ = current_private_bytes();
+  sample();
   thread_ = std::thread([this, interval_ms] {
     while (!stop_.load()) {
-      const std::uint64_t now = current_private_bytes();
-      if (now > peak_.load()) peak_ = now;
       std::this_thread::sleep_for(std::chrono::milliseconds(interval_ms));
+      sample();
     }
   });
+}
+
+void PrivateMemorySampler::sample() {
+  const std::uint64_t now = current_private_bytes();
+  if (now > peak_.load()) peak_ = now;
+  if (seen_++ % stride_ != 0) return;
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const std::uint64_t rss = current_rss_bytes();
+  const std::lock_guard lock(series_mutex_);
+  series_.seconds.push_back(t);
+  series_.private_bytes.push_back(now);
+  series_.rss_bytes.push_back(rss);
+  if (series_.seconds.size() < kMaxRows) return;
+  const auto thin = [](auto& v) {
+    for (std::size_t i = 0; 2 * i < v.size(); ++i) v[i] = v[2 * i];
+    v.resize((v.size() + 1) / 2);
+  };
+  thin(series_.seconds);
+  thin(series_.private_bytes);
+  thin(series_.rss_bytes);
+  stride_ *= 2;
 }
 
 PrivateMemorySampler::~PrivateMemorySampler() {
@@ -116,6 +138,11 @@ PrivateMemorySampler::~PrivateMemorySampler() {
 std::uint64_t PrivateMemorySampler::peak() const {
   const std::uint64_t now = current_private_bytes();
   return now > peak_.load() ? now : peak_.load();
+}
+
+MemorySeries PrivateMemorySampler::series() const {
+  const std::lock_guard lock(series_mutex_);
+  return series_;
 }
 
 }  // namespace crust

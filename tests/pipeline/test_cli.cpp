@@ -296,7 +296,7 @@ TEST(CliJob, OutputsAreRelativeToTheJobFile) {
   // Run from the sandbox root with a relative job path: paths resolve against the job file.
   const auto r = run_cli({"run", "job/job.toml"}, box.dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(job_dir / "out"), (Strings{"a.json", "a.ply", "b.json", "b.ply"}));
+  EXPECT_EQ(test::dir_entries(job_dir / "out"), (Strings{"a.json", "a.ply", "b.json", "b.ply", "crust-run.json", "report.html"}));
   EXPECT_EQ(read_mesh(job_dir / "out/a.ply").vertices.size(), 800u);
   EXPECT_EQ(read_mesh(job_dir / "out/b.ply").vertices.size(), 900u);
   EXPECT_TRUE(has(read_text(job_dir / "out/b.json"), "\"stages\""));
@@ -314,7 +314,7 @@ TEST(CliJob, OneBadInputFailsOnlyThatItem) {
   ASSERT_EQ(errors.size(), 1u) << r.err;
   EXPECT_TRUE(has(errors[0], "flat.xyz")) << errors[0];
   EXPECT_TRUE(has(errors[0], "coplanar")) << errors[0];
-  EXPECT_EQ(test::dir_entries(box.out), (Strings{"good.json", "good.ply"}));
+  EXPECT_EQ(test::dir_entries(box.out), (Strings{"crust-run.json", "good.json", "good.ply", "report.html"}));
   EXPECT_EQ(read_mesh(box.out / "good.ply").vertices.size(), 800u);
 }
 

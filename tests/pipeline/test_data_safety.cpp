@@ -193,7 +193,7 @@ TEST(WorkDirectoryLock, InABatchALockedItemIsSkippedWithALogLineAndTheOthersRun)
   EXPECT_EQ(r.status, 1) << "an input was not reconstructed: " << r.err;
   EXPECT_TRUE(has(r.err, "skipped")) << r.err;
   EXPECT_TRUE(has(r.err, "busy")) << "the summary table says why" << r.err;
-  EXPECT_EQ(test::dir_entries(scan.dir / "out"), (Names{"s.crust-work", "t.ply"}));
+  EXPECT_EQ(test::dir_entries(scan.dir / "out"), (Names{"crust-run.json", "report.html", "s.crust-work", "t.ply"}));
 }
 
 TEST(WorkDirectoryLock, AWorkDirectoryLeftBySigkillIsCleanedAsStale) {

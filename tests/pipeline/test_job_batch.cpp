@@ -35,7 +35,7 @@ TEST(CliBatch, GlobPatternsPickTheMatchingFilesOnly) {
   Batch b;
   const auto r = test::run_cli({"run", (b.dir / "job.toml").string()});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(b.dir / "out"), (std::vector<std::string>{"scan_a.off", "scan_b.off"}));
+  EXPECT_EQ(test::dir_entries(b.dir / "out"), (std::vector<std::string>{"crust-run.json", "report.html", "scan_a.off", "scan_b.off"}));
   EXPECT_EQ(read_mesh(b.dir / "out/scan_b.off").vertices.size(), 800u);
   EXPECT_TRUE(has(r.err, "triangles")) << "summary table";
   EXPECT_TRUE(has(r.err, "scan_a.xyz")) << r.err;
@@ -67,7 +67,7 @@ TEST(CliBatch, ACorruptInputFailsAloneAndTheRestFinish) {
   EXPECT_EQ(r.status, 1) << "a failure makes the batch exit non-zero";
   EXPECT_TRUE(has(r.err, "scan_c.xyz")) << r.err;
   EXPECT_TRUE(has(r.err, "FAILED")) << "the summary table lists it";
-  EXPECT_EQ(test::dir_entries(b.dir / "out"), (std::vector<std::string>{"scan_a.off", "scan_b.off"}));
+  EXPECT_EQ(test::dir_entries(b.dir / "out"), (std::vector<std::string>{"crust-run.json", "report.html", "scan_a.off", "scan_b.off"}));
   // A re-run skips the finished ones and fails the corrupt one again.
   const auto again = test::run_cli({"run", (b.dir / "job.toml").string()});
   EXPECT_EQ(again.status, 1);

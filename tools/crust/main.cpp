@@ -15,6 +15,7 @@
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
 #include "crust/mesh/inspect.hpp"
+#include "crust/pipeline/html_report.hpp"
 #include "crust/pipeline/job.hpp"
 #include "crust/io/mesh_io.hpp"
 #include "crust/pipeline/path_checks.hpp"
@@ -25,7 +26,7 @@
 namespace {
 
 struct ReconstructArgs {
-  std::string input, output, config_file, report, workdir;
+  std::string input, output, config_file, report, html, workdir;
   std::vector<std::string> overrides;
   int threads = -1;
   bool keep_workdir = false;
@@ -46,7 +47,7 @@ crust::Config load_config(const ReconstructArgs& a) {
 void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& config, const std::string& log_file) {
   crust::RunPaths paths;
   paths.reads = {{"input", a.input}, {"config", a.config_file}};
-  paths.writes = {{"output", a.output}, {"report", a.report}, {"log", log_file}};
+  paths.writes = {{"output", a.output}, {"report", a.report}, {"HTML report", a.html}, {"log", log_file}};
   paths.work_directories = {crust::work_directory_for(a.output, config)};
   crust::check_run_paths(paths);
 }
@@ -54,9 +55,20 @@ void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& conf
 int run_reconstruct(const ReconstructArgs& a, const crust::Config& config, crust::Progress& progress) {
   crust::Report report;
   report.progress = &progress;
-  crust::reconstruct_file(a.input, a.output, config, report, !a.report.empty() && !a.no_inspect, a.report);
+  const bool inspect = (!a.report.empty() || !a.html.empty()) && !a.no_inspect;
+  crust::reconstruct_file(a.input, a.output, config, report, inspect, a.report);
   spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
                report.count("write", "triangles"), report.stage_table());
+  if (!a.html.empty()) {
+    crust::write_html_report(a.html, report.to_json(), a.html);
+    spdlog::info("report: {}", a.html);
+  }
+  return 0;
+}
+
+int run_report(const std::string& path, const std::string& out) {
+  const std::filesystem::path html = crust::regenerate_html_report(path, out);
+  spdlog::info("report: {}", html.string());
   return 0;
 }
 
@@ -149,6 +161,7 @@ int main(int argc, char** argv) {
   reconstruct->add_option("-c,--config", rec.config_file, "TOML configuration file");
   reconstruct->add_option("--set", rec.overrides, "override one key: key=value (repeatable)");
   reconstruct->add_option("--report", rec.report, "write a JSON report of the run");
+  reconstruct->add_option("--html", rec.html, "write an HTML report of the run (figures and a 3D view of the mesh)");
   reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
   reconstruct->add_option("--workdir", rec.workdir, "work directory for the grid (default: <output stem>.crust-work beside the output)");
   reconstruct->add_flag("--keep-workdir", rec.keep_workdir, "keep the work directory (removed at the end otherwise)");
@@ -186,6 +199,12 @@ int main(int argc, char** argv) {
   inspect->add_option("--samples", ins.samples, "samples per surface for the distances")
       ->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 32));
   inspect->add_option("--seed", ins.seed, "seed of the surface sampling")->capture_default_str();
+
+  std::string report_path, report_out;
+  auto* report_cmd = app.add_subcommand("report", "write the HTML report of an earlier run from its JSON");
+  report_cmd->add_option("RUN", report_path, "a run directory (its crust-run.json) or a JSON report")->required();
+  report_cmd->add_option("-o,--output", report_out,
+                         "the page (default: report.html beside crust-run.json, REPORT.html beside REPORT.json)");
 
   auto* config = app.add_subcommand("config", "show configuration keys");
   bool defaults = false;
@@ -247,6 +266,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*inspect) return run_inspect(ins);
+    if (*report_cmd) return run_report(report_path, report_out);
     if (*grid) {
       crust::Report report;
       report.progress = &progress_state;

@@ -29,6 +29,7 @@ struct JobParams {
   std::string output;               // file pattern ({stem} = input name without extension) or directory
   std::string report;               // JSON report pattern, empty for none
   std::string log;                  // log file (appended), empty for none
+  std::string html;                 // HTML report; empty: report.html beside the first output; "none"
 };
 
 struct Config {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "crust/pipeline/stages.hpp"
+#include "crust/util/memory.hpp"
 #include "crust/util/progress.hpp"
 
 namespace crust {
@@ -18,6 +19,7 @@ class AtomicOutput;
 
 struct StageRecord {
   std::string name;
+  double start = 0;  // seconds since the report's start
   double seconds = 0;
   std::vector<std::pair<std::string, double>> counts;
 };
@@ -30,6 +32,9 @@ struct Report {
   std::uint64_t peak_private_bytes = 0;
   std::vector<std::pair<std::string, double>> summary;  // totals: points, triangles, ...
   std::string inspection_json;  // one JSON object (crust inspect), empty when not inspected
+  std::uint64_t memory_budget_bytes = 0;  // grid.memory_budget as resolved, 0 when unknown
+  MemorySeries memory;                    // sampled during the run, for the HTML report's plot
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   Progress* progress = nullptr;  // where the stages report their progress (not in the JSON)
 
   const StageRecord* stage(const std::string& name) const;

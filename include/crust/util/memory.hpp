@@ -3,11 +3,14 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 namespace crust {
 
@@ -26,18 +29,36 @@ std::optional<std::uint64_t> parse_byte_size(std::string_view text);
 /// `bytes` in the largest binary unit that keeps it readable ("2GiB", "1.5GiB", "300MiB").
 std::string format_byte_size(std::uint64_t bytes);
 
+/// Memory over a run: one row per sample, seconds since the run's start.
+struct MemorySeries {
+  std::vector<double> seconds;
+  std::vector<std::uint64_t> private_bytes;  // RssAnon
+  std::vector<std::uint64_t> rss_bytes;      // VmRSS
+};
+
 /// Samples RssAnon every few milliseconds while alive; peak() is the largest value seen.
+/// Also keeps the series of RssAnon and VmRSS (series()), thinned to every other row each
+/// time it reaches kMaxRows, so that a night-long run keeps at most kMaxRows rows.
 class PrivateMemorySampler {
  public:
-  explicit PrivateMemorySampler(int interval_ms = 20);
+  static constexpr std::size_t kMaxRows = 2048;
+  explicit PrivateMemorySampler(int interval_ms = 20,
+                                std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
   ~PrivateMemorySampler();
   PrivateMemorySampler(const PrivateMemorySampler&) = delete;
   PrivateMemorySampler& operator=(const PrivateMemorySampler&) = delete;
   std::uint64_t peak() const;
+  MemorySeries series() const;
 
  private:
+  void sample();
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> peak_{0};
+  std::chrono::steady_clock::time_point start_;
+  mutable std::mutex series_mutex_;
+  MemorySeries series_;
+  std::size_t stride_ = 1;  // keep every stride_-th sample (doubles at each thinning)
+  std::size_t seen_ = 0;
   std::thread thread_;
 };
 
