@@ -126,6 +126,9 @@ file(GLOB CRUST_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/crust/
 add_executable(crust ${CRUST_CLI_SOURCES})
 target_compile_options(crust PRIVATE ${CRUST_WARNINGS})
 target_link_libraries(crust PRIVATE crust_all CLI11::CLI11)
+if(TARGET viewer)
+  add_dependencies(crust viewer)  # its reports inline the bundle
+endif()
 
 # --- the peers of the comparison (tools/compare/run) ---------------------------
 option(CRUST_BUILD_COMPARE "Build the CGAL peer runners of tools/compare" ON)

@@ -72,3 +72,14 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers ${PROJECT_SOURCE_DIR})
   set_tests_properties(Layers.EveryIncludeGoesToAnAllowedLayer PROPERTIES LABELS unit)
 endif()
+
+# The HTML report in a real browser (Debian's chromium, driven by playwright-core from npm):
+# label browser, skipped (exit 77) when chromium is not installed.
+if(TARGET viewer)
+  add_test(NAME Browser.DemoReport
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/demo_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR})
+  set_tests_properties(Browser.DemoReport PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # the viewer's edge analysis (welding, boundary and non-manifold edges, hole loops) in Node
+  add_test(NAME Viewer.MeshEdges COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/mesh_edges_test.mjs)
+  set_tests_properties(Viewer.MeshEdges PROPERTIES LABELS unit TIMEOUT 120)
+endif()

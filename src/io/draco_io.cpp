@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <unordered_map>
 
 #include <spdlog/spdlog.h>
 
@@ -28,6 +30,17 @@ using Float3 = std::array<float, 3>;
 constexpr int kNormalBits = 10;
 /// The Draco metadata entry holding the offset of recentred positions (3 doubles).
 constexpr const char* kOriginEntry = "crust_origin";
+
+/// A decoded position, bit for bit, as a hash key (welding Edgebreaker's split points).
+using PositionKey = std::array<std::uint64_t, 3>;
+PositionKey position_key(const Vec3& p) {
+  return {std::bit_cast<std::uint64_t>(p.x), std::bit_cast<std::uint64_t>(p.y), std::bit_cast<std::uint64_t>(p.z)};
+}
+struct PositionKeyHash {
+  std::size_t operator()(const PositionKey& k) const {
+    return std::hash<std::uint64_t>()(k[0] * 0x9E3779B97F4A7C15ull ^ k[1] * 0xC2B2AE3D27D4EB4Full ^ k[2]);
+  }
+};
 /// The metadata entry of a tile's scale (1 double): positions are stored in grid units.
 constexpr const char* kScaleEntry = "crust_scale";
 
@@ -258,19 +271,38 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
         scales[0] > 0)
       scale = scales[0];
   }
-  for (const Vec3& p : point_values(*cloud, position)) vertices.add(p * scale + offset);
+  const std::vector<Vec3> values = point_values(*cloud, position);
   const auto* mesh = dynamic_cast<const draco::Mesh*>(cloud.get());
-  if (faces && mesh) {
-    faces->reserve(mesh->num_faces());
-    for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
-      const draco::Mesh::Face& face = mesh->face(f);
-      for (int k = 0; k < 3; ++k)
-        if (face[k].value() >= cloud->num_points())  // fuzzing: Draco does not check this itself
-          throw input_error(file, "Draco triangle " + std::to_string(f.value()) + " refers to point " +
-                                      std::to_string(face[k].value()) + " of " + std::to_string(cloud->num_points()));
-      faces->push_back({face[0].value(), face[1].value(), face[2].value()});
-    }
+  if (!faces || !mesh) {
+    for (const Vec3& p : values) vertices.add(p * scale + offset);
+    return;
   }
+  // Edgebreaker splits a non-manifold vertex into several points at one position: welded
+  // back (exact position), so that the mesh read is the mesh that was encoded.
+  std::vector<PointId> vertex_of(values.size());
+  std::unordered_map<PositionKey, PointId, PositionKeyHash> first;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const auto [it, added] = first.try_emplace(position_key(values[i]), static_cast<PointId>(first.size()));
+    if (added) vertices.add(values[i] * scale + offset);
+    vertex_of[i] = it->second;
+  }
+  faces->reserve(mesh->num_faces());
+  for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
+    const draco::Mesh::Face& face = mesh->face(f);
+    for (int k = 0; k < 3; ++k)
+      if (face[k].value() >= cloud->num_points())  // fuzzing: Draco does not check this itself
+        throw input_error(file, "Draco triangle " + std::to_string(f.value()) + " refers to point " +
+                                    std::to_string(face[k].value()) + " of " + std::to_string(cloud->num_points()));
+    faces->push_back({vertex_of[face[0].value()], vertex_of[face[1].value()], vertex_of[face[2].value()]});
+  }
+}
+
+Vec3 read_draco_origin(const std::string& file, std::string_view data) {
+  const std::unique_ptr<draco::PointCloud> cloud = decode(file, data);
+  std::vector<double> origin;
+  if (const draco::GeometryMetadata* metadata = cloud->GetMetadata())
+    if (metadata->GetEntryDoubleArray(kOriginEntry, &origin) && origin.size() == 3) return {origin[0], origin[1], origin[2]};
+  return {};
 }
 
 double read_draco_position_step(const std::string& file, std::string_view data) {

@@ -56,6 +56,12 @@ Mesh read_mesh(const std::filesystem::path& path) {
   return mesh;
 }
 
+Vec3 mesh_position_offset(const std::filesystem::path& path) {
+  if (io::lowercase_extension(path) != ".drc") return {};
+  const io::FileBuffer buffer = io::load_file(path);
+  return io::read_draco_origin(path.string(), buffer.view());
+}
+
 double mesh_position_step(const std::filesystem::path& path) {
   if (is_tileset_path(path)) return tileset_position_step(path);
   if (io::lowercase_extension(path) != ".drc") return 0;

@@ -43,10 +43,14 @@ void read_text_points(const std::string& file, std::string_view data, bool pts,
 void read_las(const std::string& file, std::string_view data, PointSink& points);
 
 /// Draco (.drc, draco_io.cpp): the position of every point and, with `faces`, the
-/// triangles (none for a Draco point cloud). Throws crust::Error (input) "not a Draco mesh:
+/// triangles (none for a Draco point cloud), points at one position welded into one vertex. Throws crust::Error (input) "not a Draco mesh:
 /// <Draco's message>" for a file Draco cannot decode. Decodes the whole file at once.
 void read_draco(const std::string& file, std::string_view data, PointSink& vertices,
                 Faces faces);
+
+/// The offset a Draco file's positions are stored relative to (its crust_origin metadata,
+/// written for a scan far from its coordinate origin); zero when it has none.
+Vec3 read_draco_origin(const std::string& file, std::string_view data);
 
 /// The quantization step of a Draco file's positions (the grid spacing its decoded vertices
 /// lie on, from the attribute's quantization transform); 0 when they are not quantized.

@@ -79,7 +79,13 @@ void embed_mesh(nlohmann::ordered_json& files, std::size_t item, const std::file
   if (bytes > kEmbedMaxBytes) return omit(files, item, "mesh", too_large(bytes));
   const std::string ext = lower_extension(output);
   const std::string name = output.filename().string();
-  if (ext == ".drc") return add_file(files, item, "mesh", name, "drc", read_bytes(output));
+  if (ext == ".drc") {
+    add_file(files, item, "mesh", name, "drc", read_bytes(output));
+    // DRACOLoader ignores the metadata that recentred positions are relative to
+    if (const Vec3 origin = mesh_position_offset(output); origin.x != 0 || origin.y != 0 || origin.z != 0)
+      files["files"].back()["origin"] = {origin.x, origin.y, origin.z};
+    return;
+  }
   if (ext == ".ply") return add_file(files, item, "mesh", name, "ply", read_bytes(output));
   add_file(files, item, "mesh", output.stem().string() + ".ply", "ply", as_ply(output));
 }

@@ -169,6 +169,28 @@ TEST_F(DracoTest, AScanWithUtmSizedCoordinatesKeepsItsPrecision) {
   EXPECT_LE(expect_same_mesh(near, near_back, bits), error_bound(near, bits));
 }
 
+TEST_F(DracoTest, AVertexEdgebreakerSplitsIsWeldedBackOnReading) {
+  // Two closed tetrahedra sharing one vertex: a non-manifold vertex, which Edgebreaker
+  // encodes as two points at one position.
+  Mesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}};
+  const Mesh back = round_trip(dir_ / "bowtie.drc", mesh);
+  EXPECT_EQ(back.vertices.size(), mesh.vertices.size()) << "the shared vertex is one vertex again";
+  expect_same_mesh(mesh, back, OutputParams{}.draco_position_bits);
+  EXPECT_EQ(read_points(dir_ / "bowtie.drc").positions.size(), 8u) << "as points, Draco's points as they are";
+}
+
+TEST_F(DracoTest, RecentredPositionsNameTheirOffset) {
+  const Mesh mesh = far_torus();
+  write_mesh(dir_ / "far.drc", mesh);
+  const Vec3 offset = mesh_position_offset(dir_ / "far.drc");
+  EXPECT_GT(norm(offset), 4e5) << "stored relative to its centre";
+  EXPECT_LT(norm(offset - mesh.origin), 1.0);
+  write_mesh(dir_ / "near.drc", test::tetrahedron());
+  EXPECT_EQ(norm(mesh_position_offset(dir_ / "near.drc")), 0.0);
+}
+
 TEST_F(DracoTest, MoreBitsGiveSmallerErrors) {
   const Mesh mesh = far_torus({0, 0, 0});  // no float rounding at a large magnitude
   OutputParams coarse, fine;

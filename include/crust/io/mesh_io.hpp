@@ -37,6 +37,11 @@ Mesh read_mesh(const std::filesystem::path& path);
 /// formats that store positions as they are.
 double mesh_position_step(const std::filesystem::path& path);
 
+/// What a mesh file's stored positions are relative to: a .drc's crust_origin metadata (a
+/// scan far from its coordinate origin, see above), which viewers that ignore it must add;
+/// zero for other files.
+Vec3 mesh_position_offset(const std::filesystem::path& path);
+
 /// True when the writers know the extension of `path`.
 bool is_supported_mesh_format(const std::filesystem::path& path);
 /// The writers' extensions, for messages: ".ply, .off, .obj, .drc".
