@@ -5,7 +5,9 @@
 //   triangles (inspection.faces), boundary edges, non-manifold edges and largest hole sizes;
 // - the first viewer's screenshot (SCREENSHOT_PNG) is not blank.
 //
-//   node tests/browser/report_test.mjs REPORT_HTML SCREENSHOT_PNG [--expect-json RUN_JSON]
+//   node tests/browser/report_test.mjs REPORT_HTML SCREENSHOT_PNG [--expect-json RUN_JSON] [--page PAGE_PNG]
+//
+// --page also writes a screenshot of the whole page (the README's picture).
 //
 // RUN_JSON (default: the page's own crust-run block) holds the expected figures. playwright-core
 // and pngjs come from CRUST_NODE_MODULES (default: build/viewer/node_modules, where
@@ -32,8 +34,10 @@ function fail(message) {
 const args = process.argv.slice(2);
 const expectAt = args.indexOf('--expect-json');
 const expectJson = expectAt >= 0 ? args.splice(expectAt, 2)[1] : null;
-if (args.length !== 2 || (expectAt >= 0 && !expectJson)) {
-  console.error('usage: node report_test.mjs REPORT_HTML SCREENSHOT_PNG [--expect-json RUN_JSON]');
+const pageAt = args.indexOf('--page');
+const pagePng = pageAt >= 0 ? args.splice(pageAt, 2)[1] : null;
+if (args.length !== 2 || (expectAt >= 0 && !expectJson) || (pageAt >= 0 && !pagePng)) {
+  console.error('usage: node report_test.mjs REPORT_HTML SCREENSHOT_PNG [--expect-json RUN_JSON] [--page PAGE_PNG]');
   process.exit(2);
 }
 const [reportHtml, screenshotPng] = args.map((a) => path.resolve(a));
@@ -112,6 +116,11 @@ async function checkReport(browser, problems) {
   console.log(`screenshot ${screenshotPng}: ${width} x ${height}, grey-level standard deviation ${stddev.toFixed(1)}`);
   if (stddev < 5) problems.push(`the first viewer looks blank (grey-level standard deviation ${stddev.toFixed(2)} < 5)`);
   console.log(`report loaded and drawn in ${(loadedMs / 1000).toFixed(1)} s`);
+  if (pagePng) {
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.screenshot({ path: path.resolve(pagePng), fullPage: true });
+    console.log(`page screenshot ${path.resolve(pagePng)}`);
+  }
 }
 
 const problems = [];
