@@ -2,14 +2,15 @@
 # Builds the HTML report's JavaScript bundle: OUT/crust-report.js, one classic script with
 # three.js, its loaders, 3d-tiles-renderer and the Draco decoder inside.
 #
-#   src/viewer/build.sh OUT          e.g. src/viewer/build.sh build/viewer
+#   src/viewer/build.sh OUT                  e.g. src/viewer/build.sh build/viewer
+#   src/viewer/build.sh OUT --install-only   only the npm packages (tools/setup)
 #
 # The npm packages are installed in OUT/node_modules (never under src/), from the pinned
 # package-lock.json, again only when the lock file changed since the last install.
 set -eu
 
-if [ $# -ne 1 ]; then
-  echo "usage: $0 OUT_DIR" >&2
+if [ $# -lt 1 ] || [ $# -gt 2 ] || { [ $# -eq 2 ] && [ "$2" != "--install-only" ]; }; then
+  echo "usage: $0 OUT_DIR [--install-only]" >&2
   exit 2
 fi
 src=$(cd "$(dirname "$0")" && pwd)
@@ -27,4 +28,5 @@ if [ ! -d "$out/node_modules" ] || ! cmp -s "$out/package-lock.json" "$stamp"; t
   cp "$out/package-lock.json" "$stamp"
 fi
 
+[ "${2:-}" = "--install-only" ] && exit 0
 exec node "$src/build.mjs" "$out"
