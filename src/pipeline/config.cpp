@@ -1,5 +1,6 @@
 // Declares every configuration key once and reads TOML files and overrides into Config.
 #include "crust/pipeline/config.hpp"
+#include "crust/pipeline/resume.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -137,6 +138,17 @@ void apply_override(const std::string& assignment, Config& config) {
 std::string defaults_as_toml() { return render(Config{}, true); }
 
 std::string config_as_toml(const Config& config) { return render(config, false); }
+
+std::string config_values(const Config& config, const std::vector<std::string>& prefixes) {
+  std::string out;
+  for (const auto& k : declarations())
+    for (const std::string& prefix : prefixes)
+      if (k.name.starts_with(prefix)) {
+        out += k.name + " = " + k.show(config) + "\n";
+        break;
+      }
+  return out;
+}
 
 std::vector<std::string> config_keys() {
   std::vector<std::string> names;

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <sstream>
 #include <cstdlib>
 #include <optional>
 #include <string_view>
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -31,7 +34,9 @@
 #include "pipeline/repair_stages.hpp"
 #include "crust/io/restore_positions.hpp"
 #include "crust/pipeline/work_directory.hpp"
+#include "pipeline/checkpoints.hpp"
 #include "pipeline/run_stages.hpp"
+#include "crust/pipeline/resume.hpp"
 
 namespace crust {
 namespace {
@@ -132,13 +137,31 @@ struct RunContext {
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
 };
 
+/// How a step's result is kept for a resumed run (resume.hpp): its manifest's name, the
+/// configuration keys it depends on (name prefixes, space-separated), what it saves (the
+/// files of its result, relative to the work directory, and its state) and loads.
+struct Resumable {
+  const char* step = nullptr;  // nullptr: the step always runs
+  const char* depends = "";
+  std::vector<std::string> (*save)(RunContext&, nlohmann::json& state) = nullptr;
+  void (*load)(RunContext&, const nlohmann::json& state) = nullptr;
+};
+
 /// One step of a run: the stages of the list it covers (stages.hpp), when it applies beyond
-/// the configuration (each stage also checks its own switch), and what it does.
+/// the configuration (each stage also checks its own switch), what it does, and whether a
+/// resumed run may take its result from the work directory.
 struct RunStep {
   std::string_view stages;
   bool (*applies)(const RunContext&);
   void (*run)(RunContext&);
+  Resumable resumable{};
 };
+
+/// A grid's files, relative to the work directory.
+std::vector<std::string> grid_files(const RunContext& r, const DiskGrid& grid) {
+  const std::filesystem::path dir = std::filesystem::relative(grid.point_file().parent_path(), r.workdir);
+  return {(dir / "points.bin").lexically_normal().string(), (dir / "cells.vdb").lexically_normal().string()};
+}
 
 bool decimating(const RunContext& r) {
   return r.config.decimate.enabled && r.grid().size() > decimation_target(r.config);
@@ -156,13 +179,26 @@ constexpr RunStep kRunSteps[] = {
        const auto have = static_cast<double>(directory_bytes(r.workdir));
        if (work > have)
          check_free_space(r.workdir, static_cast<std::uint64_t>(work - have), "the work files of " + r.source);
-     }},
+     },
+     {"grid", "grid.", [](RunContext& r, nlohmann::json&) { return grid_files(r, *r.input_grid); },
+      [](RunContext& r, const nlohmann::json&) { r.input_grid.emplace(DiskGrid::open(r.workdir)); }}},
     {"outliers analyse denoise", [](const RunContext&) { return true; },
      [](RunContext& r) {
        std::optional<DiskGrid> out = preprocess(*r.input_grid, r.workdir, r.config, effective_threads(r.config), r.report);
        if (out) r.preprocessed.emplace(std::move(*out));
        r.denoised = r.report.stage("denoise") != nullptr;  // what preprocess() ran
-     }},
+     },
+     {"preprocess", "outliers. denoise. preprocess.",
+      [](RunContext& r, nlohmann::json& state) {
+        state["denoised"] = r.denoised;
+        if (!r.preprocessed) return std::vector<std::string>{};
+        state["grid"] = std::filesystem::relative(r.preprocessed->point_file().parent_path(), r.workdir).string();
+        return grid_files(r, *r.preprocessed);
+      },
+      [](RunContext& r, const nlohmann::json& state) {
+        r.denoised = state.value("denoised", false);
+        if (state.contains("grid")) r.preprocessed.emplace(DiskGrid::open(r.workdir / state["grid"].get<std::string>()));
+      }}},
     {"decimate", decimating,
      [](RunContext& r) {
        const std::uint64_t target = decimation_target(r.config);
@@ -177,7 +213,22 @@ constexpr RunStep kRunSteps[] = {
        record(stage, r.decimation->stats);
        r.decimation->reduced.points_in_file = r.stream.points_in_file();
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();
-     }},
+     },
+     {"decimate", "decimate.enabled decimate.target_points decimate.max_iterations",
+      [](RunContext& r, nlohmann::json& state) {
+        detail::save_reduced_points(*r.decimation, r.workdir / detail::kReducedPointsFile);
+        state = {{"leaves", r.decimation->leaves}, {"iterations", r.decimation->iterations}};
+        return std::vector<std::string>{detail::kReducedPointsFile, r.decimation->merges.filename().string(),
+                                        r.decimation->nodes.filename().string()};
+      },
+      [](RunContext& r, const nlohmann::json& state) {
+        DecimationResult& d = r.decimation.emplace();
+        detail::load_reduced_points(d, r.workdir / detail::kReducedPointsFile);
+        d.leaves = state["leaves"].get<std::uint64_t>();
+        d.iterations = state["iterations"].get<std::size_t>();
+        d.merges = r.workdir / "merges.bin";
+        d.nodes = r.workdir / "nodes.bin";
+      }}},
     {"load prepare delaunay circumcentres normals voronoi_filter prefilter manifold_extraction fan_filter "
      "boundary_filter hole_filling stray_components assemble",
      [](const RunContext&) { return true; },
@@ -185,7 +236,15 @@ constexpr RunStep kRunSteps[] = {
        r.mesh = r.decimation ? reconstruct_points(r.decimation->reduced, r.config, r.report, r.source, &r.stray_points)
                              : reconstruct_points(load_cloud(r.grid(), r.stream, r.config, r.report), r.config,
                                                   r.report, r.source);
-     }},
+     },
+     {"reconstruct", "crust. repair.",
+      [](RunContext& r, nlohmann::json&) {
+        detail::save_mesh(r.mesh, r.stray_points, r.workdir / detail::kReducedMeshFile);
+        return std::vector<std::string>{detail::kReducedMeshFile};
+      },
+      [](RunContext& r, const nlohmann::json&) {
+        detail::load_mesh(r.mesh, r.stray_points, r.workdir / detail::kReducedMeshFile);
+      }}},
     {"replay", [](const RunContext& r) { return r.decimation.has_value(); },
      [](RunContext& r) {
        if (r.config.decimate.replay) {
@@ -222,6 +281,33 @@ constexpr RunStep kRunSteps[] = {
 
 }  // namespace
 
+namespace {
+
+/// Runs a step, or takes its result from the work directory (a resumed run); a resumable
+/// step that ran marks its result complete. The test hook run.debug_stop_after kills the
+/// process right after that, as the OOM killer would.
+void run_step(const RunStep& step, RunContext& r, ResumeState& resume) {
+  const Resumable& keep = step.resumable;
+  if (!keep.step) return step.run(r);
+  std::vector<std::string> prefixes;
+  std::istringstream words(keep.depends);
+  for (std::string w; words >> w;) prefixes.push_back(w);
+  const std::string key = resume.key(keep.step, config_values(r.config, prefixes));
+  if (const std::optional<nlohmann::json> state = resume.reuse(keep.step, key, r.report)) return keep.load(r, *state);
+  const std::size_t first_record = r.report.stages.size();
+  step.run(r);
+  nlohmann::json state = nlohmann::json::object();
+  const std::vector<std::string> files = keep.save(r, state);
+  resume.complete(keep.step, key, files, r.report, first_record, state);
+  if (r.config.run.debug_stop_after == keep.step) {
+    spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", keep.step);
+    spdlog::default_logger()->flush();
+    std::raise(SIGKILL);
+  }
+}
+
+}  // namespace
+
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect, const std::filesystem::path& report_path) {
   PrivateMemorySampler sampler(20, report.started);
@@ -241,12 +327,13 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   OutputSet outputs;
   AtomicOutput& mesh_output = outputs.add(output);
   const AtomicOutput* report_output = report_path.empty() ? nullptr : &outputs.add(report_path);
-  WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir);
+  WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir, config.run.resume);
   RunContext run{config, report, stream, work.path(), input.string(), mesh_output, inspect, sampler};
+  ResumeState resume(work.path(), input, config.run.resume);
   std::uint64_t workdir_peak = 0;  // after each step (files are written and removed within steps too)
   for (const RunStep& step : kRunSteps) {
     if (!step.applies(run)) continue;
-    step.run(run);
+    run_step(step, run, resume);
     workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
   }
   record_work_directory_peak(report, workdir_peak);

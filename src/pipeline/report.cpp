@@ -81,6 +81,7 @@ std::string Report::to_json() const {
   for (std::size_t i = 0; i < stages.size(); ++i) {
     out << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(stages[i].name)
         << ", \"start\": " << json_number(stages[i].start) << ", \"seconds\": " << json_number(stages[i].seconds);
+    if (stages[i].reused) out << ", \"reused\": true";
     json_counts(out, stages[i].counts);
     out << "}";
   }
@@ -96,8 +97,8 @@ std::string Report::stage_table() const {
   std::snprintf(line, sizeof line, "%-22s %10s %7s\n", "stage", "seconds", "share");
   out += line;
   for (const auto& st : stages) {
-    std::snprintf(line, sizeof line, "%-22s %10.3f %6.1f%%\n", st.name.c_str(), st.seconds,
-                  total > 0 ? 100 * st.seconds / total : 0.0);
+    std::snprintf(line, sizeof line, "%-22s %10.3f %6.1f%%%s\n", st.name.c_str(), st.seconds,
+                  total > 0 ? 100 * st.seconds / total : 0.0, st.reused ? "  (reused)" : "");
     out += line;
   }
   std::snprintf(line, sizeof line, "%-22s %10.3f   peak RSS %.0f MiB\n", "total", total,

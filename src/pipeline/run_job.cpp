@@ -117,12 +117,15 @@ bool up_to_date(const JobItem& item) {
 }
 
 void log_summary(const std::vector<RunItemRecord>& rows) {
-  spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}", "input", "status", "points", "triangles",
-               "seconds", "peak MiB", "output MiB");
-  for (const RunItemRecord& r : rows)
-    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}",
+  spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}  {}", "input", "status", "points", "triangles",
+               "seconds", "peak MiB", "output MiB", "stages reused");
+  for (const RunItemRecord& r : rows) {
+    std::string reused;
+    for (const std::string& s : r.stages_reused) reused += (reused.empty() ? "" : " ") + s;
+    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}  {}",
                  std::filesystem::path(r.input).filename().string(), r.status, r.points, r.triangles, r.seconds,
-                 r.peak_rss_bytes / (1 << 20), r.output_bytes / (1 << 20));
+                 r.peak_rss_bytes / (1 << 20), r.output_bytes / (1 << 20), reused.empty() ? "-" : reused);
+  }
 }
 
 /// The item's JSON report from an earlier run, for a skipped item's row of the HTML report.
@@ -229,6 +232,8 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       row.output_bytes = static_cast<double>(std::filesystem::is_directory(row.output) ? directory_bytes(row.output)
                                                                                        : std::filesystem::file_size(row.output));
       row.report_json = report.to_json();
+      for (const StageRecord& stage : report.stages)
+        if (stage.reused) row.stages_reused.push_back(stage.name);
     } catch (const Error& e) {
       ++failed;
       row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";
@@ -242,7 +247,8 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     rows.push_back(row);
   }
-  if (rows.size() > 1 || failed) log_summary(rows);
+  const bool any_reused = std::any_of(rows.begin(), rows.end(), [](const RunItemRecord& r) { return !r.stages_reused.empty(); });
+  if (rows.size() > 1 || failed || any_reused) log_summary(rows);
   if (!html.empty()) write_run_reports(html, job_file, config, std::move(rows));
   return failed;
 }

@@ -62,7 +62,7 @@ fs::path default_work_directory(const fs::path& output) {
   return output.parent_path() / (output.stem().string() + ".crust-work");
 }
 
-WorkDirectory::WorkDirectory(fs::path path, bool keep) : path_(std::move(path)), keep_(keep) {
+WorkDirectory::WorkDirectory(fs::path path, bool keep, bool resume) : path_(std::move(path)), keep_(keep) {
   std::error_code ec;
   if (fs::exists(path_, ec) && !fs::is_directory(path_, ec))
     throw resource_error(path_.string() + ": the work directory is not a directory");
@@ -77,11 +77,11 @@ WorkDirectory::WorkDirectory(fs::path path, bool keep) : path_(std::move(path)),
       throw resource_error(path_.string() + ": the work directory holds files crust did not create (" +
                            foreign.filename().string() + "); give a new or empty directory");
   }
-  lock_or_throw(had_lock_file);
+  lock_or_throw(had_lock_file, resume);
   if (!keep_) slot_ = register_cleanup(path_, created_ ? Cleanup::tree : Cleanup::contents);
 }
 
-void WorkDirectory::lock_or_throw(bool had_lock_file) {
+void WorkDirectory::lock_or_throw(bool had_lock_file, bool resume) {
   const fs::path lock_path = path_ / kWorkLockFile;
   lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0)
@@ -96,7 +96,10 @@ void WorkDirectory::lock_or_throw(bool had_lock_file) {
   if (had_lock_file) {  // ours now: whoever made it is gone (a lock dies with its process)
     if (lock_text(lock_fd_).find(kCreatedLine) != std::string::npos) created_ = true;
     const fs::path entry = first_foreign_entry(path_);
-    if (!entry.empty()) {
+    if (!entry.empty() && resume) {
+      spdlog::info("{}: work directory of a run that ended without cleaning up ({}): resuming from it",
+                   path_.string(), lock_owner(lock_fd_));
+    } else if (!entry.empty()) {
       spdlog::info("{}: stale work directory of a run that ended without cleaning up ({}): its files are removed",
                    path_.string(), lock_owner(lock_fd_));
       std::error_code ec;

@@ -8,6 +8,7 @@
 
 #include "crust/grid/disk_grid.hpp"
 #include "support/cli.hpp"
+#include "support/cli_checks.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"
 
@@ -32,9 +33,14 @@ TEST(WorkDirectory, KeepWorkdirLeavesTheGridWhichOpensAgain) {
   const auto r = test::run_cli({"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "-q",
                                 "--keep-workdir"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(test::dir_entries(dir / "s.crust-work"), (Names{"cells.vdb", "crust.lock", "points.bin"}));
+  // the grid, the reduced mesh and the steps' manifests (resume.hpp): a kept directory resumes
+  EXPECT_EQ(test::dir_entries(dir / "s.crust-work"), (Names{"cells.vdb", "crust.lock", "mesh.bin", "points.bin", "stages"}));
+  EXPECT_EQ(test::dir_entries(dir / "s.crust-work" / "stages"), (Names{"grid.json", "preprocess.json", "reconstruct.json"}));
   const DiskGrid g = DiskGrid::open(dir / "s.crust-work");
   EXPECT_EQ(g.size(), 3000u);
+  const auto again = test::run_cli({"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "--resume"});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(test::has(again.err, "resume: step reconstruct taken from")) << again.err;
 }
 
 TEST(WorkDirectory, AFailedRunRemovesItToo) {

@@ -31,15 +31,22 @@ struct ReconstructArgs {
   int threads = -1;
   bool keep_workdir = false;
   bool no_inspect = false;
+  bool resume = false;   // reconstruct --resume
+  bool restart = false;  // run --restart
 };
 
-crust::Config load_config(const ReconstructArgs& a) {
+/// The configuration of a command: a job resumes by default (its file may say otherwise,
+/// --restart always does).
+crust::Config load_config(const ReconstructArgs& a, bool resume_by_default = false) {
   crust::Config config;
+  config.run.resume = resume_by_default;
   if (!a.config_file.empty()) crust::load_config_file(a.config_file, config);
   for (const auto& s : a.overrides) crust::apply_override(s, config);
   if (a.threads >= 0) config.run.threads = a.threads;
   if (!a.workdir.empty()) config.run.workdir = std::filesystem::absolute(a.workdir).string();
   if (a.keep_workdir) config.run.keep_workdir = true;
+  if (a.resume) config.run.resume = true;
+  if (a.restart) config.run.resume = false;
   return config;
 }
 
@@ -165,6 +172,8 @@ int main(int argc, char** argv) {
   reconstruct->add_option("-t,--threads", rec.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
   reconstruct->add_option("--workdir", rec.workdir, "work directory for the grid (default: <output stem>.crust-work beside the output)");
   reconstruct->add_flag("--keep-workdir", rec.keep_workdir, "keep the work directory (removed at the end otherwise)");
+  reconstruct->add_flag("--resume", rec.resume,
+                        "take the steps a killed run of the same output completed from its work directory");
   reconstruct->add_flag("--no-inspect", rec.no_inspect,
                         "leave crust inspect's figures out of the report (the mesh is then freed before it is encoded)");
 
@@ -177,6 +186,7 @@ int main(int argc, char** argv) {
   run->add_option("-t,--threads", job.threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
   run->add_option("--workdir", job.workdir, "work directory (one subdirectory per input when there are several)");
   run->add_flag("--keep-workdir", job.keep_workdir, "keep the work directories (removed at the end otherwise)");
+  run->add_flag("--restart", job.restart, "start every input over (a job resumes what a killed run completed)");
 
   ReconstructArgs grid_args;
   std::string workdir;
@@ -227,7 +237,7 @@ int main(int argc, char** argv) {
   try {
     crust::Config job_config, rec_config;
     if (*run) {
-      job_config = load_config(job);
+      job_config = load_config(job, true);
       if (log_file.empty() && !job_config.job.log.empty())
         log_file = (std::filesystem::path(job.config_file).parent_path() / job_config.job.log).string();
       else if (!log_file.empty())

@@ -20,6 +20,10 @@ struct RunParams {
   int threads = 0;           // 0 = all hardware threads
   std::string workdir;       // empty = default_work_directory(output) (work_directory.hpp)
   bool keep_workdir = false;
+  // Take the steps a killed run completed from its work directory (resume.hpp); `crust run`
+  // resumes by default (--restart: not), `crust reconstruct` with --resume.
+  bool resume = false;
+  std::string debug_stop_after;  // test hook: SIGKILL this process once this step is complete
 };
 
 /// What a job file (`crust run JOB.toml`) processes. Relative paths are relative to the

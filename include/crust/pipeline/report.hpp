@@ -21,6 +21,7 @@ struct StageRecord {
   std::string name;
   double start = 0;  // seconds since the report's start
   double seconds = 0;
+  bool reused = false;  // taken from the work directory by a resumed run (resume.hpp)
   std::vector<std::pair<std::string, double>> counts;
 };
 

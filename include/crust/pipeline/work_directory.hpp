@@ -24,10 +24,11 @@ class WorkDirectory {
   /// - empty: used (and emptied again at the end);
   /// - crust's (it holds crust.lock) and locked by a running process: Error (busy) naming
   ///   that process;
-  /// - crust's and unlocked (left by a killed run or kept): stale, its contents removed;
+  /// - crust's and unlocked (left by a killed run or kept): stale, its contents removed,
+  ///   unless `resume` (then the run's ResumeState decides what stays, resume.hpp);
   /// - anything else (files crust did not create, not a directory): Error (resource), the
   ///   directory untouched.
-  WorkDirectory(std::filesystem::path path, bool keep);
+  WorkDirectory(std::filesystem::path path, bool keep, bool resume = false);
   /// Unless kept: removes the directory when this run created it, otherwise its contents.
   /// The lock is released last.
   ~WorkDirectory();
@@ -37,7 +38,7 @@ class WorkDirectory {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  void lock_or_throw(bool had_lock_file);
+  void lock_or_throw(bool had_lock_file, bool resume);
   void clean() const;
 
   std::filesystem::path path_;

@@ -1,0 +1,60 @@
+// Resuming a run after a crash (SIGKILL, OOM killer, power): each checkpointed step of the
+// run marks its result in the work directory complete with a small manifest
+// (`stages/<step>.json`): the step, a key (a hash chained over the input file's identity and
+// the configuration values each step so far depends on), the input file's identity (size,
+// mtime, a checksum of its first 64 KiB), the files of the result with their sizes and
+// checksums, the stage records of the step and the step's own state. A run with
+// run.resume takes every step whose manifest matches from the work directory instead of
+// running it, up to the first that does not (logged with the reason); from there on, the
+// later manifests and every file no kept manifest names are removed and the steps run.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "crust/pipeline/config.hpp"
+#include "crust/pipeline/report.hpp"
+
+namespace crust {
+
+/// A checksum of a file's bytes (64-bit, for detecting truncated or changed files).
+std::uint64_t file_checksum(const std::filesystem::path& path);
+
+class ResumeState {
+ public:
+  /// The manifests of `workdir` for a run of `input`; with `resume` false none is reused
+  /// (they are still written, for a later resume).
+  ResumeState(std::filesystem::path workdir, const std::filesystem::path& input, bool resume);
+  ~ResumeState();
+  ResumeState(const ResumeState&) = delete;
+  ResumeState& operator=(const ResumeState&) = delete;
+
+  /// The key of `step` chained after the previous step's, from the configuration values it
+  /// depends on (config_values).
+  std::string key(const std::string& step, const std::string& config_values);
+  /// The manifest's state of `step` when it can be reused: its key matches, and every file it
+  /// names is there with its size and checksum; its stage records go into `report` (marked
+  /// reused). Otherwise nullopt, a log line saying why, and from here on nothing is reused.
+  std::optional<nlohmann::json> reuse(const std::string& step, const std::string& key, Report& report);
+  /// Records `step` complete: its result `files` (relative to the work directory), the stage
+  /// records the report got from `first_record` on, and its `state`. Files are synced first.
+  void complete(const std::string& step, const std::string& key, const std::vector<std::string>& files,
+                const Report& report, std::size_t first_record, const nlohmann::json& state);
+
+ private:
+  void discard_from_here();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The values of the configuration keys whose names start with one of `prefixes`, one
+/// "name = value" line each, in declaration order (a step's key hashes them).
+std::string config_values(const Config& config, const std::vector<std::string>& prefixes);
+
+}  // namespace crust

@@ -1,0 +1,26 @@
+// The results of the resumable steps that live only in memory, as files of the work
+// directory: the decimation's reduced points (the merge graph is on disk already) and the
+// reduced mesh after the repair, with the stray points. Plain binary, this machine's byte
+// order (a work directory is read back by the crust that wrote it).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "crust/decimate/decimation.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust::detail {
+
+inline constexpr const char* kReducedPointsFile = "reduced.bin";
+inline constexpr const char* kReducedMeshFile = "mesh.bin";
+
+void save_reduced_points(const DecimationResult& decimation, const std::filesystem::path& file);
+/// `decimation`'s reduced points and nodes from `file` (its other fields are the caller's).
+void load_reduced_points(DecimationResult& decimation, const std::filesystem::path& file);
+
+void save_mesh(const Mesh& mesh, const std::vector<std::uint64_t>& stray_points, const std::filesystem::path& file);
+void load_mesh(Mesh& mesh, std::vector<std::uint64_t>& stray_points, const std::filesystem::path& file);
+
+}  // namespace crust::detail

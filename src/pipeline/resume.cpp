@@ -1,0 +1,216 @@
+// The manifests of resumable steps (resume.hpp).
+#include "crust/pipeline/resume.hpp"
+
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "crust/pipeline/work_directory.hpp"
+#include "crust/util/error.hpp"
+
+namespace crust {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr int kManifestVersion = 1;
+constexpr std::size_t kHeaderBytes = 64 << 10;  // the input's identity checksums its first 64 KiB
+constexpr const char* kManifestDir = "stages";
+
+/// 64-bit mixing of 8-byte words (a checksum against truncated or changed files, not a
+/// cryptographic hash).
+struct Checksum {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  void add(const char* data, std::size_t n) {
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, data + i, 8);
+      mix(w);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, data + i, n - i);
+    mix(tail ^ (static_cast<std::uint64_t>(n - i) << 56));
+  }
+  void mix(std::uint64_t w) {
+    h ^= w + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h *= 0xFF51AFD7ED558CCDull;
+    h ^= h >> 33;
+  }
+};
+
+std::string hex(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
+
+std::uint64_t checksum_of(const std::string& text) {
+  Checksum c;
+  c.add(text.data(), text.size());
+  return c.h;
+}
+
+/// The input file as the manifests know it: size, modification time, its first bytes.
+Json input_identity(const fs::path& input) {
+  struct stat st{};
+  if (::stat(input.c_str(), &st) != 0) return Json{{"path", input.string()}};
+  std::ifstream in(input, std::ios::binary);
+  std::string head(kHeaderBytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const auto mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}, {"head", hex(checksum_of(head))}};
+}
+
+void sync_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+Json record_json(const StageRecord& r) {
+  Json counts = Json::object();
+  for (const auto& [k, v] : r.counts) counts[k] = v;
+  return Json{{"name", r.name}, {"seconds", r.seconds}, {"counts", counts}};
+}
+
+}  // namespace
+
+std::uint64_t file_checksum(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw resource_error(path.string() + ": cannot read it to check it");
+  Checksum c;
+  std::vector<char> buffer(1 << 20);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    c.add(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  return c.h;
+}
+
+struct ResumeState::Impl {
+  fs::path workdir;
+  Json input;
+  bool reusing = false;   // still taking steps from the work directory
+  std::string previous;   // the key of the last step
+  std::set<std::string> kept_files;      // named by the manifests reused so far
+  std::set<std::string> kept_manifests;  // their file names in stages/
+  fs::path manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".json"); }
+};
+
+ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) : impl_(std::make_unique<Impl>()) {
+  impl_->workdir = std::move(workdir);
+  impl_->input = input_identity(input);
+  impl_->reusing = resume;
+  impl_->previous = hex(checksum_of("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
+  std::error_code ec;
+  fs::create_directories(impl_->workdir / kManifestDir, ec);
+  if (ec) throw resource_error((impl_->workdir / kManifestDir).string() + ": cannot create it (" + ec.message() + ")");
+}
+
+ResumeState::~ResumeState() = default;
+
+std::string ResumeState::key(const std::string& step, const std::string& config_values) {
+  impl_->previous = hex(checksum_of(impl_->previous + "\n" + step + "\n" + config_values));
+  return impl_->previous;
+}
+
+std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const std::string& key, Report& report) {
+  if (!impl_->reusing) return std::nullopt;
+  const fs::path path = impl_->manifest(step);
+  const auto stop = [&](const std::string& why) -> std::optional<nlohmann::json> {
+    spdlog::info("resume: step {} runs again: {}", step, why);
+    discard_from_here();
+    return std::nullopt;
+  };
+  std::ifstream in(path);
+  if (!in) return stop("no manifest (the run ended before it was complete)");
+  Json m;
+  try {
+    m = Json::parse(in);
+  } catch (const Json::exception&) {
+    return stop(path.string() + " is not valid JSON");
+  }
+  if (m.value("key", std::string()) != key) {
+    return stop(m.value("input", Json()) != impl_->input ? "the input file changed"
+                                                         : "the configuration it depends on changed");
+  }
+  for (const Json& f : m["files"]) {
+    const fs::path file = impl_->workdir / f["name"].get<std::string>();
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) return stop(f["name"].get<std::string>() + " is missing");
+    if (size != f["size"].get<std::uint64_t>()) return stop(f["name"].get<std::string>() + " has another size");
+    if (hex(file_checksum(file)) != f["checksum"].get<std::string>())
+      return stop(f["name"].get<std::string>() + " has other contents");
+  }
+  for (const Json& f : m["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
+  impl_->kept_manifests.insert(path.filename().string());
+  for (const Json& r : m["records"]) {
+    StageRecord record;
+    record.name = r["name"].get<std::string>();
+    record.start = std::chrono::duration<double>(std::chrono::steady_clock::now() - report.started).count();
+    record.reused = true;
+    record.counts.emplace_back("reused_seconds", r["seconds"].get<double>());
+    for (const auto& [k, v] : r["counts"].items()) record.counts.emplace_back(k, v.get<double>());
+    report.stages.push_back(std::move(record));
+  }
+  spdlog::info("resume: step {} taken from {}", step, impl_->workdir.string());
+  return nlohmann::json(m["state"]);
+}
+
+void ResumeState::complete(const std::string& step, const std::string& key, const std::vector<std::string>& files,
+                           const Report& report, std::size_t first_record, const nlohmann::json& state) {
+  impl_->reusing = false;  // a step ran: the later ones depend on it
+  Json m{{"version", kManifestVersion}, {"step", step}, {"key", key}, {"input", impl_->input},
+         {"files", Json::array()}, {"records", Json::array()}, {"state", Json(state)}};
+  for (const std::string& name : files) {
+    const fs::path file = impl_->workdir / name;
+    sync_file(file);
+    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
+  }
+  for (std::size_t i = first_record; i < report.stages.size(); ++i) m["records"].push_back(record_json(report.stages[i]));
+  const fs::path path = impl_->manifest(step);
+  const fs::path temp = path.string() + ".tmp";
+  {
+    std::ofstream out(temp, std::ios::trunc);
+    out << m.dump(1) << "\n";
+    out.flush();
+    if (!out) throw resource_error(temp.string() + ": cannot write the step's manifest");
+  }
+  sync_file(temp);
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec) throw resource_error(path.string() + ": cannot write the step's manifest (" + ec.message() + ")");
+  sync_file(path.parent_path());
+}
+
+/// From the first step that is not reused on: the later manifests go, and every file that
+/// no reused manifest names (what a killed step left half written).
+void ResumeState::discard_from_here() {
+  impl_->reusing = false;
+  std::error_code ec;
+  std::vector<fs::path> doomed;
+  for (const auto& entry : fs::directory_iterator(impl_->workdir / kManifestDir, ec))
+    if (!impl_->kept_manifests.contains(entry.path().filename().string())) doomed.push_back(entry.path());
+  for (auto it = fs::recursive_directory_iterator(impl_->workdir, ec); !ec && it != fs::end(it); it.increment(ec)) {
+    const fs::path rel = fs::relative(it->path(), impl_->workdir);
+    if (rel == kWorkLockFile || *rel.begin() == kManifestDir) {
+      if (it->is_directory()) it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file() && !impl_->kept_files.contains(rel.string())) doomed.push_back(it->path());
+  }
+  for (const fs::path& path : doomed) fs::remove(path, ec);
+}
+
+}  // namespace crust

@@ -1,0 +1,171 @@
+// Resume after a crash: the real binary kills itself (SIGKILL, run.debug_stop_after) once a
+// step is complete; the run resumed from its work directory writes the same bytes as an
+// uninterrupted one, taking exactly the completed steps whose configuration did not change.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/cli.hpp"
+#include "support/cli_checks.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+namespace fs = std::filesystem;
+using test::has;
+using test::run_cli;
+using Args = std::vector<std::string>;
+
+const Args kSteps = {"grid", "preprocess", "decimate", "reconstruct"};
+constexpr int kKilled = 128 + 9;  // the shell's status of a child killed by SIGKILL
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A noisy sphere: the analysis finds it noisy (denoising writes a grid of its own), and
+/// decimation.target_points below its size makes every resumable step run.
+struct Scan {
+  test::TempDir dir{"resume"};
+  fs::path input = dir / "noisy.xyz";
+  fs::path output = dir / "noisy.ply";
+  Scan() {
+    std::vector<Vec3> points = test::sphere_uniform(4000, 1.0, {0.25, 0.5, -0.75}, 21);
+    std::mt19937 random(5);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    for (Vec3& p : points) p = p + Vec3{noise(random), noise(random), noise(random)};
+    test::write_xyz(input, points);
+  }
+  Args reconstruct(const Args& extra) const {
+    Args args = {"reconstruct", input.string(), output.string(), "--set", "decimate.target_points=1500"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+  /// The steps the resumed run took from the work directory, from its log.
+  static Args reused(const std::string& log) {
+    Args steps;
+    for (const std::string& step : kSteps)
+      if (has(log, "resume: step " + step + " taken from")) steps.push_back(step);
+    return steps;
+  }
+};
+
+Args steps_up_to(const std::string& last) {
+  Args out;
+  for (const std::string& step : kSteps) {
+    out.push_back(step);
+    if (step == last) break;
+  }
+  return out;
+}
+
+TEST(Resume, AKilledRunResumedAfterEachStepWritesTheSameMesh) {
+  const Scan scan;
+  const auto reference = run_cli(scan.reconstruct({}));
+  ASSERT_EQ(reference.status, 0) << reference.err;
+  ASSERT_TRUE(has(reference.err, "[denoise]") && has(reference.err, "[decimate]")) << "every step runs";
+  const std::string expected = read_file(scan.output);
+  for (const std::string& step : kSteps) {
+    fs::remove(scan.output);
+    const auto killed = run_cli(scan.reconstruct({"--set", "run.debug_stop_after=" + step}));
+    EXPECT_EQ(killed.status, kKilled) << step << ": killed by its signal\n" << killed.err;
+    EXPECT_FALSE(fs::exists(scan.output)) << step;
+    const auto resumed = run_cli(scan.reconstruct({"--resume", "--report", (scan.dir / "r.json").string()}));
+    ASSERT_EQ(resumed.status, 0) << step << "\n" << resumed.err;
+    EXPECT_EQ(Scan::reused(resumed.err), steps_up_to(step)) << resumed.err;
+    EXPECT_EQ(read_file(scan.output), expected) << "resumed after " << step << ": the same bytes";
+    const nlohmann::json report = nlohmann::json::parse(read_file(scan.dir / "r.json"));
+    std::size_t reused_records = 0;
+    for (const auto& stage : report["stages"]) reused_records += stage.value("reused", false);
+    EXPECT_GT(reused_records, 0u) << step;
+    EXPECT_FALSE(fs::exists(scan.dir / "noisy.crust-work")) << "a finished run removes its work directory";
+  }
+}
+
+TEST(Resume, AChangedKeyRunsAgainOnlyTheStepsThatDependOnIt) {
+  const Scan scan;
+  const auto fresh = run_cli(scan.reconstruct({"--set", "crust.theta_deg=30"}));
+  ASSERT_EQ(fresh.status, 0) << fresh.err;
+  const std::string expected = read_file(scan.output);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  const auto theta = run_cli(scan.reconstruct({"--resume", "--set", "crust.theta_deg=30"}));
+  ASSERT_EQ(theta.status, 0) << theta.err;
+  EXPECT_EQ(Scan::reused(theta.err), (Args{"grid", "preprocess", "decimate"})) << theta.err;
+  EXPECT_TRUE(has(theta.err, "step reconstruct runs again: the configuration it depends on changed")) << theta.err;
+  EXPECT_EQ(read_file(scan.output), expected);
+
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  const auto denoise = run_cli(scan.reconstruct({"--resume", "--set", "denoise.target_residual=0.05"}));
+  ASSERT_EQ(denoise.status, 0) << denoise.err;
+  EXPECT_EQ(Scan::reused(denoise.err), (Args{"grid"})) << "the later steps use the denoised points\n" << denoise.err;
+}
+
+TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
+  const Scan scan;
+  ASSERT_EQ(run_cli(scan.reconstruct({})).status, 0);
+  const std::string expected = read_file(scan.output);
+  const fs::path work = scan.dir / "noisy.crust-work";
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  {
+    std::fstream mesh(work / "mesh.bin", std::ios::in | std::ios::out | std::ios::binary);
+    mesh.seekp(100);
+    mesh.put('\x5a');  // same size, other contents
+  }
+  const auto changed = run_cli(scan.reconstruct({"--resume"}));
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_TRUE(has(changed.err, "step reconstruct runs again: mesh.bin has other contents")) << changed.err;
+  EXPECT_EQ(Scan::reused(changed.err), (Args{"grid", "preprocess", "decimate"}));
+  EXPECT_EQ(read_file(scan.output), expected);
+
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=decimate"})).status, kKilled);
+  fs::remove(work / "merges.bin");
+  const auto missing = run_cli(scan.reconstruct({"--resume"}));
+  ASSERT_EQ(missing.status, 0) << missing.err;
+  EXPECT_TRUE(has(missing.err, "step decimate runs again: merges.bin is missing")) << missing.err;
+  EXPECT_EQ(read_file(scan.output), expected);
+
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=preprocess"})).status, kKilled);
+  std::ofstream(scan.input, std::ios::app) << "0.25 0.5 0.25\n";  // one point more
+  const auto input = run_cli(scan.reconstruct({"--resume"}));
+  ASSERT_EQ(input.status, 0) << input.err;
+  EXPECT_TRUE(Scan::reused(input.err).empty()) << input.err;
+  EXPECT_TRUE(has(input.err, "step grid runs again: the input file changed")) << input.err;
+}
+
+TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
+  const Scan scan;
+  test::write_text(scan.dir / "job.toml", "inputs = [\"noisy.xyz\"]\noutput = \"{stem}.ply\"\n"
+                                          "[decimate]\ntarget_points = 1500\n");
+  const std::string job = (scan.dir / "job.toml").string();
+  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=decimate"}).status, kKilled);
+  const auto resumed = run_cli({"run", job});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(Scan::reused(resumed.err), (Args{"grid", "preprocess", "decimate"})) << resumed.err;
+  EXPECT_TRUE(has(resumed.err, "stages reused")) << "the summary table says which\n" << resumed.err;
+  const nlohmann::json run = nlohmann::json::parse(read_file(scan.dir / "crust-run.json"));
+  const nlohmann::json reused = run["items"][0]["stages_reused"];
+  for (const char* stage : {"grid", "outliers", "analyse", "denoise", "decimate"})
+    EXPECT_NE(std::find(reused.begin(), reused.end(), stage), reused.end()) << stage << " in " << reused;
+  EXPECT_EQ(std::find(reused.begin(), reused.end(), "delaunay"), reused.end()) << reused;
+
+  fs::remove(scan.output);
+  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=grid"}).status, kKilled);
+  const auto restarted = run_cli({"run", job, "--restart"});
+  ASSERT_EQ(restarted.status, 0) << restarted.err;
+  EXPECT_TRUE(Scan::reused(restarted.err).empty()) << restarted.err;
+  EXPECT_TRUE(has(restarted.err, "stale work directory")) << "cleaned, as without resume\n" << restarted.err;
+}
+
+}  // namespace
+}  // namespace crust
