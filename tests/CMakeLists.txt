@@ -15,6 +15,7 @@ set(CRUST_CLI_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_data_safety.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_html_report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_resume.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_disk_full.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_job_batch.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_workdir.cpp)
 set(CRUST_E2E_TEST_SOURCES
