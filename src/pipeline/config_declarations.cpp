@@ -28,11 +28,11 @@ std::vector<KeyDecl> job_keys() {
       bool_key("run.keep_workdir", [](Config& c) -> bool& { return c.run.keep_workdir; },
                "keep the work directory after the run (it is removed otherwise, also when the run fails)"),
       bool_key("run.resume", [](Config& c) -> bool& { return c.run.resume; },
-               "take the steps a killed run completed (grid, preprocess, decimate, reconstruct) from its work "
+               "take the steps a killed run completed (grid, outliers, denoise, decimate, reconstruct) from its work "
                "directory when their manifests match; crust run resumes by default (--restart: not)"),
       string_key("run.debug_stop_after", [](Config& c) -> std::string& { return c.run.debug_stop_after; },
-                 "test hook: the process kills itself (SIGKILL) once this step (grid, preprocess, decimate, "
-                 "reconstruct) is complete; empty for none"),
+                 "test hook: the process kills itself (SIGKILL) once this step (grid, outliers, denoise, "
+                 "decimate, reconstruct) is complete; empty for none"),
   };
 }
 

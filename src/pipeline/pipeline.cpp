@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <sstream>
 #include <cstdlib>
 #include <optional>
@@ -35,6 +34,7 @@
 #include "crust/io/restore_positions.hpp"
 #include "crust/pipeline/work_directory.hpp"
 #include "pipeline/checkpoints.hpp"
+#include "pipeline/resumable_step.hpp"
 #include "pipeline/run_stages.hpp"
 #include "crust/pipeline/resume.hpp"
 
@@ -134,16 +134,17 @@ struct RunContext {
   std::optional<DecimationResult> decimation{};  // decimate
   Mesh mesh{};                                 // load .. assemble, then replay .. write
   std::vector<std::uint64_t> stray_points{};   // of the reduced set: not joined back by the replay
+  ResumeState* resume = nullptr;               // the manifests of the resumable steps
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
 };
 
-/// How a step's result is kept for a resumed run (resume.hpp): its manifest's name, the
-/// configuration keys it depends on (name prefixes, space-separated), what it saves (the
-/// files of its result, relative to the work directory, and its state) and loads.
+/// How a step's result is kept for a resumed run (resumable_step.hpp): its manifest's name,
+/// the configuration keys it depends on (name prefixes, space-separated), what it saves and
+/// how it loads it.
 struct Resumable {
-  const char* step = nullptr;  // nullptr: the step always runs
+  const char* step = nullptr;  // nullptr: the step always runs (or resumes parts of itself)
   const char* depends = "";
-  std::vector<std::string> (*save)(RunContext&, nlohmann::json& state) = nullptr;
+  detail::StepResult (*save)(RunContext&) = nullptr;
   void (*load)(RunContext&, const nlohmann::json& state) = nullptr;
 };
 
@@ -163,6 +164,40 @@ std::vector<std::string> grid_files(const RunContext& r, const DiskGrid& grid) {
   return {(dir / "points.bin").lexically_normal().string(), (dir / "cells.vdb").lexically_normal().string()};
 }
 
+/// The steps of preprocess.order (outliers, denoise), each resumable on its own: its
+/// manifest is the step's name ("denoise-2" for a second denoise), its result the grid it
+/// wrote, or none when it left every point as it was.
+void preprocess_passes(RunContext& r) {
+  std::size_t index = 0;
+  for (const std::string& pass : r.config.preprocess.order) {
+    const auto before = std::count(r.config.preprocess.order.begin(), r.config.preprocess.order.begin() + index, pass);
+    const std::string name = before == 0 ? pass : pass + "-" + std::to_string(before + 1);
+    const std::filesystem::path dir = r.workdir / ("pre-" + std::to_string(index++));
+    bool moved = false;  // the pass wrote a grid
+    const auto run = [&] {
+      std::optional<DiskGrid> next = preprocess_pass(pass, r.grid(), dir, r.config, effective_threads(r.config), r.report);
+      if (!next) return;
+      r.preprocessed.reset();  // the old mapping goes first
+      r.preprocessed.emplace(std::move(*next));
+      moved = true;
+    };
+    const auto save = [&] {
+      detail::StepResult result;
+      if (!moved) return result;
+      result.state["grid"] = std::filesystem::relative(r.preprocessed->point_file().parent_path(), r.workdir).string();
+      result.files = grid_files(r, *r.preprocessed);
+      return result;
+    };
+    const auto load = [&](const nlohmann::json& state) {
+      if (!state.contains("grid")) return;
+      r.preprocessed.reset();
+      r.preprocessed.emplace(DiskGrid::open(r.workdir / state["grid"].get<std::string>()));
+    };
+    detail::run_resumable({name, {pass + "."}, run, save, load}, *r.resume, r.config, r.report);
+  }
+  r.denoised = r.report.stage("denoise") != nullptr;  // a denoising pass moved points
+}
+
 bool decimating(const RunContext& r) {
   return r.config.decimate.enabled && r.grid().size() > decimation_target(r.config);
 }
@@ -180,25 +215,9 @@ constexpr RunStep kRunSteps[] = {
        if (work > have)
          check_free_space(r.workdir, static_cast<std::uint64_t>(work - have), "the work files of " + r.source);
      },
-     {"grid", "grid.", [](RunContext& r, nlohmann::json&) { return grid_files(r, *r.input_grid); },
+     {"grid", "grid.", [](RunContext& r) { return detail::StepResult{grid_files(r, *r.input_grid)}; },
       [](RunContext& r, const nlohmann::json&) { r.input_grid.emplace(DiskGrid::open(r.workdir)); }}},
-    {"outliers analyse denoise", [](const RunContext&) { return true; },
-     [](RunContext& r) {
-       std::optional<DiskGrid> out = preprocess(*r.input_grid, r.workdir, r.config, effective_threads(r.config), r.report);
-       if (out) r.preprocessed.emplace(std::move(*out));
-       r.denoised = r.report.stage("denoise") != nullptr;  // what preprocess() ran
-     },
-     {"preprocess", "outliers. denoise. preprocess.",
-      [](RunContext& r, nlohmann::json& state) {
-        state["denoised"] = r.denoised;
-        if (!r.preprocessed) return std::vector<std::string>{};
-        state["grid"] = std::filesystem::relative(r.preprocessed->point_file().parent_path(), r.workdir).string();
-        return grid_files(r, *r.preprocessed);
-      },
-      [](RunContext& r, const nlohmann::json& state) {
-        r.denoised = state.value("denoised", false);
-        if (state.contains("grid")) r.preprocessed.emplace(DiskGrid::open(r.workdir / state["grid"].get<std::string>()));
-      }}},
+    {"outliers analyse denoise", [](const RunContext&) { return true; }, preprocess_passes},
     {"decimate", decimating,
      [](RunContext& r) {
        const std::uint64_t target = decimation_target(r.config);
@@ -215,11 +234,11 @@ constexpr RunStep kRunSteps[] = {
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();
      },
      {"decimate", "decimate.enabled decimate.target_points decimate.max_iterations",
-      [](RunContext& r, nlohmann::json& state) {
+      [](RunContext& r) {
         detail::save_reduced_points(*r.decimation, r.workdir / detail::kReducedPointsFile);
-        state = {{"leaves", r.decimation->leaves}, {"iterations", r.decimation->iterations}};
-        return std::vector<std::string>{detail::kReducedPointsFile, r.decimation->merges.filename().string(),
-                                        r.decimation->nodes.filename().string()};
+        return detail::StepResult{{detail::kReducedPointsFile, r.decimation->merges.filename().string(),
+                                   r.decimation->nodes.filename().string()},
+                                  {{"leaves", r.decimation->leaves}, {"iterations", r.decimation->iterations}}};
       },
       [](RunContext& r, const nlohmann::json& state) {
         DecimationResult& d = r.decimation.emplace();
@@ -238,9 +257,9 @@ constexpr RunStep kRunSteps[] = {
                                                   r.report, r.source);
      },
      {"reconstruct", "crust. repair.",
-      [](RunContext& r, nlohmann::json&) {
+      [](RunContext& r) {
         detail::save_mesh(r.mesh, r.stray_points, r.workdir / detail::kReducedMeshFile);
-        return std::vector<std::string>{detail::kReducedMeshFile};
+        return detail::StepResult{{detail::kReducedMeshFile}};
       },
       [](RunContext& r, const nlohmann::json&) {
         detail::load_mesh(r.mesh, r.stray_points, r.workdir / detail::kReducedMeshFile);
@@ -283,27 +302,16 @@ constexpr RunStep kRunSteps[] = {
 
 namespace {
 
-/// Runs a step, or takes its result from the work directory (a resumed run); a resumable
-/// step that ran marks its result complete. The test hook run.debug_stop_after kills the
-/// process right after that, as the OOM killer would.
-void run_step(const RunStep& step, RunContext& r, ResumeState& resume) {
+/// Runs a step, or takes its result from the work directory (a resumed run).
+void run_step(const RunStep& step, RunContext& r) {
   const Resumable& keep = step.resumable;
   if (!keep.step) return step.run(r);
-  std::vector<std::string> prefixes;
+  std::vector<std::string> depends;
   std::istringstream words(keep.depends);
-  for (std::string w; words >> w;) prefixes.push_back(w);
-  const std::string key = resume.key(keep.step, config_values(r.config, prefixes));
-  if (const std::optional<nlohmann::json> state = resume.reuse(keep.step, key, r.report)) return keep.load(r, *state);
-  const std::size_t first_record = r.report.stages.size();
-  step.run(r);
-  nlohmann::json state = nlohmann::json::object();
-  const std::vector<std::string> files = keep.save(r, state);
-  resume.complete(keep.step, key, files, r.report, first_record, state);
-  if (r.config.run.debug_stop_after == keep.step) {
-    spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", keep.step);
-    spdlog::default_logger()->flush();
-    std::raise(SIGKILL);
-  }
+  for (std::string w; words >> w;) depends.push_back(w);
+  detail::run_resumable({keep.step, depends, [&] { step.run(r); }, [&] { return keep.save(r); },
+                         [&](const nlohmann::json& state) { keep.load(r, state); }},
+                        *r.resume, r.config, r.report);
 }
 
 }  // namespace
@@ -330,10 +338,11 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir, config.run.resume);
   RunContext run{config, report, stream, work.path(), input.string(), mesh_output, inspect, sampler};
   ResumeState resume(work.path(), input, config.run.resume);
+  run.resume = &resume;
   std::uint64_t workdir_peak = 0;  // after each step (files are written and removed within steps too)
   for (const RunStep& step : kRunSteps) {
     if (!step.applies(run)) continue;
-    run_step(step, run, resume);
+    run_step(step, run);
     workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
   }
   record_work_directory_peak(report, workdir_peak);

@@ -63,27 +63,19 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
   return out;
 }
 
-namespace {
-
-/// One preprocessing step on `from`, into `dir`: the new grid, or nullopt when the step is
-/// off or (automatic) leaves every point as it is.
-std::optional<DiskGrid> preprocess_step(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
+std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
                                         const Config& config, int threads, Report& report) {
   if (name == "outliers") return outlier_stage(from, dir, config.outliers, config.grid, threads, report);
-  return denoise_stage(from, dir, config.denoise, config.grid, threads, report);
+  if (name == "denoise") return denoise_stage(from, dir, config.denoise, config.grid, threads, report);
+  throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
 }
-
-}  // namespace
 
 std::optional<DiskGrid> preprocess(const DiskGrid& grid, const std::filesystem::path& workdir, const Config& config,
                                    int threads, Report& report) {
   std::optional<DiskGrid> current;
   int step = 0;
   for (const std::string& name : config.preprocess.order) {
-    if (name != "outliers" && name != "denoise") {
-      throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
-    }
-    std::optional<DiskGrid> next = preprocess_step(name, current ? *current : grid,
+    std::optional<DiskGrid> next = preprocess_pass(name, current ? *current : grid,
                                                    workdir / ("pre-" + std::to_string(step++)), config, threads, report);
     if (next) {
       current.reset();  // the previous grid's mapping goes before the next is kept

@@ -29,6 +29,12 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
                                       const DenoiseParams& params, const GridParams& grid_params, int threads,
                                       Report& report);
 
+/// One step of config.preprocess.order ("outliers" or "denoise") on `from`, into `dir`: the
+/// new grid, or nullopt when the step is off or (automatic) leaves every point as it is.
+/// Throws crust::Error (config) on an unknown step name.
+std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
+                                        const Config& config, int threads, Report& report);
+
 /// Runs the steps of config.preprocess.order on `grid`, each into its own directory under
 /// `workdir`: the last new grid, or nullopt when every step was off or left every point as it
 /// is. Throws crust::Error (config) on an unknown step name.

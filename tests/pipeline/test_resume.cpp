@@ -24,7 +24,7 @@ using test::has;
 using test::run_cli;
 using Args = std::vector<std::string>;
 
-const Args kSteps = {"grid", "preprocess", "decimate", "reconstruct"};
+const Args kSteps = {"grid", "outliers", "denoise", "decimate", "reconstruct"};
 constexpr int kKilled = 128 + 9;  // the shell's status of a child killed by SIGKILL
 
 std::string read_file(const fs::path& path) {
@@ -101,14 +101,15 @@ TEST(Resume, AChangedKeyRunsAgainOnlyTheStepsThatDependOnIt) {
   ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
   const auto theta = run_cli(scan.reconstruct({"--resume", "--set", "crust.theta_deg=30"}));
   ASSERT_EQ(theta.status, 0) << theta.err;
-  EXPECT_EQ(Scan::reused(theta.err), (Args{"grid", "preprocess", "decimate"})) << theta.err;
+  EXPECT_EQ(Scan::reused(theta.err), (Args{"grid", "outliers", "denoise", "decimate"})) << theta.err;
   EXPECT_TRUE(has(theta.err, "step reconstruct runs again: the configuration it depends on changed")) << theta.err;
   EXPECT_EQ(read_file(scan.output), expected);
 
   ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
   const auto denoise = run_cli(scan.reconstruct({"--resume", "--set", "denoise.target_residual=0.05"}));
   ASSERT_EQ(denoise.status, 0) << denoise.err;
-  EXPECT_EQ(Scan::reused(denoise.err), (Args{"grid"})) << "the later steps use the denoised points\n" << denoise.err;
+  EXPECT_EQ(Scan::reused(denoise.err), (Args{"grid", "outliers"})) << "the later steps use the denoised points\n"
+                                                                  << denoise.err;
 }
 
 TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
@@ -125,7 +126,7 @@ TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
   const auto changed = run_cli(scan.reconstruct({"--resume"}));
   ASSERT_EQ(changed.status, 0) << changed.err;
   EXPECT_TRUE(has(changed.err, "step reconstruct runs again: mesh.bin has other contents")) << changed.err;
-  EXPECT_EQ(Scan::reused(changed.err), (Args{"grid", "preprocess", "decimate"}));
+  EXPECT_EQ(Scan::reused(changed.err), (Args{"grid", "outliers", "denoise", "decimate"}));
   EXPECT_EQ(read_file(scan.output), expected);
 
   ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=decimate"})).status, kKilled);
@@ -135,7 +136,7 @@ TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
   EXPECT_TRUE(has(missing.err, "step decimate runs again: merges.bin is missing")) << missing.err;
   EXPECT_EQ(read_file(scan.output), expected);
 
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=preprocess"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=denoise"})).status, kKilled);
   std::ofstream(scan.input, std::ios::app) << "0.25 0.5 0.25\n";  // one point more
   const auto input = run_cli(scan.reconstruct({"--resume"}));
   ASSERT_EQ(input.status, 0) << input.err;
@@ -151,7 +152,7 @@ TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
   ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=decimate"}).status, kKilled);
   const auto resumed = run_cli({"run", job});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_EQ(Scan::reused(resumed.err), (Args{"grid", "preprocess", "decimate"})) << resumed.err;
+  EXPECT_EQ(Scan::reused(resumed.err), (Args{"grid", "outliers", "denoise", "decimate"})) << resumed.err;
   EXPECT_TRUE(has(resumed.err, "stages reused")) << "the summary table says which\n" << resumed.err;
   const nlohmann::json run = nlohmann::json::parse(read_file(scan.dir / "crust-run.json"));
   const nlohmann::json reused = run["items"][0]["stages_reused"];

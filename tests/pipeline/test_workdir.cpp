@@ -35,7 +35,7 @@ TEST(WorkDirectory, KeepWorkdirLeavesTheGridWhichOpensAgain) {
   ASSERT_EQ(r.status, 0) << r.err;
   // the grid, the reduced mesh and the steps' manifests (resume.hpp): a kept directory resumes
   EXPECT_EQ(test::dir_entries(dir / "s.crust-work"), (Names{"cells.vdb", "crust.lock", "mesh.bin", "points.bin", "stages"}));
-  EXPECT_EQ(test::dir_entries(dir / "s.crust-work" / "stages"), (Names{"grid.json", "preprocess.json", "reconstruct.json"}));
+  EXPECT_EQ(test::dir_entries(dir / "s.crust-work" / "stages"), (Names{"denoise.json", "grid.json", "outliers.json", "reconstruct.json"}));
   const DiskGrid g = DiskGrid::open(dir / "s.crust-work");
   EXPECT_EQ(g.size(), 3000u);
   const auto again = test::run_cli({"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "--resume"});
