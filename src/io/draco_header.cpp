@@ -92,6 +92,10 @@ void check_draco_claimed_sizes(const std::string& file, std::string_view data) {
       throw input_error(file, "the Draco header claims " + std::to_string(claimed) + " " + what +
                                   ", more than a file of " + std::to_string(data.size()) + " bytes can hold");
   };
+  if (type == 0 && method == 1 && major == 2 && minor < 3)  // fuzzing: libdraco's legacy kd-tree decoder trusts
+    throw input_error(file, "a Draco " + std::to_string(major) + "." + std::to_string(minor) +  // its attribute data
+                                " kd-tree point cloud (an old Draco's) is not read: encode it again with a recent "
+                                "draco_encoder (it writes 2.3)");
   if (type == 0) {  // point cloud: an int32 count for both methods
     std::int32_t points = 0;
     if (in.int32(points)) refuse(points < 0 ? std::uint64_t{1} << 40 : static_cast<std::uint64_t>(points), "points");

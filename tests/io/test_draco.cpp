@@ -287,6 +287,21 @@ TEST_F(DracoTest, CorruptFilesAreInputErrors) {
   EXPECT_TRUE(test::io::contains(message, "truncated.drc"));
 }
 
+TEST_F(DracoTest, ALegacyKdTreePointCloudIsRefusedBeforeTheDecoderAllocates) {
+  // found by fuzzing (tests/fuzz/corpus/draco/legacy_kdtree_asks_8GB.drc): 160 bytes of a
+  // bitstream-2.1 kd-tree point cloud for which libdraco asks for 8 GB
+  const std::filesystem::path seed =
+      std::filesystem::path(CRUST_SOURCE_DIR) / "tests/fuzz/corpus/draco/legacy_kdtree_asks_8GB.drc";
+  test::io::write_file(dir_ / "legacy.drc", test::io::read_file(seed));
+  const std::string message = error_message([&] { read_points(dir_ / "legacy.drc"); });
+  EXPECT_TRUE(test::io::contains(message, "legacy.drc: a Draco 2.1 kd-tree point cloud")) << message;
+  // what today's encoder writes (2.3) is read
+  Mesh cloud = test::tetrahedron();
+  cloud.triangles.clear();
+  write_mesh(dir_ / "points.drc", cloud);
+  EXPECT_EQ(read_points(dir_ / "points.drc").positions.size(), 4u);
+}
+
 TEST_F(DracoTest, AHeaderClaimingMorePointsThanTheFileCanHoldAllocatesNothing) {
   // a real Draco point cloud (kd-tree) with its point count raised to 2^26 + 1: found by
   // fuzzing (tests/fuzz/corpus/draco/claims_67M_points.drc), the decoder took 1.5 GB for it
