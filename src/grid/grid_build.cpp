@@ -41,6 +41,14 @@ SourceSummary summarize(const DiskGrid::Scan& scan) {
   return s;
 }
 
+/// Private bytes per occupied cell while building: the count map (node, bucket) and the
+/// sorted code list, plus the directory's two trees.
+constexpr std::uint64_t kBuildBytesPerCell = 96;
+/// The cells of an occupancy target take at most this share of the memory budget (the
+/// target grows for inputs whose cells would take more: 52 points per cell for 100M points
+/// in 2 GiB).
+constexpr double kCellBudgetShare = 1.0 / 8;
+
 double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, const Vec3& origin,
                         const GridParams& params) {
   const Vec3 size = s.bounds.max - s.bounds.min;
@@ -52,10 +60,16 @@ double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, cons
     const double d = params.density > 0 ? params.density : GridParams{}.density;
     return extent / (std::cbrt(n) / d);
   }
-  // Target occupancy: adjust the cell size from the measured mean of non-empty cells.
-  const double target = static_cast<double>(params.points_per_cell);
+  // Target occupancy: the cell size from the measured mean of non-empty cells. The mean grows
+  // as a power of the cell size: 2 on a surface (cells cut it in patches of the cell's area),
+  // 3 in a volume; it starts at 2 and is then measured between the last two passes, so a
+  // scan usually needs two counting passes.
+  const double budget = static_cast<double>(resolve_memory_budget(params.memory_budget));
+  const double target = std::fmax(static_cast<double>(params.points_per_cell),
+                                  n * static_cast<double>(kBuildBytesPerCell) / (kCellBudgetShare * budget));
   double cell = extent / std::cbrt(std::fmax(n / target, 1.0));
-  for (int pass = 0; pass < 5; ++pass) {
+  double exponent = 2, last_cell = 0, last_mean = 0;
+  for (int pass = 0; pass < 8; ++pass) {  // clusters far apart: the first cells hold whole clusters
     const Layout l = grid::make_layout(s.bounds, origin, cell);
     grid::CellTable occupied;
     scan([&](const PointBatch& batch) {
@@ -63,7 +77,11 @@ double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, cons
     });
     const double mean = n / static_cast<double>(occupied.size());
     if (std::fabs(mean / target - 1) < 0.15) break;
-    cell = l.cell * std::cbrt(target / mean);
+    if (last_cell > 0 && mean != last_mean && l.cell != last_cell)
+      exponent = std::clamp(std::log(mean / last_mean) / std::log(l.cell / last_cell), 1.0, 3.0);
+    last_cell = l.cell;
+    last_mean = mean;
+    cell = l.cell * std::pow(target / mean, 1 / exponent);
   }
   return cell;
 }
@@ -108,10 +126,6 @@ void check_workdir(const fs::path& workdir) {
     throw resource_error(workdir.string() + ": the grid's work directory does not exist");
   }
 }
-
-/// Private bytes per occupied cell while building: the count map (node, bucket) and the
-/// sorted code list, plus the directory's two trees.
-constexpr std::uint64_t kBuildBytesPerCell = 96;
 
 void check_cell_budget(const fs::path& workdir, std::size_t cells, std::uint64_t budget) {
   if (cells * kBuildBytesPerCell <= budget) return;

@@ -42,7 +42,9 @@ std::vector<KeyDecl> grid_keys() {
       real_key("grid.density", [](Config& c) -> double& { return c.grid.density; }, 0.01, 1000.0,
                "3D grid cell size = longest bounding-box side / (cbrt(N) / density) (7.1)"),
       int_key("grid.points_per_cell", [](Config& c) -> std::size_t& { return c.grid.points_per_cell; }, 0,
-              1000000000, "when > 0: choose the cell size for about this many points per non-empty cell"),
+              1000000000, "the cell size for about this many points per non-empty cell, measured by counting passes "
+              "(more when the cells would take over an eighth of grid.memory_budget); 0 = the thesis's rule "
+              "(grid.density), whose cells hold N^(1/3) points on a surface"),
       size_key("grid.memory_budget", [](Config& c) -> std::uint64_t& { return c.grid.memory_budget; },
                "bound on private (anonymous) memory for buffers, the cell directory and per-brick working "
                "sets, e.g. \"2GiB\"; \"auto\" = half of the physical memory (mapped file pages not counted)"),

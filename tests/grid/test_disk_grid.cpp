@@ -46,7 +46,9 @@ std::vector<std::size_t> brute_knn(const DiskGrid& g, const Vec3& q, std::size_t
 TEST(DiskGrid, RecordsMatchInputAndCells) {
   test::TempDir dir("disk_grid");
   const PointCloud cloud = random_cloud(20000, 1);
-  const DiskGrid g = DiskGrid::build(cloud, dir.path(), {});
+  GridParams thesis;
+  thesis.points_per_cell = 0;  // the thesis's rule
+  const DiskGrid g = DiskGrid::build(cloud, dir.path(), thesis);
   ASSERT_EQ(g.size(), cloud.positions.size());
   EXPECT_TRUE(std::filesystem::exists(dir / "points.bin"));
   EXPECT_TRUE(std::filesystem::exists(dir / "cells.vdb"));

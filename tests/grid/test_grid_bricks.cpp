@@ -231,7 +231,8 @@ TEST(GridBricks, ExceptionsInABrickPropagate) {
 TEST(GridBudget, TooSmallABudgetForTheDirectoryIsAClearError) {
   test::TempDir dir("grid_small_budget");
   GridParams p;
-  p.points_per_cell = 2;  // many cells
+  p.points_per_cell = 0;  // the thesis's rule with many cells (an occupancy target would grow to fit)
+  p.density = 0.05;
   p.memory_budget = 4096;
   try {
     (void)DiskGrid::build(clustered_cloud(20000, 8), dir.path(), p);
