@@ -115,6 +115,8 @@ ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) :
   std::error_code ec;
   fs::create_directories(impl_->workdir / kManifestDir, ec);
   if (ec) throw resource_error((impl_->workdir / kManifestDir).string() + ": cannot create it (" + ec.message() + ")");
+  // A fresh work directory: nothing to resume, and nothing to say about it.
+  if (fs::is_empty(impl_->workdir / kManifestDir, ec)) impl_->reusing = false;
 }
 
 ResumeState::~ResumeState() = default;
