@@ -19,6 +19,7 @@
 
 #include "crust/util/error.hpp"
 #include "io/draco_header.hpp"
+#include "io/position_bits.hpp"
 #include "io/readers.hpp"
 
 namespace crust::io {
@@ -192,8 +193,10 @@ std::vector<Vec3> point_values(const draco::PointCloud& cloud,
 
 }  // namespace
 
-std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams& params, bool release) {
-  check_params(file, params);
+std::string encode_draco(const std::string& file, Mesh& mesh, const OutputParams& configured, bool release) {
+  check_params(file, configured);
+  OutputParams params = configured;
+  params.draco_position_bits = collision_free_position_bits(mesh, configured.draco_position_bits, file);
   const bool normals = params.draco_normals && !mesh.triangles.empty();
   const bool has_vertices = !mesh.vertices.empty(), has_triangles = !mesh.triangles.empty();
   const int speed = 10 - params.draco_compression_level;

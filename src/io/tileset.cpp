@@ -19,6 +19,7 @@
 #include "io/mapped_file.hpp"
 #include "io/point_sink.hpp"
 #include "io/readers.hpp"
+#include "io/position_bits.hpp"
 #include "io/tile_split.hpp"
 
 namespace crust {
@@ -135,7 +136,8 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   std::error_code ec;
   std::filesystem::create_directories(dir / "tiles", ec);
   if (ec) throw resource_error(dir.string() + ": cannot create the tileset directory (" + ec.message() + ")");
-  const double step = io::tile_grid_step(mesh, params.draco_position_bits);
+  const double step =
+      io::tile_grid_step(mesh, io::collision_free_position_bits(mesh, params.draco_position_bits, dir.string()));
   const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
   std::vector<TileEntry> tiles(parts.size());
   std::vector<std::uint64_t> bytes(parts.size(), 0);

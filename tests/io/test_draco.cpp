@@ -181,6 +181,21 @@ TEST_F(DracoTest, AVertexEdgebreakerSplitsIsWeldedBackOnReading) {
   EXPECT_EQ(read_points(dir_ / "bowtie.drc").positions.size(), 8u) << "as points, Draco's points as they are";
 }
 
+TEST_F(DracoTest, VerticesCloserThanTheQuantizationStepGetMoreBitsNotMerged) {
+  // a vertex moved to 1e-5 of its neighbour, on a torus 50 units across: 14 bits (a step of
+  // 0.003) would put both on one grid point and make their triangles degenerate
+  Mesh mesh = test::torus_grid(50, 40, 20.0, 5.0);
+  mesh.vertices[1] = mesh.vertices[0] + Vec3{1e-5, 0, 0};
+  const Mesh back = round_trip(dir_ / "close.drc", mesh);
+  ASSERT_EQ(back.vertices.size(), mesh.vertices.size()) << "no two vertices welded";
+  for (const Triangle& t : back.triangles) EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[2] != t[0]);
+  EXPECT_GT(mesh_position_step(dir_ / "close.drc"), 0.0);
+  EXPECT_LT(mesh_position_step(dir_ / "close.drc"), 1e-4) << "the bits were raised (0.003 at 14 bits)";
+  // a mesh without such vertices keeps the configured bits
+  write_mesh(dir_ / "torus.drc", test::torus_grid(50, 40, 20.0, 5.0));
+  EXPECT_NEAR(mesh_position_step(dir_ / "torus.drc"), 50.0 / ((1 << OutputParams{}.draco_position_bits) - 1), 1e-4);
+}
+
 TEST_F(DracoTest, RecentredPositionsNameTheirOffset) {
   const Mesh mesh = far_torus();
   write_mesh(dir_ / "far.drc", mesh);
