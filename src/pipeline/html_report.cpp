@@ -6,11 +6,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
-#include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "crust/pipeline/work_directory.hpp"
 #include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 #include "pipeline/report_files.hpp"
@@ -27,14 +26,6 @@ std::string now_iso8601() {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
-}
-
-std::string read_text(const std::filesystem::path& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path.string(), "cannot open the " + std::string(what));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 Json parse(const std::string& text, const std::string& source) {
@@ -58,13 +49,15 @@ std::string text(const Json& object, const char* key) {
 /// One item's JSON report (crust reconstruct --report) as a run of one item.
 Json run_of_one(const Json& report) {
   double seconds = 0;
-  for (const Json& stage : report["stages"]) seconds += number(stage, "seconds");
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(text(report, "output"), ec);
+  Json reused = Json::array();  // as run_job lists them: the stages a resumed run took
+  for (const Json& stage : report["stages"]) {
+    seconds += number(stage, "seconds");
+    if (stage.value("reused", false)) reused.push_back(text(stage, "name"));
+  }
   Json item{{"input", text(report, "input")}, {"output", text(report, "output")}, {"status", "ok"}, {"error", ""},
             {"points", number(report, "points")}, {"triangles", number(report, "triangles")},
             {"seconds", seconds}, {"peak_rss_bytes", number(report, "peak_rss_bytes")},
-            {"output_bytes", ec ? 0.0 : static_cast<double>(bytes)}, {"stages_reused", Json::array()},
+            {"output_bytes", output_bytes(text(report, "output"))}, {"stages_reused", reused},
             {"report", report}};
   return Json{{"crust_run", 1}, {"job", ""}, {"created", now_iso8601()},
               {"memory_budget_bytes", number(report, "memory_budget_bytes")}, {"items", Json::array({item})}};
@@ -94,7 +87,7 @@ std::string page(const Json& run, const Json& files, const std::filesystem::path
     html += "<p>crust's report viewer was not built (tools/setup installs its npm packages; the build makes "
             "build/viewer/crust-report.js). The run's figures are in the crust-run block of this page's source.</p>\n";
   } else {
-    html += "<script>\n" + read_text(bundle, "report viewer bundle") + "\n</script>\n";
+    html += "<script>\n" + read_file_bytes(bundle, "report viewer bundle") + "\n</script>\n";
   }
   return html + "</body></html>\n";
 }
@@ -150,14 +143,7 @@ void write_html_report(const std::filesystem::path& html, const std::string& jso
   }
   const std::filesystem::path bundle = viewer_bundle_path();
   if (bundle.empty()) spdlog::warn("{}: the report viewer is not built: the page shows no figures", html.string());
-  AtomicOutput out(html);
-  {
-    std::ofstream file(out.temp_path(), std::ios::binary | std::ios::trunc);
-    file << page(run, files, bundle);
-    file.flush();
-    if (!file) throw resource_error(html.string() + ": cannot write the HTML report");
-  }
-  out.commit();
+  write_file_atomically(html, page(run, files, bundle), "HTML report");
 }
 
 std::filesystem::path regenerate_html_report(const std::filesystem::path& path, const std::filesystem::path& out) {
@@ -174,7 +160,7 @@ std::filesystem::path regenerate_html_report(const std::filesystem::path& path, 
     html = json.filename() == kRunJsonName ? json.parent_path() / "report.html"
                                            : std::filesystem::path(json).replace_extension(".html");
   if (html == json) throw Error(Error::Kind::usage, html.string() + ": the page would replace its JSON");
-  write_html_report(html, read_text(json, "report"), json.string());
+  write_html_report(html, read_file_bytes(json, "report"), json.string());
   return html;
 }
 

@@ -2,32 +2,20 @@
 #include "pipeline/report_files.hpp"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <unistd.h>
 #include <vector>
 
 #include "crust/io/mesh_io.hpp"
 #include "crust/io/point_io.hpp"
+#include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
+#include "io/file_buffer.hpp"
 
 namespace crust::detail {
 namespace {
 
-std::string read_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (!in) throw resource_error(path.string() + ": cannot read it for the report");
-  return bytes.str();
-}
-
-std::string lower_extension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
+std::string read_bytes(const std::filesystem::path& path) { return read_file_bytes(path, "file to embed"); }
 
 void add_file(nlohmann::ordered_json& files, std::size_t item, const char* role, const std::string& name,
               const char* format, const std::string& bytes) {
@@ -48,7 +36,7 @@ void embed_tileset(nlohmann::ordered_json& files, std::size_t item, const std::f
   std::vector<std::filesystem::path> tiles;
   std::uint64_t bytes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir / "tiles"))
-    if (entry.is_regular_file() && lower_extension(entry.path()) == ".glb") {
+    if (entry.is_regular_file() && io::lowercase_extension(entry.path()) == ".glb") {
       tiles.push_back(entry.path());
       bytes += entry.file_size();
     }
@@ -77,7 +65,7 @@ void embed_mesh(nlohmann::ordered_json& files, std::size_t item, const std::file
   if (!std::filesystem::is_regular_file(output, ec)) return omit(files, item, "mesh", "no output file");
   const std::uint64_t bytes = std::filesystem::file_size(output);
   if (bytes > kEmbedMaxBytes) return omit(files, item, "mesh", too_large(bytes));
-  const std::string ext = lower_extension(output);
+  const std::string ext = io::lowercase_extension(output);
   const std::string name = output.filename().string();
   if (ext == ".drc") {
     add_file(files, item, "mesh", name, "drc", read_bytes(output));

@@ -2,16 +2,14 @@
 #include "crust/pipeline/resume.hpp"
 
 #include <cstring>
-#include <fcntl.h>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <sys/stat.h>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "crust/pipeline/work_directory.hpp"
+#include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 
 namespace crust {
@@ -68,13 +66,6 @@ Json input_identity(const fs::path& input) {
   head.resize(static_cast<std::size_t>(in.gcount()));
   const auto mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
   return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}, {"head", hex(checksum_of(head))}};
-}
-
-void sync_file(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
 }
 
 Json record_json(const StageRecord& r) {
@@ -177,23 +168,11 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
          {"files", Json::array()}, {"records", Json::array()}, {"state", Json(state)}};
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
-    sync_file(file);
+    sync_to_disk(file);
     m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
   }
   for (std::size_t i = first_record; i < report.stages.size(); ++i) m["records"].push_back(record_json(report.stages[i]));
-  const fs::path path = impl_->manifest(step);
-  const fs::path temp = path.string() + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << m.dump(1) << "\n";
-    out.flush();
-    if (!out) throw resource_error(temp.string() + ": cannot write the step's manifest");
-  }
-  sync_file(temp);
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) throw resource_error(path.string() + ": cannot write the step's manifest (" + ec.message() + ")");
-  sync_file(path.parent_path());
+  write_file_atomically(impl_->manifest(step), m.dump(1) + "\n", "step's manifest", true);
 }
 
 /// From the first step that is not reused on: the later manifests go, and every file that

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <fnmatch.h>
-#include <fstream>
-#include <sstream>
 #include <spdlog/spdlog.h>
 
 #include "crust/pipeline/html_report.hpp"
@@ -132,10 +130,7 @@ void log_summary(const std::vector<RunItemRecord>& rows) {
 std::string earlier_report(const JobItem& item) {
   std::error_code ec;
   if (item.report.empty() || !std::filesystem::exists(item.report, ec)) return {};
-  std::ifstream in(item.report, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return read_file_bytes(item.report, "report");
 }
 
 /// crust-run.json and the page beside it.
@@ -144,15 +139,8 @@ void write_run_reports(const std::filesystem::path& html, const std::filesystem:
   RunRecord run{std::filesystem::absolute(job_file).string(), resolve_memory_budget(config.grid.memory_budget),
                 std::move(rows)};
   const std::string json = run_json(run);
-  AtomicOutput file(run_json_path(html));
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    out << json;
-    out.flush();
-    if (!out) throw resource_error(file.target().string() + ": cannot write the run's JSON");
-  }
-  file.commit();
-  write_html_report(html, json, file.target().string());
+  write_file_atomically(run_json_path(html), json, "run's JSON");
+  write_html_report(html, json, run_json_path(html).string());
   spdlog::info("report: {}", html.string());
 }
 
@@ -229,8 +217,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
       row.triangles = report.count("write", "triangles", 0);
       row.peak_rss_bytes = static_cast<double>(report.peak_rss_bytes);
       row.output = std::filesystem::absolute(report.output).string();  // the tileset's directory when tiled
-      row.output_bytes = static_cast<double>(std::filesystem::is_directory(row.output) ? directory_bytes(row.output)
-                                                                                       : std::filesystem::file_size(row.output));
+      row.output_bytes = static_cast<double>(output_bytes(row.output));
       row.report_json = report.to_json();
       for (const StageRecord& stage : report.stages)
         if (stage.reused) row.stages_reused.push_back(stage.name);

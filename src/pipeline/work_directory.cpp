@@ -139,4 +139,11 @@ std::uint64_t directory_bytes(const std::filesystem::path& dir) {
   return bytes;
 }
 
+std::uint64_t output_bytes(const std::filesystem::path& output) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(output, ec)) return directory_bytes(output);
+  const auto bytes = std::filesystem::file_size(output, ec);
+  return ec ? 0 : bytes;
+}
+
 }  // namespace crust

@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <sys/statvfs.h>
 #include <system_error>
@@ -108,6 +110,36 @@ void OutputSet::commit(int exit_status) {
   const InterruptGuard guard;
   for (const auto& output : outputs_) output->commit();
   if (exit_status >= 0) set_interrupt_exit_status(exit_status);
+}
+
+void sync_to_disk(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+void write_file_atomically(const std::filesystem::path& target, std::string_view bytes, const std::string& what,
+                           bool durable) {
+  AtomicOutput output(target);
+  {
+    std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw resource_error(target.string() + ": cannot write the " + what + " (" + std::strerror(errno) + ")");
+  }
+  if (durable) sync_to_disk(output.temp_path());
+  output.commit();
+  if (durable) sync_to_disk(target.parent_path().empty() ? "." : target.parent_path());
+}
+
+std::string read_file_bytes(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path.string(), "cannot open the " + what);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw input_error(path.string(), "cannot read the " + what);
+  return bytes.str();
 }
 
 void check_free_space(const std::filesystem::path& dir, std::uint64_t bytes, const std::string& what) {

@@ -17,6 +17,10 @@ inline constexpr const char* kWorkLockFile = "crust.lock";
 /// The bytes of the regular files under `dir` (0 when it cannot be read).
 std::uint64_t directory_bytes(const std::filesystem::path& dir);
 
+/// The bytes an output takes: a file's size, or a tileset directory's directory_bytes (0
+/// when it is not there).
+std::uint64_t output_bytes(const std::filesystem::path& output);
+
 class WorkDirectory {
  public:
   /// Takes `path` for this run:

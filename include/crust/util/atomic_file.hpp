@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace crust {
@@ -52,6 +53,21 @@ class OutputSet {
  private:
   std::vector<std::unique_ptr<AtomicOutput>> outputs_;
 };
+
+/// Writes `bytes` to `target` through an AtomicOutput (a temporary renamed into place). With
+/// `durable`, the temporary and then its directory are synced, so that after a power cut the
+/// file is either complete or absent (resume manifests). Throws crust::Error (resource) naming
+/// `target` and `what` it is.
+void write_file_atomically(const std::filesystem::path& target, std::string_view bytes, const std::string& what,
+                           bool durable = false);
+
+/// Flushes a file's (or a directory's) data to the disk (fsync); a path that cannot be opened is
+/// left alone.
+void sync_to_disk(const std::filesystem::path& path);
+
+/// The whole file as bytes. Throws crust::Error (input) naming the file and `what` it is when
+/// it cannot be read.
+std::string read_file_bytes(const std::filesystem::path& path, const std::string& what);
 
 /// Throws crust::Error (resource) naming `dir`, the bytes needed and the bytes free when the
 /// file system of `dir` has fewer than `bytes` available to this user for `what`.
