@@ -9,17 +9,16 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <memory>
 #include <string>
-#include <unordered_map>
 
 #include <spdlog/spdlog.h>
 
 #include "crust/util/error.hpp"
 #include "io/draco_header.hpp"
 #include "io/position_bits.hpp"
+#include "io/position_key.hpp"
 #include "io/readers.hpp"
 
 namespace crust::io {
@@ -31,17 +30,6 @@ using Float3 = std::array<float, 3>;
 constexpr int kNormalBits = 10;
 /// The Draco metadata entry holding the offset of recentred positions (3 doubles).
 constexpr const char* kOriginEntry = "crust_origin";
-
-/// A decoded position, bit for bit, as a hash key (welding Edgebreaker's split points).
-using PositionKey = std::array<std::uint64_t, 3>;
-PositionKey position_key(const Vec3& p) {
-  return {std::bit_cast<std::uint64_t>(p.x), std::bit_cast<std::uint64_t>(p.y), std::bit_cast<std::uint64_t>(p.z)};
-}
-struct PositionKeyHash {
-  std::size_t operator()(const PositionKey& k) const {
-    return std::hash<std::uint64_t>()(k[0] * 0x9E3779B97F4A7C15ull ^ k[1] * 0xC2B2AE3D27D4EB4Full ^ k[2]);
-  }
-};
 /// The metadata entry of a tile's scale (1 double): positions are stored in grid units.
 constexpr const char* kScaleEntry = "crust_scale";
 
@@ -283,11 +271,11 @@ void read_draco(const std::string& file, std::string_view data, PointSink& verti
   // Edgebreaker splits a non-manifold vertex into several points at one position: welded
   // back (exact position), so that the mesh read is the mesh that was encoded.
   std::vector<PointId> vertex_of(values.size());
-  std::unordered_map<PositionKey, PointId, PositionKeyHash> first;
+  PositionWelder welder;
   for (std::size_t i = 0; i < values.size(); ++i) {
-    const auto [it, added] = first.try_emplace(position_key(values[i]), static_cast<PointId>(first.size()));
-    if (added) vertices.add(values[i] * scale + offset);
-    vertex_of[i] = it->second;
+    const auto [vertex, fresh] = welder.add(values[i]);
+    if (fresh) vertices.add(values[i] * scale + offset);
+    vertex_of[i] = vertex;
   }
   faces->reserve(mesh->num_faces());
   for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {

@@ -11,14 +11,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include "io/position_key.hpp"
+
 namespace crust::io {
 namespace {
-
-struct KeyHash {
-  std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
-    return std::hash<std::uint64_t>()(k[0] * 0x9E3779B97F4A7C15ull ^ k[1] * 0xC2B2AE3D27D4EB4Full ^ k[2]);
-  }
-};
 
 /// The mesh's distinct vertex positions (relative to its origin: quantization only sees
 /// differences).
@@ -34,12 +30,12 @@ std::vector<Vec3> distinct_positions(const Mesh& mesh) {
 /// Positions that share a quantized position with an earlier one, at `bits`.
 std::size_t collisions(const std::vector<Vec3>& positions, const Vec3& low, double range, int bits) {
   const double scale = static_cast<double>((std::uint64_t{1} << bits) - 1) / range;
-  std::unordered_set<std::array<std::uint64_t, 3>, KeyHash> seen;
+  std::unordered_set<PositionKey, PositionKeyHash> seen;
   seen.reserve(positions.size());
   std::size_t shared = 0;
   for (const Vec3& p : positions) {
     const Vec3 d = p - low;
-    const std::array<std::uint64_t, 3> key{static_cast<std::uint64_t>(std::floor(d.x * scale + 0.5)),
+    const PositionKey key{static_cast<std::uint64_t>(std::floor(d.x * scale + 0.5)),
                                            static_cast<std::uint64_t>(std::floor(d.y * scale + 0.5)),
                                            static_cast<std::uint64_t>(std::floor(d.z * scale + 0.5))};
     shared += !seen.insert(key).second;

@@ -13,13 +13,13 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 
 #include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
 #include "io/point_sink.hpp"
 #include "io/readers.hpp"
 #include "io/position_bits.hpp"
+#include "io/position_key.hpp"
 #include "io/tile_split.hpp"
 
 namespace crust {
@@ -184,14 +184,6 @@ json parse_tileset(const std::filesystem::path& file) {
   }
 }
 
-/// Shared vertices once: a position seen in an earlier tile is that vertex again.
-PointId weld(std::unordered_map<std::string, PointId>& index, std::vector<Vec3>& positions, const Vec3& p) {
-  const std::string key(reinterpret_cast<const char*>(&p), sizeof(Vec3));
-  const auto [it, fresh] = index.try_emplace(key, static_cast<PointId>(positions.size()));
-  if (fresh) positions.push_back(p);
-  return it->second;
-}
-
 }  // namespace
 
 Mesh read_tileset(const std::filesystem::path& path) {
@@ -199,7 +191,7 @@ Mesh read_tileset(const std::filesystem::path& path) {
   const json doc = parse_tileset(file);
   if (!doc.contains("root") || !doc["root"].contains("children"))
     throw input_error(file.string(), "not a crust tileset: no root.children");
-  std::unordered_map<std::string, PointId> index;
+  io::PositionWelder welder;  // shared vertices once: a position seen in an earlier tile is that vertex again
   std::vector<Vec3> positions;
   Mesh mesh;
   for (const json& child : doc["root"]["children"]) {
@@ -211,7 +203,11 @@ Mesh read_tileset(const std::filesystem::path& path) {
     std::vector<Triangle> faces;
     io::read_draco(drc.string(), std::string_view(static_cast<const char*>(data.data()), data.size()), sink, &faces);
     std::vector<PointId> local;
-    for (const Vec3& p : sink.take()) local.push_back(weld(index, positions, p));
+    for (const Vec3& p : sink.take()) {
+      const auto [vertex, fresh] = welder.add(p);
+      if (fresh) positions.push_back(p);
+      local.push_back(vertex);
+    }
     for (const Triangle& t : faces) {
       if (t[0] >= local.size() || t[1] >= local.size() || t[2] >= local.size())
         throw input_error(drc.string(), "a triangle refers to a missing vertex");
