@@ -79,10 +79,10 @@ endif()
 # label browser, skipped (exit 77) when chromium is not installed.
 if(TARGET viewer)
   add_test(NAME Browser.DemoReport
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/demo_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR} demo)
   set_tests_properties(Browser.DemoReport PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
   add_test(NAME Browser.TilesetReport
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/tileset_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR} tileset)
   set_tests_properties(Browser.TilesetReport PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
   # the viewer's edge analysis (welding, boundary and non-manifold edges, hole loops) in Node
   add_test(NAME Viewer.MeshEdges COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/mesh_edges_test.mjs)
