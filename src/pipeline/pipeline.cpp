@@ -167,15 +167,12 @@ std::vector<std::string> grid_files(const RunContext& r, const DiskGrid& grid) {
 /// The steps of preprocess.order (outliers, denoise), each resumable on its own: its
 /// manifest is the step's name ("denoise-2" for a second denoise), its result the grid it
 /// wrote, or none when it left every point as it was.
-void preprocess_passes(RunContext& r) {
-  std::size_t index = 0;
-  for (const std::string& pass : r.config.preprocess.order) {
-    const auto before = std::count(r.config.preprocess.order.begin(), r.config.preprocess.order.begin() + index, pass);
-    const std::string name = before == 0 ? pass : pass + "-" + std::to_string(before + 1);
-    const std::filesystem::path dir = r.workdir / ("pre-" + std::to_string(index++));
+void run_preprocess_passes(RunContext& r) {
+  for (const PreprocessPass& pass : preprocess_passes(r.config, r.workdir)) {
     bool moved = false;  // the pass wrote a grid
     const auto run = [&] {
-      std::optional<DiskGrid> next = preprocess_pass(pass, r.grid(), dir, r.config, effective_threads(r.config), r.report);
+      std::optional<DiskGrid> next =
+          preprocess_pass(pass.step, r.grid(), pass.dir, r.config, effective_threads(r.config), r.report);
       if (!next) return;
       r.preprocessed.reset();  // the old mapping goes first
       r.preprocessed.emplace(std::move(*next));
@@ -193,7 +190,7 @@ void preprocess_passes(RunContext& r) {
       r.preprocessed.reset();
       r.preprocessed.emplace(DiskGrid::open(r.workdir / state["grid"].get<std::string>()));
     };
-    detail::run_resumable({name, {pass + "."}, run, save, load}, *r.resume, r.config, r.report);
+    detail::run_resumable({pass.name, {pass.step + "."}, run, save, load}, *r.resume, r.config, r.report);
   }
   r.denoised = r.report.stage("denoise") != nullptr;  // a denoising pass moved points
 }
@@ -217,7 +214,7 @@ constexpr RunStep kRunSteps[] = {
      },
      {"grid", "grid.", [](RunContext& r) { return detail::StepResult{grid_files(r, *r.input_grid)}; },
       [](RunContext& r, const nlohmann::json&) { r.input_grid.emplace(DiskGrid::open(r.workdir)); }}},
-    {"outliers analyse denoise", [](const RunContext&) { return true; }, preprocess_passes},
+    {"outliers analyse denoise", [](const RunContext&) { return true; }, run_preprocess_passes},
     {"decimate", decimating,
      [](RunContext& r) {
        const std::uint64_t target = decimation_target(r.config);

@@ -2,6 +2,7 @@
 // (outlier removal and denoising, thesis 7.2, and the automatic methods).
 #include "pipeline/preprocess_stage.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include <spdlog/spdlog.h>
@@ -70,13 +71,24 @@ std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid&
   throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
 }
 
+std::vector<PreprocessPass> preprocess_passes(const Config& config, const std::filesystem::path& workdir) {
+  const std::vector<std::string>& order = config.preprocess.order;
+  std::vector<PreprocessPass> passes;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (order[i] != "outliers" && order[i] != "denoise")
+      throw config_error("preprocess.order: unknown step '" + order[i] + "' (the steps are \"outliers\" and \"denoise\")");
+    const auto before = std::count(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(i), order[i]);
+    passes.push_back({order[i], before == 0 ? order[i] : order[i] + "-" + std::to_string(before + 1),
+                      workdir / ("pre-" + std::to_string(i))});
+  }
+  return passes;
+}
+
 std::optional<DiskGrid> preprocess(const DiskGrid& grid, const std::filesystem::path& workdir, const Config& config,
                                    int threads, Report& report) {
   std::optional<DiskGrid> current;
-  int step = 0;
-  for (const std::string& name : config.preprocess.order) {
-    std::optional<DiskGrid> next = preprocess_pass(name, current ? *current : grid,
-                                                   workdir / ("pre-" + std::to_string(step++)), config, threads, report);
+  for (const PreprocessPass& pass : preprocess_passes(config, workdir)) {
+    std::optional<DiskGrid> next = preprocess_pass(pass.step, current ? *current : grid, pass.dir, config, threads, report);
     if (next) {
       current.reset();  // the previous grid's mapping goes before the next is kept
       current.emplace(std::move(*next));

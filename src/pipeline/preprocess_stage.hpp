@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "crust/grid/disk_grid.hpp"
 #include "crust/pipeline/config.hpp"
@@ -34,6 +36,17 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
 /// Throws crust::Error (config) on an unknown step name.
 std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
                                         const Config& config, int threads, Report& report);
+
+/// A step of config.preprocess.order: "outliers" or "denoise", its name as a resumable step
+/// ("denoise-2" for a second denoise) and the directory it writes its grid into (workdir/pre-N).
+struct PreprocessPass {
+  std::string step, name;
+  std::filesystem::path dir;
+};
+
+/// The steps of config.preprocess.order, in order. Throws crust::Error (config) on an
+/// unknown step name, before any step runs.
+std::vector<PreprocessPass> preprocess_passes(const Config& config, const std::filesystem::path& workdir);
 
 /// Runs the steps of config.preprocess.order on `grid`, each into its own directory under
 /// `workdir`: the last new grid, or nullopt when every step was off or left every point as it

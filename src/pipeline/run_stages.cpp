@@ -235,23 +235,24 @@ void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config&
 /// crust inspect's figures of the result, with the exact input points.
 void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report) {
   StageTimer stage(report, StageId::inspect);
+  // The run knows which input point each vertex stands for, also when denoising moved it off
+  // its point; without that (a preview's merged points) vertices are matched by position, as
+  // crust inspect --points does.
+  const bool by_index = mesh.vertex_input_index.size() == mesh.vertices.size() && stream.points_in_file() > 0;
   InspectOptions options;
-  Inspection result;
-  if (mesh.vertex_input_index.size() == mesh.vertices.size() && stream.points_in_file() > 0) {
-    // The run knows which input point each vertex stands for, also when denoising moved it
-    // off its point: the fraction of the input's points that are vertices.
-    result = inspect_mesh(mesh, options);
-    std::vector<std::uint64_t> used = mesh.vertex_input_index;
-    std::sort(used.begin(), used.end());
-    const auto distinct = static_cast<double>(std::unique(used.begin(), used.end()) - used.begin());
-    result.used_input_fraction = distinct / static_cast<double>(stream.points_in_file());
-  } else {  // by position, as crust inspect --points does
-    PointCloud cloud;
+  PointCloud cloud;
+  if (!by_index) {
     stream.scan([&](const PointBatch& batch) {
       cloud.positions.insert(cloud.positions.end(), batch.positions.begin(), batch.positions.end());
     });
     options.input_points = &cloud.positions;
-    result = inspect_mesh(mesh, options);
+  }
+  Inspection result = inspect_mesh(mesh, options);
+  if (by_index) {  // the fraction of the input's points that are vertices
+    std::vector<std::uint64_t> used = mesh.vertex_input_index;
+    std::sort(used.begin(), used.end());
+    const auto distinct = static_cast<double>(std::unique(used.begin(), used.end()) - used.begin());
+    result.used_input_fraction = distinct / static_cast<double>(stream.points_in_file());
   }
   report.inspection_json = inspection_json(result);
   stage.count("boundary_loops", static_cast<double>(result.topology.boundary_loops));
