@@ -1,7 +1,9 @@
 #include "crust/decimate/merge_graph.hpp"
 
 #include <array>
+#include <algorithm>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "crust/util/error.hpp"
@@ -70,6 +72,7 @@ struct MergeGraphReader::Impl {
   io::MappedFile map;
   std::uint64_t leaves = 0;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> table;  // offset of the merges, count
+  std::vector<std::uint64_t> merges_before;                      // per iteration
 };
 
 MergeGraphReader::MergeGraphReader(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
@@ -101,9 +104,26 @@ MergeGraphReader::MergeGraphReader(const std::filesystem::path& path) : impl_(st
       throw input_error(file, "truncated: iteration " + std::to_string(impl_->table.size()) + " announces " +
                                   std::to_string(count) + " merges at byte offset " + std::to_string(at));
     }
+    impl_->merges_before.push_back(impl_->table.empty() ? 0 : impl_->merges_before.back() + impl_->table.back().second);
     impl_->table.emplace_back(at + kIterHeader, count);
     at += kIterHeader + count * sizeof(Merge);
   }
+}
+
+std::optional<Merge> MergeGraphReader::merge_of(std::uint64_t parent) const {
+  if (parent < impl_->leaves) return std::nullopt;
+  const std::uint64_t k = parent - impl_->leaves;
+  const auto& before = impl_->merges_before;
+  const auto it = std::upper_bound(before.begin(), before.end(), k);
+  if (it == before.begin()) return std::nullopt;
+  const auto i = static_cast<std::size_t>(it - before.begin()) - 1;
+  if (k - before[i] >= impl_->table[i].second) return std::nullopt;  // beyond the last merge
+  Merge m{};
+  std::memcpy(&m, static_cast<const char*>(impl_->map.data()) + impl_->table[i].first + (k - before[i]) * sizeof(Merge),
+              sizeof(Merge));
+  if (m.parent != parent)
+    throw input_error(impl_->path.string(), "merge of node " + std::to_string(parent) + " is out of order");
+  return m;
 }
 
 MergeGraphReader::~MergeGraphReader() = default;

@@ -22,9 +22,20 @@ Error fail(const std::filesystem::path& path, const std::string& what) {
 
 }  // namespace
 
-MappedFile::MappedFile(const std::filesystem::path& path) : path_(path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+MappedFile::MappedFile(const std::filesystem::path& path) : MappedFile(path, false, std::nullopt) {}
+
+MappedFile MappedFile::writable(const std::filesystem::path& path, std::optional<std::size_t> size) {
+  return MappedFile(path, true, size);
+}
+
+MappedFile::MappedFile(const std::filesystem::path& path, bool writable, std::optional<std::size_t> size) : path_(path) {
+  const int fd = writable ? ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw fail(path, "cannot open the file");
+  if (size && ::ftruncate(fd, static_cast<off_t>(*size)) != 0) {
+    const Error e = fail(path, "cannot size the file");
+    ::close(fd);
+    throw e;
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const Error e = fail(path, "cannot stat the file");
@@ -33,7 +44,7 @@ MappedFile::MappedFile(const std::filesystem::path& path) : path_(path) {
   }
   size_ = static_cast<std::size_t>(st.st_size);
   if (size_ > 0) {
-    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_SHARED, fd, 0);
+    void* p = ::mmap(nullptr, size_, writable ? PROT_READ | PROT_WRITE : PROT_READ, MAP_SHARED, fd, 0);
     if (p == MAP_FAILED) {
       const Error e = fail(path, "cannot map the file");
       ::close(fd);

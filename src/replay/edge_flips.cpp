@@ -23,8 +23,7 @@ using detail::P2;
 /// none at a boundary or when they do not match.
 std::optional<VertexSplitter::Quad> VertexSplitter::quad(std::uint32_t c) const {
   const std::uint32_t o = m_.opposite[c];
-  if (o == kNoCorner) return std::nullopt;
-  require_in_region(o / 3);
+  if (o == kNoCorner || !enter(o / 3)) return std::nullopt;
   const Quad q{m_.vertex[c], m_.vertex[CornerMesh::next(c)], m_.vertex[CornerMesh::prev(c)], m_.vertex[o]};
   if (q.z == q.w || m_.vertex[CornerMesh::next(o)] != q.y || m_.vertex[CornerMesh::prev(o)] != q.x) return std::nullopt;
   return q;
@@ -67,7 +66,7 @@ void VertexSplitter::flip(std::uint32_t c) {
 }
 
 void VertexSplitter::legalize(std::uint32_t w, const Plane2& plane) {
-  star(w, stack_);
+  if (!star(w, stack_)) return;
   for (std::size_t guard = 0; !stack_.empty() && guard < 256; ++guard) {
     const std::uint32_t c = stack_.back();
     stack_.pop_back();
@@ -85,7 +84,7 @@ void VertexSplitter::legalize(std::uint32_t w, const Plane2& plane) {
 /// gives two triangles facing it, without an existing edge.
 void VertexSplitter::unfold(std::uint32_t u, const Plane2& plane) {
   for (int round = 0; round < 4; ++round) {
-    star(u, star_);
+    if (!star(u, star_)) return;
     bool changed = false;
     for (const std::uint32_t c : star_) {
       const std::uint32_t t = c / 3;
@@ -118,14 +117,19 @@ bool VertexSplitter::folded_over(std::uint32_t t, Vec3* direction) const {
     if (direction) *direction = r;
     return norm(r) > 0 && dot(m_.triangle_normal(t), r) <= 0;
   }
-  require_in_region(t);
-  for (std::uint32_t i = 0; i < 3; ++i) {
-    if (m_.opposite[3 * t + i] != kNoCorner) require_in_region(m_.opposite[3 * t + i] / 3);
+  if (!enter(t)) return false;
+  // The neighbours are read too; beyond walls (a sequential replay) that is safe, as a
+  // neighbour linked to a triangle in the region is in memory.
+  if (!region_ || !region_->walls) {
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      if (m_.opposite[3 * t + i] != kNoCorner) require_in_region(m_.opposite[3 * t + i] / 3);
+    }
   }
   return folded(m_, t, direction);
 }
 
-void VertexSplitter::unfold_all() {
+void VertexSplitter::unfold_all(const Region* walls) {
+  region_ = walls;  // read concurrently below: enter() of a region with walls never throws
   // The folded triangles, found in parallel (read only), then mended in order; after the first
   // pass over the whole mesh, only the two rings of edge neighbours of what was found change.
   std::vector<std::uint32_t> candidates;
@@ -177,6 +181,7 @@ void VertexSplitter::unfold_all() {
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   }
+  region_ = nullptr;
 }
 
 /// Folded triangles among the two of corner c's edge and their neighbours.

@@ -13,6 +13,7 @@
 #include "io/mapped_file.hpp"
 #include "replay/corner_mesh.hpp"
 #include "replay/rejoin.hpp"
+#include "replay/replay_setup.hpp"
 #include "replay/vertex_split.hpp"
 
 namespace crust {
@@ -180,49 +181,6 @@ Mesh mesh_without_holes(CornerMesh& m, const DiskGrid& grid, std::uint64_t leave
   return out;
 }
 
-/// The merge graph nodes of the reduced points that are no vertex of `reduced` (left out by
-/// the extraction or the filters, or merged as duplicates) and not in `left_out`, in point
-/// order.
-std::vector<replay::CompactNodeId> points_not_in(const Mesh& reduced, const DecimationResult& decimation,
-                                                  const std::vector<std::uint64_t>* left_out) {
-  std::vector<bool> present(decimation.reduced_nodes.size(), false);
-  for (const std::uint64_t point : reduced.vertex_input_index)
-    if (point < present.size()) present[point] = true;
-  if (left_out)
-    for (const std::uint64_t point : *left_out)
-      if (point < present.size()) present[point] = true;  // not to be joined
-  std::vector<replay::CompactNodeId> out;
-  for (std::size_t point = 0; point < present.size(); ++point)
-    if (!present[point]) out.push_back(replay::compact(decimation.reduced_nodes[point]));
-  return out;
-}
-
-/// The original points under the reduced points `left_out` (their nodes' weights).
-std::uint64_t leaves_under(const std::vector<std::uint64_t>* left_out, const DecimationResult& decimation,
-                           const GraphNode* nodes, std::uint64_t node_count) {
-  std::uint64_t leaves = 0;
-  if (!left_out) return 0;
-  for (const std::uint64_t point : *left_out) {
-    if (point >= decimation.reduced_nodes.size()) continue;
-    const std::uint64_t node = decimation.reduced_nodes[point].value;
-    if (node < node_count) leaves += nodes[node].weight;
-  }
-  return leaves;
-}
-
-/// The median edge length of (up to 10,000 evenly spread) triangles of the corner table.
-double median_edge_length(const CornerMesh& m) {
-  std::vector<double> lengths;
-  const std::size_t step = std::max<std::size_t>(1, m.triangles() / 10000);
-  for (std::size_t t = 0; t < m.triangles(); t += step) {
-    if (m.hole(static_cast<std::uint32_t>(t))) continue;
-    lengths.push_back(norm(m.pos(m.vertex[3 * t + 1]) - m.pos(m.vertex[3 * t])));
-  }
-  if (lengths.empty()) return 0;
-  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
-  return lengths[lengths.size() / 2];
-}
-
 }  // namespace
 
 Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
@@ -234,20 +192,10 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
   const std::uint64_t leaves = decimation.leaves;
   if (leaves >= kNoCorner / 6) throw resource_error(decimation.nodes.string() + ": too many points for the replay's 32-bit corner table");
 
-  // Positions are the merge graph's (relative to the first grid's origin): vertex v is at
-  // node[node[v]], so the corner table holds no positions of its own.
-  CornerMesh m = replay::build_corner_mesh(reduced);
-  m.position = {};
-  m.nodes = static_cast<const GraphNode*>(node_map.data());
-  for (std::size_t v = 0; v < reduced.vertices.size(); ++v) {
-    const std::uint64_t point = reduced.vertex_input_index[v];  // the reduced point it is
-    if (point >= decimation.reduced_nodes.size() || decimation.reduced_nodes[point].value >= node_count)
-      throw resource_error(decimation.nodes.string() + ": a reduced vertex has no merge graph node");
-    m.node[v] = replay::compact(decimation.reduced_nodes[point]);  // < node_count < kNoNode
-  }
-  SplitStats stats;
-  const replay::RejoinResult rejoined =
-      replay::rejoin(m, points_not_in(reduced, decimation, left_out), 8 * median_edge_length(m), stats);
+  replay::ReducedTable table = replay::reduced_table(reduced, decimation, node_map, left_out);
+  CornerMesh& m = table.m;
+  SplitStats& stats = table.stats;
+  const replay::RejoinResult& rejoined = table.rejoined;
   std::uint64_t retried = 0, sequential = 0;
   std::size_t peak_bytes = 0;
   const auto table_bytes = [&] {
@@ -280,7 +228,7 @@ Mesh replay_merges(const Mesh& reduced, const DecimationResult& decimation, cons
                   stats.blocked_flips, stats.unfold_flips, stats.boundary_growths, stats.walk_blocked,
                   stats.swapped_children, stats.sector_misses, folds,
                   leaves - std::min<std::uint64_t>(leaves, out.vertices.size()), rejoined.joined, rejoined.not_placed,
-                  leaves_under(left_out, decimation, static_cast<const GraphNode*>(node_map.data()), node_count),
+                  replay::leaves_under(left_out, decimation, node_map),
                   static_cast<double>(peak_bytes) / static_cast<double>(std::max<std::size_t>(1, out.vertices.size()))};
   }
   return out;

@@ -65,32 +65,34 @@ bool VertexSplitter::split(std::uint32_t v, CompactNodeId node_a, CompactNodeId 
 }
 
 /// The corners of vertex v in swing order (a boundary vertex: from one boundary edge to the
-/// other), each triangle checked against the region before it is crossed.
-void VertexSplitter::star(std::uint32_t v, std::vector<std::uint32_t>& out) const {
+/// other), each triangle checked against the region before it is crossed; false (with walls)
+/// when one is outside it.
+bool VertexSplitter::star(std::uint32_t v, std::vector<std::uint32_t>& out) const {
   out.clear();
   const std::uint32_t start = m_.vertex_corner[v];
-  if (start == kNoCorner) return;
-  require_in_region(start / 3);
+  if (start == kNoCorner) return true;
+  if (!enter(start / 3)) return false;
   for (std::uint32_t c = start; out.size() < 4096;) {
     out.push_back(c);
     c = m_.swing(c);  // reads the links of a checked triangle only
     if (c == kNoCorner) break;
-    if (c == start) return;
-    require_in_region(c / 3);
+    if (c == start) return true;
+    if (!enter(c / 3)) return false;
   }
   // Open fan: prepend the corners the other way round.
   std::size_t back = 0;
   for (std::uint32_t c = m_.swing_back(start); c != kNoCorner && c != start && out.size() < 8192; c = m_.swing_back(c)) {
-    require_in_region(c / 3);
+    if (!enter(c / 3)) return false;
     out.push_back(c);
     ++back;
   }
   std::reverse(out.end() - static_cast<std::ptrdiff_t>(back), out.end());
   std::rotate(out.begin(), out.end() - static_cast<std::ptrdiff_t>(back), out.end());
+  return true;
 }
 
 VertexSplitter::Plane2 VertexSplitter::tangent_plane(std::uint32_t v) {
-  star(v, star_);
+  if (!star(v, star_)) throw Outside{};  // a split needs the whole star, walls or not
   Vec3 n{0, 0, 0};
   for (const std::uint32_t c : star_) n += m_.triangle_normal(c / 3);
   if (!(norm(n) > 0)) n = {0, 0, 1};
@@ -184,7 +186,10 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
   }
   const std::uint32_t start = t;
   for (int step = 0; step < 64; ++step) {
-    require_in_region(t);
+    if (!enter(t)) {
+      ++stats_.walk_blocked;
+      break;
+    }
     const std::uint32_t c = 3 * t;
     if (orient(P(c), P(c + 1), P(c + 2)) <= 0 || dot(m_.triangle_normal(t), plane.n) <= 0) {
       ++stats_.walk_blocked;
@@ -207,7 +212,7 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
   Location grow{kNoCorner, true};
   for (std::size_t i = 0; i < queue.size() && i < 512; ++i) {
     const std::uint32_t tc = 3 * queue[i];
-    require_in_region(queue[i]);
+    if (!enter(queue[i])) continue;
     for (std::uint32_t k = tc; k < tc + 3; ++k) {
       const std::uint32_t o = m_.opposite[k];
       if (o != kNoCorner && std::find(seen.begin(), seen.end(), o / 3) == seen.end()) {
@@ -268,7 +273,7 @@ void VertexSplitter::split_triangle(std::uint32_t c0, std::uint32_t w, std::uint
 }
 
 bool VertexSplitter::has_edge(std::uint32_t a, std::uint32_t b) {
-  star(a, edge_star_);
+  if (!star(a, edge_star_)) return true;  // beyond a wall: as if it existed (no flip)
   for (const std::uint32_t c : edge_star_) {
     if (m_.vertex[CornerMesh::next(c)] == b || m_.vertex[CornerMesh::prev(c)] == b) return true;
   }

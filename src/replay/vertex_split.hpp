@@ -19,10 +19,19 @@
 
 namespace crust::replay {
 
-/// Original vertices [lo, hi) and new vertex slots [new_lo, new_hi).
+/// Original vertices [lo, hi) and new vertex slots [new_lo, new_hi); or, for the streamed
+/// replay (`frontier` set), every vertex without an edge to a triangle that is not in memory
+/// (frontier[v] == 0). A region with `walls` never fails a split for reaching outside it
+/// (only when the star of the vertex itself is not in it): triangles outside are walls that
+/// flips, walks and searches do not cross.
 struct Region {
   std::uint32_t lo = 0, hi = 0, new_lo = 0, new_hi = 0;
-  bool holds(std::uint32_t v) const { return v - lo < hi - lo || v - new_lo < new_hi - new_lo; }
+  const std::vector<std::uint32_t>* frontier = nullptr;
+  bool walls = false;
+  bool holds(std::uint32_t v) const {
+    if (frontier) return v < frontier->size() && (*frontier)[v] == 0;
+    return v - lo < hi - lo || v - new_lo < new_hi - new_lo;
+  }
 };
 
 struct SplitStats {
@@ -48,8 +57,9 @@ class VertexSplitter {
   /// false, with the mesh unchanged, when the split would reach outside it.
   bool split(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w, std::uint32_t t,
              const Region* region = nullptr);
-  /// Unfolds every triangle that faces against its neighbours (sequential, whole mesh).
-  void unfold_all();
+  /// Unfolds every triangle that faces against its neighbours (sequential, whole mesh; with
+  /// a region of `walls`, only the triangles in it).
+  void unfold_all(const Region* walls = nullptr);
   const SplitStats& stats() const { return stats_; }
 
  private:
@@ -68,12 +78,20 @@ class VertexSplitter {
   struct Outside {};  // thrown when a confined split reaches outside its region
 
   void split_unconfined(std::uint32_t v, CompactNodeId node_a, CompactNodeId node_b, std::uint32_t w, std::uint32_t t);
+  bool in_region(std::uint32_t t) const {
+    return !region_ || (region_->holds(m_.vertex[3 * t]) && region_->holds(m_.vertex[3 * t + 1]) &&
+                        region_->holds(m_.vertex[3 * t + 2]));
+  }
   /// Checks that triangle t lies in the region (throws Outside otherwise).
   void require_in_region(std::uint32_t t) const {
-    if (region_ && !(region_->holds(m_.vertex[3 * t]) && region_->holds(m_.vertex[3 * t + 1]) &&
-                     region_->holds(m_.vertex[3 * t + 2]))) {
-      throw Outside{};
-    }
+    if (!in_region(t)) throw Outside{};
+  }
+  /// Whether triangle t may be crossed: in the region; outside it, false with walls, else
+  /// throws Outside.
+  bool enter(std::uint32_t t) const {
+    if (in_region(t)) return true;
+    if (region_->walls) return false;
+    throw Outside{};
   }
   /// Writes a slot of the corner table, logged for undoing while confined.
   void write_undoable(std::uint32_t& slot, std::uint32_t value) {
@@ -85,7 +103,8 @@ class VertexSplitter {
     write_undoable(m_.opposite[c], o);
     if (o != kNoCorner) write_undoable(m_.opposite[o], c);
   }
-  void star(std::uint32_t v, std::vector<std::uint32_t>& out) const;
+  /// false (with walls) when a triangle of the star is outside the region.
+  bool star(std::uint32_t v, std::vector<std::uint32_t>& out) const;
   Plane2 tangent_plane(std::uint32_t v);
   int inversions_if_moved(const Plane2& plane, const Vec3& p) const;
   Location locate(std::uint32_t v, const Plane2& plane, const Vec3& pb);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -61,6 +62,9 @@ class MergeGraphReader {
   std::size_t iterations() const;
   std::uint64_t merges(std::size_t iteration) const;  // count
   std::vector<Merge> read(std::size_t iteration) const;
+  /// The merge that made node `parent` (read from the mapped file), none for a leaf or an id
+  /// beyond the last merge. Throws crust::Error (input) when the file breaks the numbering.
+  std::optional<Merge> merge_of(std::uint64_t parent) const;
 
  private:
   struct Impl;

@@ -1,0 +1,75 @@
+// A mesh staged on disk as it is streamed out (the streamed replay, issue 16): vertices and
+// triangles appended to two files in the work directory as regions are finished, so that no
+// stage holds the whole output mesh in memory. The files are then turned into the output
+// (binary PLY by concatenation, a tileset by consecutive runs of triangles) or, when small,
+// read back as one Mesh.
+//
+//   vertices file: per vertex {float64 x, y, z (absolute); uint64 input index or kNoInputIndex}
+//   faces file:    per triangle {uint32 a, b, c} (vertex numbers in the vertices file)
+// Native byte order; the files live only in the work directory.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+
+#include "crust/io/mesh_io.hpp"
+#include "crust/io/output_params.hpp"
+#include "crust/io/point_stream.hpp"
+#include "crust/util/types.hpp"
+
+namespace crust {
+
+struct StagedVertex {
+  double x, y, z;
+  std::uint64_t input_index;
+};
+
+struct StagedFace {
+  std::uint32_t v[3];
+};
+
+struct StagedMesh {
+  std::filesystem::path vertices, faces;
+  std::uint64_t vertex_count = 0, face_count = 0;
+  Bounds bounds;  // of the vertices
+  bool wide_index = false;  // an input index >= 2^32 - 1
+};
+
+/// Appends vertices and triangles to the two files of a staged mesh (buffered). Throws
+/// crust::Error (resource) naming the file when a write fails.
+class StagedMeshWriter {
+ public:
+  StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces);
+  ~StagedMeshWriter();
+  StagedMeshWriter(const StagedMeshWriter&) = delete;
+  StagedMeshWriter& operator=(const StagedMeshWriter&) = delete;
+  /// The number the next vertex gets.
+  std::uint64_t vertices() const;
+  std::uint64_t faces() const;
+  void vertex(const StagedVertex& v);
+  void face(const StagedFace& f);
+  /// Flushes and closes both files.
+  StagedMesh finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The staged mesh as one mesh in memory (origin 0).
+Mesh read_staged_mesh(const StagedMesh& staged);
+
+/// Puts every vertex with an input index back on its exact input point, as
+/// restore_input_positions does for a Mesh: one pass over the input; the index map lives in
+/// a file under `workdir` (4 bytes per input record, mapped, not private memory). Returns the
+/// number of vertices set. Throws crust::Error (input) when an index is no longer a finite
+/// record of the stream.
+std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir);
+
+/// Binary PLY of the staged mesh, in the layout write_mesh gives a Mesh (double positions,
+/// the input index when params.input_index, int32 face lists), streamed from the two files.
+void write_staged_ply(const std::filesystem::path& path, const StagedMesh& staged, const OutputParams& params);
+
+}  // namespace crust

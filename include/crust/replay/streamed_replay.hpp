@@ -1,0 +1,51 @@
+// The streamed replay (issue 16): the same backward replay of the merge graph as
+// replay_merges, region by region along the Morton order of the reduced mesh, with only the
+// regions being replayed and their frontier in memory, each finished part streamed out to a
+// staged mesh on disk (a streaming mesh in the sense of Isenburg and Lindstrom, "Streaming
+// Meshes", 2005: a vertex is written once the first triangle that uses it is finished, and
+// leaves memory once no triangle in memory uses it).
+//
+// Region r loads the reduced triangles within `margin_rings` rings of its reduced vertices,
+// then splits its vertices' subtrees (merges in decreasing node order, that is, iterations
+// backwards, as the in-memory replay), each split confined to the triangles whose vertices
+// have their whole star in memory, with the triangles beyond as walls (VertexSplitter,
+// Region::walls). Triangles further than three rings from every vertex of an unfinished
+// region are final: they are written and dropped.
+//
+// It differs from replay_merges in the order of the splits: a region's vertices split while
+// the next region's are still merged, where the in-memory replay splits every region's
+// vertices of one iteration before the next iteration. The vertex set is the same (every
+// original point under a vertex of the reduced mesh); the triangles differ locally, and the
+// topology (manifoldness, genus, boundary loops) is the same (tests/decimate/test_streamed_replay.cpp).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "crust/decimate/decimation.hpp"
+#include "crust/grid/disk_grid.hpp"
+#include "crust/io/staged_mesh.hpp"
+#include "crust/replay/replay.hpp"
+
+namespace crust {
+
+struct StreamedReplayParams {
+  std::uint64_t region_points = 4000000;  // original points per region (node weights) at most
+  int margin_rings = 2;                    // rings of reduced triangles loaded around a region
+};
+
+struct StreamedReplayStats {
+  std::uint64_t regions = 0, walled_splits = 0;  // splits that found their star beyond memory (not done)
+  std::uint64_t peak_vertices_in_memory = 0, peak_triangles_in_memory = 0;
+};
+
+/// As replay_merges, into the staged mesh `vertices_file`/`faces_file` (positions absolute,
+/// from the merge graph; restore_staged_positions makes them exact). `stats` receives the
+/// replay's figures (as replay_merges gives them; bytes_per_vertex: of the peak in memory).
+StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                           const std::filesystem::path& vertices_file, const std::filesystem::path& faces_file,
+                           const StreamedReplayParams& params = {}, ReplayStats* stats = nullptr,
+                           StreamedReplayStats* streamed = nullptr, const std::vector<std::uint64_t>* left_out = nullptr);
+
+}  // namespace crust

@@ -1,0 +1,210 @@
+// The staged mesh (see staged_mesh.hpp): buffered appends through PositionedFile, read back
+// through read-only mappings, exact positions through a writable mapping.
+#include "crust/io/staged_mesh.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "crust/util/error.hpp"
+#include "io/mapped_file.hpp"
+#include "io/positioned_file.hpp"
+
+namespace crust {
+
+namespace {
+
+/// Appends records to a file in blocks.
+class Appender {
+ public:
+  explicit Appender(const std::filesystem::path& path) : file_(path) { buffer_.reserve(kBlock); }
+  void append(const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const char*>(data);
+    buffer_.insert(buffer_.end(), p, p + bytes);
+    if (buffer_.size() >= kBlock) flush();
+  }
+  void flush() {
+    if (buffer_.empty()) return;
+    file_.write_at(buffer_.data(), buffer_.size(), offset_);
+    offset_ += buffer_.size();
+    buffer_.clear();
+  }
+  void close() {
+    flush();
+    file_.close();
+  }
+
+ private:
+  static constexpr std::size_t kBlock = std::size_t{1} << 20;
+  io::PositionedFile file_;
+  std::vector<char> buffer_;
+  std::uint64_t offset_ = 0;
+};
+
+template <class T>
+std::span<const T> records(const io::MappedFile& map, std::uint64_t count, const std::filesystem::path& path) {
+  if (map.size() < count * sizeof(T)) throw input_error(path.string(), "the staged mesh file is truncated");
+  return {static_cast<const T*>(map.data()), static_cast<std::size_t>(count)};
+}
+
+}  // namespace
+
+struct StagedMeshWriter::Impl {
+  Impl(const std::filesystem::path& v, const std::filesystem::path& f) : vertices(v), faces(f), vpath(v), fpath(f) {}
+  Appender vertices, faces;
+  StagedMesh staged;
+  std::filesystem::path vpath, fpath;
+};
+
+StagedMeshWriter::StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces)
+    : impl_(std::make_unique<Impl>(vertices, faces)) {
+  impl_->staged.vertices = vertices;
+  impl_->staged.faces = faces;
+}
+
+StagedMeshWriter::~StagedMeshWriter() = default;
+
+std::uint64_t StagedMeshWriter::vertices() const { return impl_->staged.vertex_count; }
+std::uint64_t StagedMeshWriter::faces() const { return impl_->staged.face_count; }
+
+void StagedMeshWriter::vertex(const StagedVertex& v) {
+  impl_->vertices.append(&v, sizeof v);
+  impl_->staged.bounds.extend({v.x, v.y, v.z});
+  impl_->staged.wide_index = impl_->staged.wide_index || (v.input_index != kNoInputIndex && v.input_index >= kNone);
+  ++impl_->staged.vertex_count;
+}
+
+void StagedMeshWriter::face(const StagedFace& f) {
+  impl_->faces.append(&f, sizeof f);
+  ++impl_->staged.face_count;
+}
+
+StagedMesh StagedMeshWriter::finish() {
+  impl_->vertices.close();
+  impl_->faces.close();
+  return impl_->staged;
+}
+
+Mesh read_staged_mesh(const StagedMesh& staged) {
+  Mesh mesh;
+  const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
+  const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+  const auto faces = records<StagedFace>(fmap, staged.face_count, staged.faces);
+  mesh.vertices.reserve(vertices.size());
+  mesh.vertex_input_index.reserve(vertices.size());
+  for (const StagedVertex& v : vertices) {
+    mesh.vertices.push_back({v.x, v.y, v.z});
+    mesh.vertex_input_index.push_back(v.input_index);
+  }
+  mesh.triangles.reserve(faces.size());
+  for (const StagedFace& f : faces) {
+    for (const std::uint32_t i : f.v)
+      if (i >= vertices.size()) throw input_error(staged.faces.string(), "a staged triangle names a missing vertex");
+    mesh.triangles.push_back({f.v[0], f.v[1], f.v[2]});
+  }
+  return mesh;
+}
+
+std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir) {
+  if (staged.vertex_count == 0) return 0;
+  io::MappedFile vmap = io::MappedFile::writable(staged.vertices);
+  if (vmap.size() < staged.vertex_count * sizeof(StagedVertex))
+    throw input_error(staged.vertices.string(), "the staged mesh file is truncated");
+  auto* vertices = static_cast<StagedVertex*>(vmap.data());
+  std::uint64_t end = 0;  // one past the largest input index
+  for (std::uint64_t v = 0; v < staged.vertex_count; ++v)
+    if (vertices[v].input_index != kNoInputIndex) end = std::max(end, vertices[v].input_index + 1);
+  if (end == 0) return 0;
+  if (staged.vertex_count >= kNone)
+    throw resource_error(staged.vertices.string() + ": too many vertices for the position index");
+  // Input record -> vertex + 1 (0: none), in a mapped file: 4 bytes per record, on disk.
+  const std::filesystem::path index_file = workdir / "staged_index.bin";
+  std::uint64_t set = 0;
+  {
+    io::MappedFile index_map = io::MappedFile::writable(index_file, end * sizeof(std::uint32_t));
+    auto* index = static_cast<std::uint32_t*>(index_map.data());
+    std::uint64_t wanted = 0;
+    for (std::uint64_t v = 0; v < staged.vertex_count; ++v) {
+      const std::uint64_t i = vertices[v].input_index;
+      if (i == kNoInputIndex) continue;
+      index[i] = static_cast<std::uint32_t>(v + 1);
+      ++wanted;
+    }
+    Bounds bounds;
+    stream.scan([&](const PointBatch& batch) {
+      for (std::size_t k = 0; k < batch.input_index.size(); ++k) {
+        const std::uint64_t i = batch.input_index[k];
+        if (i >= end || index[i] == 0) continue;
+        StagedVertex& v = vertices[index[i] - 1];
+        v.x = batch.positions[k].x, v.y = batch.positions[k].y, v.z = batch.positions[k].z;
+        index[i] = 0;
+        ++set;
+      }
+    });
+    if (set != wanted) {
+      for (std::uint64_t i = 0; i < end; ++i)
+        if (index[i] != 0)
+          throw input_error(stream.path().string(), "record " + std::to_string(i) +
+                                                        " is no longer a finite point: the file changed during the run");
+    }
+    for (std::uint64_t v = 0; v < staged.vertex_count; ++v) bounds.extend({vertices[v].x, vertices[v].y, vertices[v].z});
+    staged.bounds = bounds;
+  }
+  std::error_code ec;
+  std::filesystem::remove(index_file, ec);
+  return set;
+}
+
+void write_staged_ply(const std::filesystem::path& path, const StagedMesh& staged, const OutputParams& params) {
+  const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
+  const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+  const auto faces = records<StagedFace>(fmap, staged.face_count, staged.faces);
+  vmap.advise(io::MappedFile::Advice::sequential);
+  fmap.advise(io::MappedFile::Advice::sequential);
+  const bool indexed = params.input_index;
+  const bool wide = staged.wide_index;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by crust\nelement vertex " +
+                       std::to_string(staged.vertex_count) + "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (indexed) header += wide ? "property double input_index\n" : "property uint input_index\n";
+  header += "element face " + std::to_string(staged.face_count) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  static_assert(std::endian::native == std::endian::little, "the staged PLY writer copies native records");
+  std::vector<char> block;
+  block.reserve((std::size_t{1} << 20) + 64);
+  const auto put = [&](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const char*>(data);
+    block.insert(block.end(), p, p + bytes);
+    if (block.size() >= (std::size_t{1} << 20)) {
+      out.write(block.data(), static_cast<std::streamsize>(block.size()));
+      block.clear();
+    }
+  };
+  for (const StagedVertex& v : vertices) {
+    put(&v.x, 3 * sizeof(double));
+    if (!indexed) continue;
+    if (wide) {
+      const double index = v.input_index == kNoInputIndex ? -1.0 : static_cast<double>(v.input_index);
+      put(&index, sizeof index);
+    } else {
+      const std::uint32_t index = v.input_index == kNoInputIndex ? kNone : static_cast<std::uint32_t>(v.input_index);
+      put(&index, sizeof index);
+    }
+  }
+  for (const StagedFace& f : faces) {
+    const std::uint8_t three = 3;
+    put(&three, 1);
+    for (const std::uint32_t i : f.v) {
+      const auto k = static_cast<std::int32_t>(i);
+      put(&k, sizeof k);
+    }
+  }
+  out.write(block.data(), static_cast<std::streamsize>(block.size()));
+  out.close();
+  if (out.fail()) throw resource_error(path.string() + ": writing the mesh failed; is the disk full?");
+}
+
+}  // namespace crust

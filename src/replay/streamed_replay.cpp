@@ -1,0 +1,375 @@
+// The streamed replay (see streamed_replay.hpp).
+#include "crust/replay/streamed_replay.hpp"
+
+#include <algorithm>
+#include <queue>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "crust/decimate/merge_graph.hpp"
+#include "crust/util/error.hpp"
+#include "io/mapped_file.hpp"
+#include "replay/corner_mesh.hpp"
+#include "replay/replay_setup.hpp"
+#include "replay/split_geometry.hpp"
+#include "replay/vertex_split.hpp"
+
+namespace crust {
+
+namespace {
+
+/// Rings of triangles kept in memory around the vertices of unfinished regions: the splits
+/// there and the unfolding after them reach about that far.
+constexpr std::uint8_t kKeptRings = 3;
+
+using replay::CompactNodeId;
+using replay::CornerMesh;
+using replay::kNoCorner;
+using replay::kNoNode;
+using replay::kNoVertex;
+
+/// The reduced mesh (m0, every vertex in Morton order and given a region) and the part of the
+/// full-resolution mesh in memory (w), with the maps between them.
+class StreamedReplay {
+ public:
+  StreamedReplay(CornerMesh& m0, const MergeGraphReader& graph, const std::filesystem::path& merges_path,
+                 std::uint64_t leaves, const DiskGrid& grid, StagedMeshWriter& out, const StreamedReplayParams& params)
+      : m0_(m0), graph_(graph), merges_path_(merges_path), leaves_(leaves), grid_(grid), out_(out), params_(params) {
+    w_.nodes = m0.nodes;
+    walls_.frontier = &frontier_;
+    walls_.walls = true;
+  }
+
+  void run() {
+    assign_regions();
+    w_of_v0_.assign(m0_.vertices(), kNoVertex);
+    w_of_t0_.assign(m0_.triangles(), kNoVertex);
+    loaded_.assign(m0_.triangles(), 0);
+    for (std::uint32_t r = 0; r < region_start_.size() - 1; ++r) {
+      load(r);
+      split_region(r);
+      splitter_.unfold_all(&walls_);
+      peak_vertices_ = std::max<std::uint64_t>(peak_vertices_, w_.vertices());
+      peak_triangles_ = std::max<std::uint64_t>(peak_triangles_, w_.triangles());
+      peak_bytes_ = std::max(peak_bytes_, bytes_in_memory());
+      stream_out(r);
+      compact();
+    }
+  }
+
+  const replay::SplitStats& split_stats() const { return splitter_.stats(); }
+  std::uint64_t regions() const { return region_start_.size() - 1; }
+  std::uint64_t walled() const { return walled_; }
+  std::uint64_t fold_overs() const { return folds_; }
+  std::uint64_t leaf_vertices() const { return leaf_vertices_; }
+  std::uint64_t peak_vertices() const { return peak_vertices_; }
+  std::uint64_t peak_triangles() const { return peak_triangles_; }
+  std::size_t peak_bytes() const { return peak_bytes_; }
+
+ private:
+  /// Regions: runs of consecutive reduced vertices (Morton order) of at most region_points
+  /// original points each.
+  void assign_regions() {
+    region_of_.assign(m0_.vertices(), 0);
+    region_start_ = {0};
+    std::uint64_t weight = 0;
+    for (std::uint32_t u = 0; u < m0_.vertices(); ++u) {
+      const std::uint64_t w = m0_.node[u] == kNoNode ? 0 : m0_.nodes[m0_.node[u].value].weight;
+      if (weight > 0 && weight + w > params_.region_points) {
+        region_start_.push_back(u);
+        weight = 0;
+      }
+      weight += w;
+      region_of_[u] = static_cast<std::uint32_t>(region_start_.size() - 1);
+    }
+    region_start_.push_back(static_cast<std::uint32_t>(m0_.vertices()));
+  }
+
+  /// The reduced triangles around reduced vertex u.
+  template <class F>
+  void each_triangle_of(std::uint32_t u, F&& f) const {
+    const std::uint32_t start = m0_.vertex_corner[u];
+    if (start == kNoCorner) return;
+    std::uint32_t c = start;
+    do {
+      f(c / 3);
+      c = m0_.swing(c);
+    } while (c != kNoCorner && c != start);
+    if (c == start) return;
+    for (c = m0_.swing_back(start); c != kNoCorner && c != start; c = m0_.swing_back(c)) f(c / 3);
+  }
+
+  /// Loads every reduced triangle within margin_rings rings of region r's vertices.
+  void load(std::uint32_t r) {
+    std::vector<std::uint32_t> ring;
+    for (std::uint32_t u = region_start_[r]; u < region_start_[r + 1]; ++u) ring.push_back(u);
+    std::vector<std::uint32_t> reached = ring;
+    std::vector<std::uint8_t>& seen = seen_;
+    seen.assign(m0_.vertices(), 0);
+    for (const std::uint32_t u : ring) seen[u] = 1;
+    for (int k = 0; k <= params_.margin_rings; ++k) {
+      std::vector<std::uint32_t> next;
+      for (const std::uint32_t u : ring) {
+        each_triangle_of(u, [&](std::uint32_t t0) {
+          if (!loaded_[t0]) load_triangle(t0);
+          if (k == params_.margin_rings) return;
+          for (std::uint32_t c = 3 * t0; c < 3 * t0 + 3; ++c) {
+            const std::uint32_t x = m0_.vertex[c];
+            if (!seen[x]) seen[x] = 1, next.push_back(x);
+          }
+        });
+      }
+      ring = std::move(next);
+    }
+  }
+
+  std::uint32_t vertex_for(std::uint32_t u) {
+    if (w_of_v0_[u] != kNoVertex) return w_of_v0_[u];
+    const auto v = static_cast<std::uint32_t>(w_.vertices());
+    add_vertex(m0_.node[u], region_of_[u]);
+    w_of_v0_[u] = v;
+    return v;
+  }
+  void add_vertex(CompactNodeId node, std::uint32_t region) {
+    w_.node.push_back(node);
+    w_.vertex_corner.push_back(kNoCorner);
+    owner_.push_back(region);
+    frontier_.push_back(0);
+    out_id_.push_back(kNoVertex);
+  }
+
+  /// Reduced triangle t0 into memory, linked to its loaded neighbours; edges to those not
+  /// loaded yet are frontier edges (kNoCorner, counted at both ends).
+  void load_triangle(std::uint32_t t0) {
+    loaded_[t0] = 1;
+    const auto t = static_cast<std::uint32_t>(w_.triangles());
+    w_of_t0_[t0] = t;
+    for (std::uint32_t k = 0; k < 3; ++k) w_.vertex.push_back(vertex_for(m0_.vertex[3 * t0 + k]));
+    for (std::uint32_t k = 0; k < 3; ++k) w_.opposite.push_back(kNoCorner);
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t c = 3 * t + k;
+      if (w_.vertex_corner[w_.vertex[c]] == kNoCorner) w_.vertex_corner[w_.vertex[c]] = c;
+      const std::uint32_t o0 = m0_.opposite[3 * t0 + k];
+      if (o0 == kNoCorner) continue;  // a boundary of the reduced mesh
+      const std::uint32_t a = w_.vertex[CornerMesh::next(c)], b = w_.vertex[CornerMesh::prev(c)];
+      if (loaded_[o0 / 3]) {
+        // Its neighbour is untouched since it was loaded: a triangle with a frontier edge has
+        // vertices without their whole star, which no split enters.
+        const std::uint32_t o = 3 * w_of_t0_[o0 / 3] + o0 % 3;
+        w_.opposite[c] = o;
+        w_.opposite[o] = c;
+        --frontier_[a], --frontier_[b];
+      } else {
+        ++frontier_[a], ++frontier_[b];
+      }
+    }
+  }
+
+  /// Splits region r's vertices down to their leaves: merges in decreasing parent order.
+  void split_region(std::uint32_t r) {
+    std::priority_queue<std::pair<std::uint32_t, std::uint32_t>> heap;  // (node, vertex)
+    for (std::uint32_t u = region_start_[r]; u < region_start_[r + 1]; ++u) {
+      const std::uint32_t v = w_of_v0_[u];
+      if (v != kNoVertex && w_.node[v].value >= leaves_) heap.emplace(w_.node[v].value, v);
+    }
+    while (!heap.empty()) {
+      const auto [node, v] = heap.top();
+      heap.pop();
+      const std::optional<Merge> merge = graph_.merge_of(node);
+      if (!merge) throw input_error(merges_path_.string(), "node " + std::to_string(node) + " has no merge");
+      const auto w = static_cast<std::uint32_t>(w_.vertices());
+      const auto t = static_cast<std::uint32_t>(w_.triangles());
+      add_vertex(kNoNode, r);
+      w_.vertex.resize(w_.vertex.size() + 6, kNoVertex);
+      w_.opposite.resize(w_.opposite.size() + 6, kNoCorner);
+      if (!splitter_.split(v, replay::compact(NodeId{merge->a}), replay::compact(NodeId{merge->b}), w, t, &walls_)) {
+        ++walled_;  // its star reaches beyond memory: the node stays merged
+        continue;
+      }
+      if (w_.node[v].value >= leaves_ && w_.node[v] != kNoNode) heap.emplace(w_.node[v].value, v);
+      if (w_.vertex_corner[w] != kNoCorner && w_.node[w].value >= leaves_ && w_.node[w] != kNoNode)
+        heap.emplace(w_.node[w].value, w);
+    }
+  }
+
+  /// Writes and drops the triangles further than kKeptRings rings from every vertex of a
+  /// region after r (all of them after the last region).
+  void stream_out(std::uint32_t r) {
+    const std::size_t nv = w_.vertices(), nt = w_.triangles();
+    std::vector<std::uint8_t> near(nv, 0);  // 1: unfinished, 2: a ring from one, ...
+    for (std::size_t v = 0; v < nv; ++v)
+      if (owner_[v] > r) near[v] = 1;
+    for (std::uint8_t level = 1; level <= kKeptRings; ++level) {
+      std::vector<std::uint8_t> next = near;
+      for (std::size_t t = 0; t < nt; ++t) {
+        if (w_.hole(static_cast<std::uint32_t>(t))) continue;
+        const std::uint32_t* tv = &w_.vertex[3 * t];
+        if (near[tv[0]] != level && near[tv[1]] != level && near[tv[2]] != level) continue;
+        for (int k = 0; k < 3; ++k)
+          if (next[tv[k]] == 0) next[tv[k]] = static_cast<std::uint8_t>(level + 1);
+      }
+      near = std::move(next);
+    }
+    std::vector<std::uint32_t> finished;
+    for (std::uint32_t t = 0; t < nt; ++t) {
+      if (w_.hole(t)) continue;
+      const std::uint32_t* tv = &w_.vertex[3 * t];
+      if (near[tv[0]] == 0 && near[tv[1]] == 0 && near[tv[2]] == 0) finished.push_back(t);
+    }
+    // In Morton order of their centres: consecutive triangles of the output are neighbours.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+    order.reserve(finished.size());
+    for (const std::uint32_t t : finished) order.emplace_back(morton_of(centre(t)), t);
+    std::sort(order.begin(), order.end());
+    for (const auto& [code, t] : order) {
+      folds_ += replay::detail::folded(w_, t) ? 1 : 0;
+      StagedFace f{};
+      for (int k = 0; k < 3; ++k) f.v[k] = emit_vertex(w_.vertex[3 * t + k]);
+      out_.face(f);
+    }
+    for (const std::uint32_t t : finished) w_.vertex[3 * t] = kNoVertex;  // a hole now
+    for (const std::uint32_t t : finished) {
+      for (std::uint32_t c = 3 * t; c < 3 * t + 3; ++c) {
+        const std::uint32_t o = w_.opposite[c];
+        if (o == kNoCorner || w_.hole(o / 3)) continue;
+        w_.opposite[o] = kNoCorner;  // a frontier edge of what stays
+        ++frontier_[w_.vertex[CornerMesh::next(o)]], ++frontier_[w_.vertex[CornerMesh::prev(o)]];
+      }
+    }
+  }
+
+  std::uint32_t emit_vertex(std::uint32_t v) {
+    if (out_id_[v] != kNoVertex) return out_id_[v];
+    if (out_.vertices() >= kNoVertex) throw resource_error("the streamed replay: too many vertices for 32-bit numbers");
+    out_id_[v] = static_cast<std::uint32_t>(out_.vertices());
+    const Vec3 p = grid_.origin() + w_.pos(v);
+    const std::uint64_t node = w_.node[v].value;
+    leaf_vertices_ += node < leaves_ ? 1 : 0;
+    out_.vertex({p.x, p.y, p.z, node < leaves_ ? grid_.record(node).index : kNoInputIndex});
+    return out_id_[v];
+  }
+
+  Vec3 centre(std::uint32_t t) const {
+    return (w_.pos(w_.vertex[3 * t]) + w_.pos(w_.vertex[3 * t + 1]) + w_.pos(w_.vertex[3 * t + 2])) / 3.0;
+  }
+  /// A 63-bit Morton code of p within the reduced mesh's bounds.
+  std::uint64_t morton_of(const Vec3& p) {
+    if (bounds_.empty()) {
+      for (std::uint32_t u = 0; u < m0_.vertices(); ++u)
+        if (m0_.node[u] != kNoNode) bounds_.extend(m0_.pos(u));
+      if (bounds_.empty()) bounds_.extend({0, 0, 0});
+    }
+    const Vec3 size = bounds_.max - bounds_.min;
+    const double extent = std::max({size.x, size.y, size.z, 1e-30});
+    const auto cell = [&](double x, double lo) {
+      return static_cast<std::uint64_t>(std::clamp((x - lo) / extent, 0.0, 1.0) * 2097151.0);
+    };
+    const std::uint64_t c[3] = {cell(p.x, bounds_.min.x), cell(p.y, bounds_.min.y), cell(p.z, bounds_.min.z)};
+    std::uint64_t code = 0;
+    for (int bit = 20; bit >= 0; --bit)
+      for (int k = 0; k < 3; ++k) code = code << 1 | ((c[k] >> bit) & 1);
+    return code;
+  }
+
+  /// Drops the holes and the vertices no triangle in memory uses any more.
+  void compact() {
+    const std::size_t nv = w_.vertices(), nt = w_.triangles();
+    std::vector<std::uint32_t> new_t(nt, kNoVertex), new_v(nv, kNoVertex);
+    std::uint32_t live_t = 0, live_v = 0;
+    for (std::uint32_t t = 0; t < nt; ++t) {
+      if (w_.hole(t)) continue;
+      new_t[t] = live_t++;
+      for (std::uint32_t c = 3 * t; c < 3 * t + 3; ++c) new_v[w_.vertex[c]] = 0;  // used
+    }
+    for (std::uint32_t v = 0; v < nv; ++v)
+      if (new_v[v] == 0) new_v[v] = live_v++;
+    CornerMesh m;
+    m.nodes = w_.nodes;
+    m.node.resize(live_v);
+    m.vertex_corner.assign(live_v, kNoCorner);
+    std::vector<std::uint32_t> owner(live_v), frontier(live_v), out_id(live_v);
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      if (new_v[v] == kNoVertex) continue;
+      m.node[new_v[v]] = w_.node[v];
+      owner[new_v[v]] = owner_[v], frontier[new_v[v]] = frontier_[v], out_id[new_v[v]] = out_id_[v];
+    }
+    m.vertex.resize(3 * std::size_t{live_t});
+    m.opposite.resize(3 * std::size_t{live_t});
+    for (std::uint32_t t = 0; t < nt; ++t) {
+      if (new_t[t] == kNoVertex) continue;
+      for (std::uint32_t k = 0; k < 3; ++k) {
+        const std::uint32_t c = 3 * new_t[t] + k, o = w_.opposite[3 * t + k];
+        m.vertex[c] = new_v[w_.vertex[3 * t + k]];
+        m.opposite[c] = o == kNoCorner ? kNoCorner : 3 * new_t[o / 3] + o % 3;
+        if (m.vertex_corner[m.vertex[c]] == kNoCorner) m.vertex_corner[m.vertex[c]] = c;
+      }
+    }
+    for (std::uint32_t& v : w_of_v0_)
+      if (v != kNoVertex) v = new_v[v];
+    for (std::uint32_t& t : w_of_t0_)
+      if (t != kNoVertex) t = new_t[t];
+    w_ = std::move(m);
+    owner_ = std::move(owner), frontier_ = std::move(frontier), out_id_ = std::move(out_id);
+  }
+
+  std::size_t bytes_in_memory() const {
+    return w_.node.capacity() * 4 + w_.vertex_corner.capacity() * 4 + w_.vertex.capacity() * 4 +
+           w_.opposite.capacity() * 4 + (owner_.capacity() + frontier_.capacity() + out_id_.capacity()) * 4;
+  }
+
+  CornerMesh& m0_;
+  const MergeGraphReader& graph_;
+  const std::filesystem::path merges_path_;
+  const std::uint64_t leaves_;
+  const DiskGrid& grid_;
+  StagedMeshWriter& out_;
+  const StreamedReplayParams params_;
+  std::vector<std::uint32_t> region_of_, region_start_;  // per reduced vertex; first vertex per region
+  std::vector<std::uint32_t> w_of_v0_, w_of_t0_;         // reduced vertex, triangle -> in memory
+  std::vector<std::uint8_t> loaded_, seen_;              // per reduced triangle; per reduced vertex
+  CornerMesh w_;
+  std::vector<std::uint32_t> owner_, frontier_, out_id_;  // per vertex in memory
+  replay::Region walls_;
+  replay::VertexSplitter splitter_{w_};
+  Bounds bounds_;
+  std::uint64_t walled_ = 0, folds_ = 0, leaf_vertices_ = 0, peak_vertices_ = 0, peak_triangles_ = 0;
+  std::size_t peak_bytes_ = 0;
+};
+
+}  // namespace
+
+StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                           const std::filesystem::path& vertices_file, const std::filesystem::path& faces_file,
+                           const StreamedReplayParams& params, ReplayStats* stats_out, StreamedReplayStats* streamed,
+                           const std::vector<std::uint64_t>* left_out) {
+  const MergeGraphReader graph(decimation.merges);
+  const io::MappedFile node_map(decimation.nodes);
+  if (node_map.size() / sizeof(GraphNode) >= kNoNode.value)
+    throw resource_error(decimation.nodes.string() + ": too many merge graph nodes for the replay");
+  const std::uint64_t leaves = decimation.leaves;
+  replay::ReducedTable table = replay::reduced_table(reduced, decimation, node_map, left_out);
+  replay::reorder_spatially(table.m);  // Morton order: regions are runs of it
+  StagedMeshWriter out(vertices_file, faces_file);
+  StreamedReplay replay(table.m, graph, decimation.merges, leaves, grid, out, params);
+  replay.run();
+  StagedMesh staged = out.finish();
+  const replay::SplitStats& s = replay.split_stats();
+  replay::SplitStats all = table.stats;
+  all += s;
+  spdlog::debug("streamed replay: {} regions, at most {} vertices and {} triangles in memory, {} splits walled",
+                replay.regions(), replay.peak_vertices(), replay.peak_triangles(), replay.walled());
+  if (stats_out) {
+    *stats_out = {staged.vertex_count, staged.face_count, all.splits, 0, 0, all.flips, all.blocked_flips,
+                  all.unfold_flips, all.boundary_growths, all.walk_blocked, all.swapped_children, all.sector_misses,
+                  replay.fold_overs(), leaves - std::min<std::uint64_t>(leaves, replay.leaf_vertices()),
+                  table.rejoined.joined, table.rejoined.not_placed, replay::leaves_under(left_out, decimation, node_map),
+                  static_cast<double>(replay.peak_bytes()) / static_cast<double>(std::max<std::uint64_t>(1, replay.peak_vertices()))};
+  }
+  if (streamed) *streamed = {replay.regions(), replay.walled(), replay.peak_vertices(), replay.peak_triangles()};
+  return staged;
+}
+
+}  // namespace crust
