@@ -110,14 +110,24 @@ MergeGraphReader::MergeGraphReader(const std::filesystem::path& path) : impl_(st
   }
 }
 
-std::optional<Merge> MergeGraphReader::merge_of(std::uint64_t parent) const {
+std::optional<std::size_t> MergeGraphReader::iteration_of(std::uint64_t parent) const {
   if (parent < impl_->leaves) return std::nullopt;
   const std::uint64_t k = parent - impl_->leaves;
   const auto& before = impl_->merges_before;
+  // The last iteration starting at or before k (empty iterations start where the next does).
   const auto it = std::upper_bound(before.begin(), before.end(), k);
   if (it == before.begin()) return std::nullopt;
   const auto i = static_cast<std::size_t>(it - before.begin()) - 1;
   if (k - before[i] >= impl_->table[i].second) return std::nullopt;  // beyond the last merge
+  return i;
+}
+
+std::optional<Merge> MergeGraphReader::merge_of(std::uint64_t parent) const {
+  const std::optional<std::size_t> iteration = iteration_of(parent);
+  if (!iteration) return std::nullopt;
+  const std::size_t i = *iteration;
+  const std::uint64_t k = parent - impl_->leaves;
+  const auto& before = impl_->merges_before;
   Merge m{};
   std::memcpy(&m, static_cast<const char*>(impl_->map.data()) + impl_->table[i].first + (k - before[i]) * sizeof(Merge),
               sizeof(Merge));

@@ -108,51 +108,72 @@ Mesh read_staged_mesh(const StagedMesh& staged) {
   return mesh;
 }
 
-std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir) {
+std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir,
+                                       std::uint64_t window_bytes) {
   if (staged.vertex_count == 0) return 0;
-  io::MappedFile vmap = io::MappedFile::writable(staged.vertices);
-  if (vmap.size() < staged.vertex_count * sizeof(StagedVertex))
-    throw input_error(staged.vertices.string(), "the staged mesh file is truncated");
-  auto* vertices = static_cast<StagedVertex*>(vmap.data());
-  std::uint64_t end = 0;  // one past the largest input index
-  for (std::uint64_t v = 0; v < staged.vertex_count; ++v)
-    if (vertices[v].input_index != kNoInputIndex) end = std::max(end, vertices[v].input_index + 1);
-  if (end == 0) return 0;
   if (staged.vertex_count >= kNone)
     throw resource_error(staged.vertices.string() + ": too many vertices for the position index");
+  std::uint64_t end = 0;  // one past the largest input index
+  {
+    const io::MappedFile vmap(staged.vertices);
+    for (const StagedVertex& v : records<StagedVertex>(vmap, staged.vertex_count, staged.vertices))
+      if (v.input_index != kNoInputIndex) end = std::max(end, v.input_index + 1);
+  }
+  if (end == 0) return 0;
   // Input record -> vertex + 1 (0: none), in a mapped file: 4 bytes per record, on disk.
   const std::filesystem::path index_file = workdir / "staged_index.bin";
-  std::uint64_t set = 0;
+  io::MappedFile index_map = io::MappedFile::writable(index_file, end * sizeof(std::uint32_t));
+  auto* index = static_cast<std::uint32_t*>(index_map.data());
+  std::uint64_t wanted = 0;
   {
-    io::MappedFile index_map = io::MappedFile::writable(index_file, end * sizeof(std::uint32_t));
-    auto* index = static_cast<std::uint32_t*>(index_map.data());
-    std::uint64_t wanted = 0;
-    for (std::uint64_t v = 0; v < staged.vertex_count; ++v) {
-      const std::uint64_t i = vertices[v].input_index;
-      if (i == kNoInputIndex) continue;
-      index[i] = static_cast<std::uint32_t>(v + 1);
+    const io::MappedFile vmap(staged.vertices);
+    const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+    for (std::uint64_t v = 0; v < vertices.size(); ++v) {
+      if (vertices[v].input_index == kNoInputIndex) continue;
+      index[vertices[v].input_index] = static_cast<std::uint32_t>(v + 1);
       ++wanted;
     }
-    Bounds bounds;
+  }
+  // Windows of vertices whose positions fit `window_bytes`: one pass over the input each,
+  // the positions gathered in memory, then written over the window's records in order.
+  const std::uint64_t window = std::max<std::uint64_t>(1 << 16, window_bytes / sizeof(StagedVertex));
+  std::fstream file(staged.vertices, std::ios::in | std::ios::out | std::ios::binary);
+  if (!file) throw resource_error(staged.vertices.string() + ": cannot open the staged vertices");
+  std::uint64_t set = 0;
+  Bounds bounds;
+  std::vector<StagedVertex> block;
+  for (std::uint64_t lo = 0; lo < staged.vertex_count; lo += window) {
+    const std::uint64_t hi = std::min(staged.vertex_count, lo + window);
+    block.resize(hi - lo);
+    file.seekg(static_cast<std::streamoff>(lo * sizeof(StagedVertex)));
+    file.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(StagedVertex)));
+    if (!file) throw resource_error(staged.vertices.string() + ": reading the staged vertices failed");
     stream.scan([&](const PointBatch& batch) {
       for (std::size_t k = 0; k < batch.input_index.size(); ++k) {
         const std::uint64_t i = batch.input_index[k];
         if (i >= end || index[i] == 0) continue;
-        StagedVertex& v = vertices[index[i] - 1];
-        v.x = batch.positions[k].x, v.y = batch.positions[k].y, v.z = batch.positions[k].z;
-        index[i] = 0;
+        const std::uint64_t v = index[i] - 1;
+        if (v < lo || v >= hi) continue;
+        StagedVertex& r = block[v - lo];
+        r.x = batch.positions[k].x, r.y = batch.positions[k].y, r.z = batch.positions[k].z;
+        index[i] = 0;  // found
         ++set;
       }
     });
-    if (set != wanted) {
-      for (std::uint64_t i = 0; i < end; ++i)
-        if (index[i] != 0)
-          throw input_error(stream.path().string(), "record " + std::to_string(i) +
-                                                        " is no longer a finite point: the file changed during the run");
-    }
-    for (std::uint64_t v = 0; v < staged.vertex_count; ++v) bounds.extend({vertices[v].x, vertices[v].y, vertices[v].z});
-    staged.bounds = bounds;
+    for (const StagedVertex& r : block) bounds.extend({r.x, r.y, r.z});
+    file.seekp(static_cast<std::streamoff>(lo * sizeof(StagedVertex)));
+    file.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(StagedVertex)));
+    if (!file) throw resource_error(staged.vertices.string() + ": writing the staged vertices failed; is the disk full?");
   }
+  file.close();
+  if (set != wanted) {
+    for (std::uint64_t i = 0; i < end; ++i)
+      if (index[i] != 0)
+        throw input_error(stream.path().string(),
+                          "record " + std::to_string(i) + " is no longer a finite point: the file changed during the run");
+  }
+  staged.bounds = bounds;
+  index_map = {};
   std::error_code ec;
   std::filesystem::remove(index_file, ec);
   return set;

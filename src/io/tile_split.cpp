@@ -10,6 +10,10 @@ namespace crust::io {
 double tile_grid_step(const Mesh& mesh, int bits) {
   Bounds b;
   for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
+  return tile_grid_step(b, bits);
+}
+
+double tile_grid_step(const Bounds& b, int bits) {
   double extent = 0;
   if (!b.empty())
     for (int i = 0; i < 3; ++i) extent = std::max(extent, b.max[i] - b.min[i]);

@@ -15,6 +15,7 @@ namespace crust::io {
 /// a tile's coordinates stay exact in float32); grid points are multiples of the spacing in
 /// the input's coordinates, so a tile centre plus a tile coordinate is exact in double.
 double tile_grid_step(const Mesh& mesh, int bits);
+double tile_grid_step(const Bounds& bounds, int bits);  // the same over given bounds
 
 /// Triangle ids per tile: split at the median triangle centre along the longest axis of the
 /// centres, recursively, until each part has at most `max_faces` triangles; tiles in the

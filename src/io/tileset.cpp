@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 
 #include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
@@ -103,9 +104,7 @@ json box(const Vec3& centre, const std::array<double, 3>& half) {
 /// The tileset: a root without content over every tile (refine ADD); each tile's transform
 /// scales its grid units by the step and moves them to its corner (double precision), and its
 /// bounding box is in those grid units.
-json tileset_json(const std::vector<TileEntry>& tiles, const Mesh& mesh, double step) {
-  Bounds b;
-  for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
+json tileset_json(const std::vector<TileEntry>& tiles, const Bounds& b, double step) {
   const double diagonal = std::max(b.diagonal(), step);
   json children = json::array();
   for (const TileEntry& t : tiles) {
@@ -132,33 +131,38 @@ json tileset_json(const std::vector<TileEntry>& tiles, const Mesh& mesh, double 
 
 }  // namespace
 
-TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
+namespace {
+
+void create_tileset_directory(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir / "tiles", ec);
   if (ec) throw resource_error(dir.string() + ": cannot create the tileset directory (" + ec.message() + ")");
-  const double step =
-      io::tile_grid_step(mesh, io::collision_free_position_bits(mesh, params.draco_position_bits, dir.string()));
-  const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
-  std::vector<TileEntry> tiles(parts.size());
-  std::vector<std::uint64_t> bytes(parts.size(), 0);
-  tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t i) {
-    const io::GridTile tile = io::make_grid_tile(mesh, parts[i], step);
-    std::ostringstream name;
-    name << "tiles/" << std::setw(4) << std::setfill('0') << i;
-    TileEntry& e = tiles[i];
-    e.glb = name.str() + ".glb";
-    e.drc = name.str() + ".drc";
-    e.corner = tile.corner;
-    e.vertices = tile.grid.size();
-    e.faces = tile.triangles.size();
-    for (int k = 0; k < 3; ++k) e.high[k] = tile.high[k];
-    const std::string drc = io::encode_draco_tile((dir / e.drc).string(), tile, params.draco_compression_level);
-    write_file(dir / e.drc, drc);
-    const std::string glb = tile_glb(drc, tile);
-    write_file(dir / e.glb, glb);
-    bytes[i] = drc.size() + glb.size();
-  });
-  const std::string text = tileset_json(tiles, mesh, step).dump(1);
+}
+
+/// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and .glb.
+TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
+                     double step, const OutputParams& params, std::uint64_t& bytes) {
+  const io::GridTile tile = io::make_grid_tile(mesh, faces, step);
+  std::ostringstream name;
+  name << "tiles/" << std::setw(4) << std::setfill('0') << i;
+  TileEntry e;
+  e.glb = name.str() + ".glb";
+  e.drc = name.str() + ".drc";
+  e.corner = tile.corner;
+  e.vertices = tile.grid.size();
+  e.faces = tile.triangles.size();
+  for (int k = 0; k < 3; ++k) e.high[k] = tile.high[k];
+  const std::string drc = io::encode_draco_tile((dir / e.drc).string(), tile, params.draco_compression_level);
+  write_file(dir / e.drc, drc);
+  const std::string glb = tile_glb(drc, tile);
+  write_file(dir / e.glb, glb);
+  bytes = drc.size() + glb.size();
+  return e;
+}
+
+TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,
+                            const std::vector<std::uint64_t>& bytes, const Bounds& bounds, double step) {
+  const std::string text = tileset_json(tiles, bounds, step).dump(1);
   write_file(dir / "tileset.json", text);
   TilesetStats stats;
   stats.tiles = tiles.size();
@@ -166,6 +170,58 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   stats.bytes = text.size();
   for (const std::uint64_t b : bytes) stats.bytes += b;
   return stats;
+}
+
+}  // namespace
+
+TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
+  create_tileset_directory(dir);
+  const double step =
+      io::tile_grid_step(mesh, io::collision_free_position_bits(mesh, params.draco_position_bits, dir.string()));
+  const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
+  std::vector<TileEntry> tiles(parts.size());
+  std::vector<std::uint64_t> bytes(parts.size(), 0);
+  tbb::parallel_for(std::size_t{0}, parts.size(),
+                    [&](std::size_t i) { tiles[i] = write_tile(dir, i, mesh, parts[i], step, params, bytes[i]); });
+  Bounds b;
+  for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
+  return finish_tileset(dir, tiles, bytes, b, step);
+}
+
+TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params) {
+  create_tileset_directory(dir);
+  const double step = io::tile_grid_step(staged.bounds, params.draco_position_bits);
+  const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
+  if (vmap.size() < staged.vertex_count * sizeof(StagedVertex) || fmap.size() < staged.face_count * sizeof(StagedFace))
+    throw input_error(staged.vertices.string(), "the staged mesh files are truncated");
+  const auto* vertices = static_cast<const StagedVertex*>(vmap.data());
+  const auto* faces = static_cast<const StagedFace*>(fmap.data());
+  const std::size_t per_tile = std::max<std::size_t>(1, params.tile_max_faces);
+  const std::size_t count = (staged.face_count + per_tile - 1) / per_tile;
+  std::vector<TileEntry> tiles(count);
+  std::vector<std::uint64_t> bytes(count, 0);
+  // The faces come in the streamed replay's order (regions along a Morton curve, each in
+  // Morton order of the triangle centres): consecutive runs are compact tiles.
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
+    const std::size_t begin = i * per_tile, end = std::min<std::size_t>(staged.face_count, begin + per_tile);
+    Mesh mesh;
+    std::unordered_map<std::uint32_t, PointId> local;
+    std::vector<FaceId> ids;
+    for (std::size_t f = begin; f < end; ++f) {
+      Triangle t{};
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = faces[f].v[k];
+        if (v >= staged.vertex_count) throw input_error(staged.faces.string(), "a staged triangle names a missing vertex");
+        const auto [it, fresh] = local.emplace(v, static_cast<PointId>(mesh.vertices.size()));
+        if (fresh) mesh.vertices.push_back({vertices[v].x, vertices[v].y, vertices[v].z});
+        t[k] = it->second;
+      }
+      ids.push_back(static_cast<FaceId>(mesh.triangles.size()));
+      mesh.triangles.push_back(t);
+    }
+    tiles[i] = write_tile(dir, i, mesh, ids, step, params, bytes[i]);
+  });
+  return finish_tileset(dir, tiles, bytes, staged.bounds, step);
 }
 
 namespace {

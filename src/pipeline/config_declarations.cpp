@@ -109,6 +109,14 @@ std::vector<KeyDecl> decimate_keys() {
       bool_key("decimate.replay", [](Config& c) -> bool& { return c.decimate.replay; },
                "replay the merge graph backwards after the reconstruction, putting every original point back into "
                "the mesh (12.1); false stops at the reduced reconstruction (a preview)"),
+      enum_key<DecimateParams::Streaming>(
+          "decimate.stream_replay", [](Config& c) -> DecimateParams::Streaming& { return c.decimate.stream_replay; },
+          {{"auto", DecimateParams::Streaming::automatic},
+           {"on", DecimateParams::Streaming::always},
+           {"off", DecimateParams::Streaming::never}},
+          "replay region by region, streaming the finished mesh to disk so that it never is in memory as a whole "
+          "(.ply and .drc outputs, the latter as a tileset): auto = when the whole mesh would not fit "
+          "grid.memory_budget; on; off (in memory, in parallel)"),
       int_key("decimate.max_iterations", [](Config& c) -> int& { return c.decimate.max_iterations; }, 1, 1000,
               "decimation iterations at most"),
   };

@@ -133,6 +133,7 @@ struct RunContext {
   bool denoised = false;                       // denoise moved points
   std::optional<DecimationResult> decimation{};  // decimate
   Mesh mesh{};                                 // load .. assemble, then replay .. write
+  std::optional<StagedMesh> staged{};          // replay .. write, when the replay streams
   std::vector<std::uint64_t> stray_points{};   // of the reduced set: not joined back by the replay
   ResumeState* resume = nullptr;               // the manifests of the resumable steps
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
@@ -263,13 +264,19 @@ constexpr RunStep kRunSteps[] = {
       }}},
     {"replay", [](const RunContext& r) { return r.decimation.has_value(); },
      [](RunContext& r) {
-       if (r.config.decimate.replay) {
+       if (!r.config.decimate.replay) {
+         r.mesh.vertex_input_index.clear();  // merged points stand for no single input point
+       } else if (const std::string why = streamed_replay_reason(r.config, r.decimation->leaves,
+                                                                 r.denoised && r.config.denoise.translate_back);
+                  !why.empty()) {
+         spdlog::info("replay: streamed region by region to the output ({})", why);
+         r.staged = streamed_replay_stage(r.mesh, *r.decimation, r.grid(), r.workdir, r.stray_points, r.config, r.report);
+         r.mesh = {};
+       } else {
          StageTimer stage(r.report, StageId::replay);
          ReplayStats stats;
          r.mesh = replay_merges(r.mesh, *r.decimation, r.grid(), {}, &stats, &r.stray_points);
          record(stage, stats);
-       } else {
-         r.mesh.vertex_input_index.clear();  // merged points stand for no single input point
        }
      }},
     {"", [](const RunContext&) { return true; },
@@ -281,18 +288,29 @@ constexpr RunStep kRunSteps[] = {
     {"input_positions", [](const RunContext& r) { return !r.denoised; },
      [](RunContext& r) {
        StageTimer stage(r.report, StageId::input_positions);
-       stage.count("vertices", static_cast<double>(restore_input_positions(r.mesh, r.stream)));
+       stage.count("vertices", static_cast<double>(r.staged ? restore_staged_positions(*r.staged, r.stream, r.workdir)
+                                                            : restore_input_positions(r.mesh, r.stream)));
      }},
     {"translate_back", [](const RunContext& r) { return r.denoised && r.config.denoise.translate_back; },
      [](RunContext& r) { translate_back(r.mesh, r.stream, r.report); }},
     {"write", [](const RunContext&) { return true; },
      [](RunContext& r) {
-       write_stage(r.mesh_output, r.mesh, r.inspect, r.config, r.report);
+       if (r.staged) {
+         write_staged_stage(r.mesh_output, *r.staged, r.config, r.report);
+       } else {
+         write_stage(r.mesh_output, r.mesh, r.inspect, r.config, r.report);
+       }
        r.report.peak_rss_bytes = peak_rss_bytes();
        r.report.peak_private_bytes = r.sampler.peak();
      }},
     {"inspect", [](const RunContext& r) { return r.inspect; },  // after the peaks: they describe the result
-     [](RunContext& r) { inspect_stage(r.mesh, r.stream, r.report); }},
+     [](RunContext& r) {
+       if (r.staged) {
+         inspect_staged_stage(*r.staged, r.stream, r.config, r.report);
+       } else {
+         inspect_stage(r.mesh, r.stream, r.report);
+       }
+     }},
 };
 
 }  // namespace

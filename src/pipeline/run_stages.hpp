@@ -4,10 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
+#include "crust/decimate/decimation.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "crust/io/mesh_io.hpp"
 #include "crust/io/point_stream.hpp"
+#include "crust/io/staged_mesh.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/report.hpp"
 #include "crust/util/atomic_file.hpp"
@@ -24,6 +28,14 @@ inline constexpr double kCoreBytesPerPoint = 1000;
 /// measured after each step at 48 (noisy dragon, 200k), 72 (bunny merged scans) and 119 bytes
 /// (the same decimated to 100k: the merge graph and the levels' grids), with a margin.
 inline constexpr double kWorkBytesPerPoint = 160;
+
+/// Peak private bytes per output vertex of the in-memory replay and the write after it
+/// (docs/BENCHMARKS.md, decimation and replay: 196 at 10M points, 206 at 30M): beyond the
+/// budget at this rate, the replay streams.
+inline constexpr double kInMemoryReplayBytesPerPoint = 200;
+/// The budget's share per point of a streamed replay's region: its vertices in memory with
+/// their frontier, the compaction's copy and what the run holds besides.
+inline constexpr std::uint64_t kStreamedRegionBytesPerPoint = 512;
 
 /// Stage grid: the input streamed into the disk-backed grid in `workdir`.
 DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config, Report& report);
@@ -57,5 +69,22 @@ void record_work_directory_peak(Report& report, std::uint64_t bytes);
 
 /// Stage inspect: crust inspect's figures of the result, with the exact input points.
 void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report);
+
+/// Why the replay streams (decimate.stream_replay; auto: the whole mesh of `leaves` vertices
+/// beyond the budget), "" when it runs in memory (always with translate_back, which needs
+/// the whole mesh: logged).
+std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, bool translate_back);
+
+/// Stage replay, streamed: into staged_vertices.bin and staged_faces.bin in `workdir`.
+StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                                 const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
+                                 const Config& config, Report& report);
+
+/// Stage write of a staged mesh: .ply streamed; .drc as a tileset when it would not fit the
+/// budget (or output.tiles), else one file; other formats assembled in memory.
+void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Config& config, Report& report);
+
+/// Stage inspect of a staged mesh when it fits the budget in memory; else skipped (logged).
+void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report);
 
 }  // namespace crust

@@ -2,12 +2,13 @@
 #include "crust/replay/streamed_replay.hpp"
 
 #include <algorithm>
-#include <queue>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/util/error.hpp"
@@ -44,6 +45,9 @@ class StreamedReplay {
   }
 
   void run() {
+    for (std::uint32_t u = 0; u < m0_.vertices(); ++u)
+      if (m0_.node[u] != kNoNode) bounds_.extend(m0_.pos(u));
+    if (bounds_.empty()) bounds_.extend({0, 0, 0});
     assign_regions();
     w_of_v0_.assign(m0_.vertices(), kNoVertex);
     w_of_t0_.assign(m0_.triangles(), kNoVertex);
@@ -60,7 +64,12 @@ class StreamedReplay {
     }
   }
 
-  const replay::SplitStats& split_stats() const { return splitter_.stats(); }
+  replay::SplitStats split_stats() const {
+    replay::SplitStats all = cell_stats_;
+    all += splitter_.stats();
+    return all;
+  }
+  std::uint64_t retried() const { return retried_; }
   std::uint64_t regions() const { return region_start_.size() - 1; }
   std::uint64_t walled() const { return walled_; }
   std::uint64_t fold_overs() const { return folds_; }
@@ -168,31 +177,100 @@ class StreamedReplay {
     }
   }
 
-  /// Splits region r's vertices down to their leaves: merges in decreasing parent order.
+  /// Splits region r's vertices down to their leaves, iterations backwards. An iteration's
+  /// splits run in parallel in Morton cells (intervals of the Morton codes of their vertices,
+  /// about params.cell_splits splits each), each confined to the triangles whose vertices are in its
+  /// cell and have their whole star in memory; those that reach outside run afterwards one
+  /// after another, with walls only where memory ends. The cells depend on the positions
+  /// only, so the result does not depend on the threads.
   void split_region(std::uint32_t r) {
-    std::priority_queue<std::pair<std::uint32_t, std::uint32_t>> heap;  // (node, vertex)
-    for (std::uint32_t u = region_start_[r]; u < region_start_[r + 1]; ++u) {
-      const std::uint32_t v = w_of_v0_[u];
-      if (v != kNoVertex && w_.node[v].value >= leaves_) heap.emplace(w_.node[v].value, v);
+    std::vector<std::vector<std::uint32_t>> pending(graph_.iterations());  // vertices per iteration of their node
+    const auto add = [&](std::uint32_t v) {
+      if (w_.node[v] == kNoNode || w_.node[v].value < leaves_) return;
+      const std::optional<std::size_t> it = graph_.iteration_of(w_.node[v].value);
+      if (!it) throw input_error(merges_path_.string(), "node " + std::to_string(w_.node[v].value) + " has no merge");
+      pending[*it].push_back(v);
+    };
+    for (std::uint32_t u = region_start_[r]; u < region_start_[r + 1]; ++u)
+      if (w_of_v0_[u] != kNoVertex) add(w_of_v0_[u]);
+    for (std::size_t it = pending.size(); it-- > 0;) {
+      std::vector<std::uint32_t> splits = std::move(pending[it]);
+      if (splits.empty()) continue;
+      const std::vector<std::uint32_t> done = split_iteration(r, splits);
+      for (const std::uint32_t v : done) add(v);
     }
-    while (!heap.empty()) {
-      const auto [node, v] = heap.top();
-      heap.pop();
-      const std::optional<Merge> merge = graph_.merge_of(node);
-      if (!merge) throw input_error(merges_path_.string(), "node " + std::to_string(node) + " has no merge");
-      const auto w = static_cast<std::uint32_t>(w_.vertices());
-      const auto t = static_cast<std::uint32_t>(w_.triangles());
-      add_vertex(kNoNode, r);
-      w_.vertex.resize(w_.vertex.size() + 6, kNoVertex);
-      w_.opposite.resize(w_.opposite.size() + 6, kNoCorner);
-      if (!splitter_.split(v, replay::compact(NodeId{merge->a}), replay::compact(NodeId{merge->b}), w, t, &walls_)) {
-        ++walled_;  // its star reaches beyond memory: the node stays merged
-        continue;
+  }
+
+  struct PendingSplit {
+    std::uint32_t v, w, t;  // the vertex, its new vertex's and triangles' slots
+  };
+
+  /// One iteration's splits of `vertices` (region r); returns the vertices whose nodes
+  /// changed (both children of every split done), to split in the iterations before.
+  std::vector<std::uint32_t> split_iteration(std::uint32_t r, std::vector<std::uint32_t>& vertices) {
+    // In Morton order, cut into cells of about cell_splits splits.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(vertices.size());
+    tbb::parallel_for(std::size_t{0}, vertices.size(),
+                      [&](std::size_t i) { order[i] = {morton_of(w_.pos(vertices[i])), vertices[i]}; });
+    std::sort(order.begin(), order.end());
+    const auto n0 = static_cast<std::uint32_t>(w_.vertices());
+    const auto t0 = static_cast<std::uint32_t>(w_.triangles());
+    const auto count = static_cast<std::uint32_t>(order.size());
+    std::vector<PendingSplit> splits(count);
+    for (std::uint32_t k = 0; k < count; ++k) splits[k] = {order[k].second, n0 + k, t0 + 2 * k};
+    for (std::uint32_t k = 0; k < count; ++k) add_vertex(kNoNode, r);
+    w_.vertex.resize(w_.vertex.size() + 6 * std::size_t{count}, kNoVertex);
+    w_.opposite.resize(w_.opposite.size() + 6 * std::size_t{count}, kNoCorner);
+    std::vector<PendingSplit> deferred;
+    const std::size_t cells = count < params_.parallel_min_splits ? 0 : (count + params_.cell_splits - 1) / params_.cell_splits;
+    if (cells < 2) {
+      deferred = std::move(splits);
+    } else {
+      // Cell c holds the codes from bounds[c] (the first split's code of the cell) on.
+      std::vector<std::uint64_t> bounds(cells);
+      for (std::size_t c = 0; c < cells; ++c) bounds[c] = order[c * count / cells].first;
+      cell_of_.resize(w_.vertices());
+      tbb::parallel_for(std::size_t{0}, w_.vertices(), [&](std::size_t v) {
+        const std::uint64_t code = v < n0 ? morton_of(w_.pos(static_cast<std::uint32_t>(v))) : order[v - n0].first;
+        const auto at = std::upper_bound(bounds.begin(), bounds.end(), code) - bounds.begin();
+        cell_of_[v] = static_cast<std::uint32_t>(std::max<std::ptrdiff_t>(0, at - 1));
+      });
+      std::vector<std::vector<PendingSplit>> left(cells);
+      std::vector<replay::SplitStats> stats(cells);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 1), [&](const auto& range) {
+        for (std::size_t c = range.begin(); c < range.end(); ++c) {
+          replay::VertexSplitter s(w_);
+          replay::Region cell;
+          cell.frontier = &frontier_;
+          cell.cell_of = &cell_of_;
+          cell.cell = static_cast<std::uint32_t>(c);
+          for (std::size_t k = c * count / cells; k < (c + 1) * count / cells; ++k)
+            if (!split(s, splits[k], &cell)) left[c].push_back(splits[k]);
+          stats[c] = s.stats();
+        }
+      });
+      for (std::size_t c = 0; c < cells; ++c) {
+        deferred.insert(deferred.end(), left[c].begin(), left[c].end());
+        cell_stats_ += stats[c];
       }
-      if (w_.node[v].value >= leaves_ && w_.node[v] != kNoNode) heap.emplace(w_.node[v].value, v);
-      if (w_.vertex_corner[w] != kNoCorner && w_.node[w].value >= leaves_ && w_.node[w] != kNoNode)
-        heap.emplace(w_.node[w].value, w);
+      retried_ += deferred.size();
     }
+    for (const PendingSplit& p : deferred) {
+      if (!split(splitter_, p, &walls_)) ++walled_;  // its star reaches beyond memory: the node stays merged
+    }
+    std::vector<std::uint32_t> changed;
+    changed.reserve(2 * std::size_t{count});
+    for (const PendingSplit& p : splits.empty() ? deferred : splits) {
+      changed.push_back(p.v);
+      if (w_.vertex_corner[p.w] != kNoCorner) changed.push_back(p.w);
+    }
+    return changed;
+  }
+
+  bool split(replay::VertexSplitter& s, const PendingSplit& p, const replay::Region* region) {
+    const std::optional<Merge> merge = graph_.merge_of(w_.node[p.v].value);
+    if (!merge) throw input_error(merges_path_.string(), "node " + std::to_string(w_.node[p.v].value) + " has no merge");
+    return s.split(p.v, replay::compact(NodeId{merge->a}), replay::compact(NodeId{merge->b}), p.w, p.t, region);
   }
 
   /// Writes and drops the triangles further than kKeptRings rings from every vertex of a
@@ -256,12 +334,7 @@ class StreamedReplay {
     return (w_.pos(w_.vertex[3 * t]) + w_.pos(w_.vertex[3 * t + 1]) + w_.pos(w_.vertex[3 * t + 2])) / 3.0;
   }
   /// A 63-bit Morton code of p within the reduced mesh's bounds.
-  std::uint64_t morton_of(const Vec3& p) {
-    if (bounds_.empty()) {
-      for (std::uint32_t u = 0; u < m0_.vertices(); ++u)
-        if (m0_.node[u] != kNoNode) bounds_.extend(m0_.pos(u));
-      if (bounds_.empty()) bounds_.extend({0, 0, 0});
-    }
+  std::uint64_t morton_of(const Vec3& p) const {
     const Vec3 size = bounds_.max - bounds_.min;
     const double extent = std::max({size.x, size.y, size.z, 1e-30});
     const auto cell = [&](double x, double lo) {
@@ -333,9 +406,11 @@ class StreamedReplay {
   CornerMesh w_;
   std::vector<std::uint32_t> owner_, frontier_, out_id_;  // per vertex in memory
   replay::Region walls_;
-  replay::VertexSplitter splitter_{w_};
+  replay::VertexSplitter splitter_{w_};  // sequential splits (with walls) and the unfolding
+  replay::SplitStats cell_stats_;          // of the parallel cells
+  std::vector<std::uint32_t> cell_of_;     // per vertex in memory: its cell in an iteration's parallel round
   Bounds bounds_;
-  std::uint64_t walled_ = 0, folds_ = 0, leaf_vertices_ = 0, peak_vertices_ = 0, peak_triangles_ = 0;
+  std::uint64_t walled_ = 0, retried_ = 0, folds_ = 0, leaf_vertices_ = 0, peak_vertices_ = 0, peak_triangles_ = 0;
   std::size_t peak_bytes_ = 0;
 };
 
@@ -356,13 +431,12 @@ StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimati
   StreamedReplay replay(table.m, graph, decimation.merges, leaves, grid, out, params);
   replay.run();
   StagedMesh staged = out.finish();
-  const replay::SplitStats& s = replay.split_stats();
   replay::SplitStats all = table.stats;
-  all += s;
+  all += replay.split_stats();
   spdlog::debug("streamed replay: {} regions, at most {} vertices and {} triangles in memory, {} splits walled",
                 replay.regions(), replay.peak_vertices(), replay.peak_triangles(), replay.walled());
   if (stats_out) {
-    *stats_out = {staged.vertex_count, staged.face_count, all.splits, 0, 0, all.flips, all.blocked_flips,
+    *stats_out = {staged.vertex_count, staged.face_count, all.splits, replay.retried(), replay.retried(), all.flips, all.blocked_flips,
                   all.unfold_flips, all.boundary_growths, all.walk_blocked, all.swapped_children, all.sector_misses,
                   replay.fold_overs(), leaves - std::min<std::uint64_t>(leaves, replay.leaf_vertices()),
                   table.rejoined.joined, table.rejoined.not_placed, replay::leaves_under(left_out, decimation, node_map),

@@ -27,9 +27,11 @@ namespace crust::replay {
 struct Region {
   std::uint32_t lo = 0, hi = 0, new_lo = 0, new_hi = 0;
   const std::vector<std::uint32_t>* frontier = nullptr;
+  const std::vector<std::uint32_t>* cell_of = nullptr;  // with `frontier`: only the vertices of `cell`
+  std::uint32_t cell = 0;
   bool walls = false;
   bool holds(std::uint32_t v) const {
-    if (frontier) return v < frontier->size() && (*frontier)[v] == 0;
+    if (frontier) return v < frontier->size() && (*frontier)[v] == 0 && (!cell_of || (*cell_of)[v] == cell);
     return v - lo < hi - lo || v - new_lo < new_hi - new_lo;
   }
 };

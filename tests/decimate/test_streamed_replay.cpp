@@ -3,6 +3,7 @@
 // exactly once), the same topology, few vertices in memory at once; and the staged mesh
 // written as PLY and put back on the exact input points.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <functional>
@@ -19,6 +20,7 @@
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/replay/replay.hpp"
 #include "crust/replay/streamed_replay.hpp"
+#include "support/cli.hpp"
 #include "support/open_surfaces.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
@@ -146,6 +148,39 @@ TEST(StreamedReplay, OpenSheetsKeepTheirBoundaries) {
   EXPECT_EQ(streamed.components, memory.components);
 }
 
+TEST(StreamedReplay, InParallelCellsTheResultIsTheSameOnOneOrTwoThreads) {
+  test::TempDir dir("streamed_parallel");
+  const std::vector<Vec3> points = test::sphere_uniform(100000, 1.0, {}, 41);
+  const DiskGrid grid = DiskGrid::build(test::to_point_cloud(points), dir.path());
+  const Config config;
+  const DecimationResult d = decimate(grid, dir.path(), 5000, config.decimate, config.grid, 2);
+  Report report;
+  const Mesh reduced = reconstruct_points(d.reduced, config, report, "reduced");
+  StreamedReplayParams params;
+  params.region_points = 40000;
+  params.cell_splits = 256;
+  params.parallel_min_splits = 0;
+  std::vector<Mesh> meshes;
+  for (const int threads : {1, 2}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    ReplayStats stats;
+    StreamedReplayStats streamed;
+    const std::string name = std::to_string(threads);
+    meshes.push_back(read_staged_mesh(replay_streamed(reduced, d, grid, dir / (name + "v.bin"), dir / (name + "f.bin"),
+                                                      params, &stats, &streamed)));
+    EXPECT_GE(streamed.regions, 2u);
+    EXPECT_GT(stats.splits_retried, 0u) << "small cells: some splits reach outside theirs";
+    EXPECT_LT(stats.splits_retried, stats.splits / 2);
+    EXPECT_EQ(streamed.walled_splits, 0u);
+  }
+  EXPECT_EQ(meshes[0].vertex_input_index, meshes[1].vertex_input_index);
+  EXPECT_TRUE(meshes[0].triangles == meshes[1].triangles);
+  const Topology t = analyze_topology(meshes[0]);
+  test::expect_closed_oriented_manifold(t, 2);
+  EXPECT_EQ(meshes[0].vertices.size(), points.size());
+  EXPECT_EQ(test::count_fold_overs(meshes[0]), 0u);
+}
+
 TEST(StreamedReplay, ReducedPointsLeftOutOfTheMeshAreReplayedIntoIt) {
   test::TempDir dir("streamed_rejoin");
   const std::vector<Vec3> points = test::sphere_uniform(60000, 1.0, {}, 23);
@@ -200,6 +235,32 @@ TEST(StreamedReplay, StagedMeshBecomesAPlyOnTheExactInputPoints) {
   const Mesh in_memory = read_staged_mesh(staged);
   EXPECT_EQ(written.triangles, in_memory.triangles);
   test::expect_closed_oriented_manifold(analyze_topology(written), 2);
+}
+
+TEST(StreamedReplay, TheFileJobStreamsAPlyAndATilesetThroughEveryInputPoint) {
+  test::TempDir dir("streamed_job");
+  const std::vector<Vec3> points = test::sphere_uniform(60000, 50.0, {6.4e6, -2e5, 300}, 37);
+  test::write_xyz(dir / "s.xyz", points);
+  Config config;
+  config.grid.memory_budget = std::uint64_t{16} << 20;  // decimated to about 16k, regions of 32k points
+  config.decimate.stream_replay = DecimateParams::Streaming::always;
+  Report report;
+  reconstruct_file(dir / "s.xyz", dir / "s.ply", config, report);
+  EXPECT_GE(report.count("replay", "regions", 0), 2.0);
+  EXPECT_EQ(report.count("replay", "missing_leaves", -1), 0.0);
+  test::expect_file_vertices_are(dir / "s.ply", points);  // the exact stage, bit for bit
+  test::expect_closed_oriented_manifold(analyze_topology(read_mesh(dir / "s.ply")), 2);
+  EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"s.ply", "s.xyz"})) << "no staged file left";
+
+  // A .drc as a tileset, streamed from the staged mesh: the tiles join into the same surface.
+  config.output.tiles = true;
+  config.output.tile_max_faces = 20000;
+  Report tiled;
+  reconstruct_file(dir / "s.xyz", dir / "s.drc", config, tiled);
+  EXPECT_GE(tiled.count("write", "tiles", 0), 6.0);
+  const Mesh tiles = read_mesh(dir / "s");
+  EXPECT_EQ(tiles.vertices.size(), points.size());
+  test::expect_closed_oriented_manifold(analyze_topology(tiles), 2);
 }
 
 }  // namespace

@@ -13,6 +13,11 @@ struct DecimateParams {
   /// Put every original point back into the mesh after reconstructing the reduced set;
   /// false stops after the reduced reconstruction (a quick preview).
   bool replay = true;
+  /// How the replay holds the full-resolution mesh: in memory (fast, in parallel), or
+  /// streamed region by region to the output (bounded by grid.memory_budget); automatic: streamed
+  /// when the whole mesh would not fit the budget.
+  enum class Streaming { automatic, always, never };
+  Streaming stream_replay = Streaming::automatic;
   /// Iterations at most (each merges every mutually nearest pair once).
   int max_iterations = 64;
 };

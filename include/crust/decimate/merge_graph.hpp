@@ -65,6 +65,8 @@ class MergeGraphReader {
   /// The merge that made node `parent` (read from the mapped file), none for a leaf or an id
   /// beyond the last merge. Throws crust::Error (input) when the file breaks the numbering.
   std::optional<Merge> merge_of(std::uint64_t parent) const;
+  /// The iteration that made node `parent` (none for a leaf or an id beyond the last merge).
+  std::optional<std::size_t> iteration_of(std::uint64_t parent) const;
 
  private:
   struct Impl;

@@ -62,11 +62,13 @@ class StagedMeshWriter {
 Mesh read_staged_mesh(const StagedMesh& staged);
 
 /// Puts every vertex with an input index back on its exact input point, as
-/// restore_input_positions does for a Mesh: one pass over the input; the index map lives in
-/// a file under `workdir` (4 bytes per input record, mapped, not private memory). Returns the
-/// number of vertices set. Throws crust::Error (input) when an index is no longer a finite
-/// record of the stream.
-std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir);
+/// restore_input_positions does for a Mesh: one pass over the input per window of vertices
+/// whose records fit `window_bytes` (gathered in memory, then written over the records in
+/// order); the index from input record to vertex lives in a file under `workdir` (4 bytes
+/// per input record, mapped, not private memory). Returns the number of vertices set.
+/// Throws crust::Error (input) when an index is no longer a finite record of the stream.
+std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, const std::filesystem::path& workdir,
+                                       std::uint64_t window_bytes = std::uint64_t{512} << 20);
 
 /// Binary PLY of the staged mesh, in the layout write_mesh gives a Mesh (double positions,
 /// the input index when params.input_index, int32 face lists), streamed from the two files.

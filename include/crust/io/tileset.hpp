@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "crust/io/output_params.hpp"
+#include "crust/io/staged_mesh.hpp"
 #include "crust/util/types.hpp"
 
 namespace crust {
@@ -27,6 +28,12 @@ struct TilesetStats {
 /// tileset.json and tiles/ are what it writes): tiles encoded in parallel. Throws
 /// crust::Error (resource) naming the file that could not be written.
 TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params);
+
+/// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
+/// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
+/// in the replay's order), on the grid of draco_position_bits over its bounds (no collision
+/// check: that needs the whole mesh), encoded in parallel.
+TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params);
 
 /// Reads a tileset written by write_tileset (the path of its tileset.json or its directory):
 /// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).

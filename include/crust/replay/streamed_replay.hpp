@@ -9,7 +9,8 @@
 // then splits its vertices' subtrees (merges in decreasing node order, that is, iterations
 // backwards, as the in-memory replay), each split confined to the triangles whose vertices
 // have their whole star in memory, with the triangles beyond as walls (VertexSplitter,
-// Region::walls). Triangles further than three rings from every vertex of an unfinished
+// Region::walls); an iteration's splits run in parallel in Morton cells first, confined to
+// their cell, and those that reach outside it then one after another. Triangles further than three rings from every vertex of an unfinished
 // region are final: they are written and dropped.
 //
 // It differs from replay_merges in the order of the splits: a region's vertices split while
@@ -33,6 +34,8 @@ namespace crust {
 struct StreamedReplayParams {
   std::uint64_t region_points = 4000000;  // original points per region (node weights) at most
   int margin_rings = 2;                    // rings of reduced triangles loaded around a region
+  std::size_t cell_splits = 4096;           // an iteration's splits per parallel cell
+  std::size_t parallel_min_splits = 16384;  // iterations with fewer splits in a region run sequentially
 };
 
 struct StreamedReplayStats {

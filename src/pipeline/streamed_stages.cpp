@@ -1,0 +1,112 @@
+// The stages of a run whose mesh is streamed (issue 16): the replay region by region into a
+// staged mesh in the work directory, its exact positions, its output and its inspection,
+// none holding the whole mesh in memory (unless it fits the budget).
+#include <spdlog/spdlog.h>
+
+#include "crust/io/tileset.hpp"
+#include "crust/mesh/inspect.hpp"
+#include "crust/replay/streamed_replay.hpp"
+#include "crust/util/memory.hpp"
+#include "io/file_buffer.hpp"
+#include "pipeline/run_stages.hpp"
+
+namespace crust {
+
+namespace {
+
+/// Bytes Draco's encoder holds per triangle while it encodes one mesh (as write_stage).
+constexpr double kDracoBytesPerFace = 190;
+/// Bytes per vertex crust inspect needs for a mesh in memory (its topology, about 140 per
+/// face, two faces per vertex).
+constexpr double kInspectBytesPerVertex = 300;
+
+std::uint64_t budget_of(const Config& config) { return resolve_memory_budget(config.grid.memory_budget); }
+
+}  // namespace
+
+std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, bool translate_back) {
+  using Streaming = DecimateParams::Streaming;
+  const Streaming mode = config.decimate.stream_replay;
+  if (mode == Streaming::never) return "";
+  const double needed = kInMemoryReplayBytesPerPoint * static_cast<double>(leaves);
+  const std::uint64_t budget = budget_of(config);
+  if (mode == Streaming::automatic && needed <= static_cast<double>(budget)) return "";
+  if (translate_back) {
+    spdlog::warn("replay: denoise.translate_back needs the whole mesh in memory, about {} (grid.memory_budget {}): "
+                 "replaying in memory",
+                 format_byte_size(static_cast<std::uint64_t>(needed)), format_byte_size(budget));
+    return "";
+  }
+  if (mode == Streaming::always) return "decimate.stream_replay = on";
+  return "the whole mesh would need about " + format_byte_size(static_cast<std::uint64_t>(needed)) +
+         " in memory, beyond grid.memory_budget " + format_byte_size(budget);
+}
+
+StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                                 const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
+                                 const Config& config, Report& report) {
+  StageTimer stage(report, StageId::replay);
+  StreamedReplayParams params;
+  params.region_points = std::max<std::uint64_t>(10000, budget_of(config) / kStreamedRegionBytesPerPoint);
+  ReplayStats stats;
+  StreamedReplayStats streamed;
+  StagedMesh staged = replay_streamed(reduced, decimation, grid, workdir / "staged_vertices.bin",
+                                      workdir / "staged_faces.bin", params, &stats, &streamed, &stray);
+  record(stage, stats);
+  stage.count("regions", static_cast<double>(streamed.regions));
+  stage.count("region_points", static_cast<double>(params.region_points));
+  stage.count("walled_splits", static_cast<double>(streamed.walled_splits));
+  stage.count("peak_vertices_in_memory", static_cast<double>(streamed.peak_vertices_in_memory));
+  spdlog::info("replay: {} regions of at most {} points, at most {} of {} vertices in memory at once", streamed.regions,
+               params.region_points, streamed.peak_vertices_in_memory, staged.vertex_count);
+  return staged;
+}
+
+void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Config& config, Report& report) {
+  StageTimer stage(report, StageId::write);
+  const std::filesystem::path file = output.target();
+  const std::string ext = io::lowercase_extension(file);
+  const double faces = static_cast<double>(staged.face_count);
+  const std::uint64_t budget = budget_of(config);
+  if (ext == ".ply") {
+    write_staged_ply(output.temp_path(), staged, config.output);
+  } else if (ext == ".drc" && (config.output.tiles || kDracoBytesPerFace * faces > static_cast<double>(budget))) {
+    const std::filesystem::path dir = file.parent_path() / file.stem();
+    output.become_directory(dir);
+    const TilesetStats tiles = write_staged_tileset(output.temp_path(), staged, config.output);
+    spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles ({}): {}/tileset.json, position step {}",
+                 file.string(), tiles.tiles,
+                 config.output.tiles ? "output.tiles = true"
+                                     : "one .drc would need about " +
+                                           format_byte_size(static_cast<std::uint64_t>(kDracoBytesPerFace * faces)) +
+                                           " to encode, beyond grid.memory_budget " + format_byte_size(budget),
+                 dir.string(), tiles.position_step);
+    stage.count("tiles", static_cast<double>(tiles.tiles));
+    stage.count("bytes", static_cast<double>(tiles.bytes));
+    report.output = dir.string();
+  } else {
+    if (ext != ".drc")
+      spdlog::warn("{}: {} output is assembled in memory; .ply and tiled .drc stream", file.string(), ext);
+    write_mesh(output, read_staged_mesh(staged), config.output);
+  }
+  stage.count("vertices", static_cast<double>(staged.vertex_count));
+  stage.count("triangles", faces);
+  for (auto& [key, value] : report.summary) {
+    if (key == "vertices") value = static_cast<double>(staged.vertex_count);
+    if (key == "triangles") value = faces;
+  }
+  account_points(report);
+}
+
+void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report) {
+  const double needed = kInspectBytesPerVertex * static_cast<double>(staged.vertex_count);
+  if (needed > static_cast<double>(budget_of(config))) {
+    spdlog::info("inspect: skipped, the mesh of {} vertices would need about {} in memory (grid.memory_budget {})",
+                 staged.vertex_count, format_byte_size(static_cast<std::uint64_t>(needed)),
+                 format_byte_size(budget_of(config)));
+    return;
+  }
+  inspect_stage(read_staged_mesh(staged), stream, report);
+}
+
+}  // namespace crust
