@@ -242,14 +242,11 @@ json parse_tileset(const std::filesystem::path& file) {
 
 }  // namespace
 
-Mesh read_tileset(const std::filesystem::path& path) {
+void for_each_tile(const std::filesystem::path& path, const TileVisitor& visit) {
   const std::filesystem::path file = tileset_file(path);
   const json doc = parse_tileset(file);
   if (!doc.contains("root") || !doc["root"].contains("children"))
     throw input_error(file.string(), "not a crust tileset: no root.children");
-  io::PositionWelder welder;  // shared vertices once: a position seen in an earlier tile is that vertex again
-  std::vector<Vec3> positions;
-  Mesh mesh;
   for (const json& child : doc["root"]["children"]) {
     if (!child.contains("extras") || !child["extras"].contains("drc"))
       throw input_error(file.string(), "a tile without extras.drc (not written by crust)");
@@ -258,18 +255,52 @@ Mesh read_tileset(const std::filesystem::path& path) {
     io::PointSink sink;
     std::vector<Triangle> faces;
     io::read_draco(drc.string(), std::string_view(static_cast<const char*>(data.data()), data.size()), sink, &faces);
+    const std::vector<Vec3> positions = sink.take();
+    for (const Triangle& t : faces)
+      if (t[0] >= positions.size() || t[1] >= positions.size() || t[2] >= positions.size())
+        throw input_error(drc.string(), "a triangle refers to a missing vertex");
+    visit(positions, faces);
+  }
+}
+
+std::uint64_t tileset_faces(const std::filesystem::path& path) {
+  const json doc = parse_tileset(tileset_file(path));
+  std::uint64_t faces = 0;
+  if (doc.contains("root") && doc["root"].contains("children"))
+    for (const json& child : doc["root"]["children"])
+      faces += child.value("extras", json::object()).value("faces", std::uint64_t{0});
+  return faces;
+}
+
+Bounds tileset_bounds(const std::filesystem::path& path) {
+  const std::filesystem::path file = tileset_file(path);
+  const json doc = parse_tileset(file);
+  Bounds b;
+  try {
+    const json& box = doc.at("root").at("boundingVolume").at("box");
+    const auto at = [&](std::size_t i) { return box.at(i).get<double>(); };
+    const Vec3 centre{at(0), at(1), at(2)}, half{at(3), at(7), at(11)};
+    b.extend(centre - half);
+    b.extend(centre + half);
+  } catch (const json::exception& e) {
+    throw input_error(file.string(), std::string("no root bounding box: ") + e.what());
+  }
+  return b;
+}
+
+Mesh read_tileset(const std::filesystem::path& path) {
+  io::PositionWelder welder;  // shared vertices once: a position seen in an earlier tile is that vertex again
+  std::vector<Vec3> positions;
+  Mesh mesh;
+  for_each_tile(path, [&](const std::vector<Vec3>& tile, const std::vector<Triangle>& faces) {
     std::vector<PointId> local;
-    for (const Vec3& p : sink.take()) {
+    for (const Vec3& p : tile) {
       const auto [vertex, fresh] = welder.add(p);
       if (fresh) positions.push_back(p);
       local.push_back(vertex);
     }
-    for (const Triangle& t : faces) {
-      if (t[0] >= local.size() || t[1] >= local.size() || t[2] >= local.size())
-        throw input_error(drc.string(), "a triangle refers to a missing vertex");
-      mesh.triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
-    }
-  }
+    for (const Triangle& t : faces) mesh.triangles.push_back({local[t[0]], local[t[1]], local[t[2]]});
+  });
   Bounds b;
   for (const Vec3& p : positions) b.extend(p);
   mesh.origin = b.empty() ? Vec3{} : b.centre();

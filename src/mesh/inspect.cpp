@@ -16,6 +16,7 @@
 #include <numeric>
 #include <span>
 
+#include "mesh/component_summary.hpp"
 #include "mesh/input_coverage.hpp"
 #include "mesh/surface_distance.hpp"
 #include "mesh/half_edges.hpp"
@@ -174,14 +175,7 @@ void find_orientation_conflicts(const Mesh& mesh, const std::vector<HalfEdge>& h
 }
 
 ComponentSummary summarize(const ComponentCounts& k) {
-  ComponentSummary s;
-  s.triangles = k.triangles;
-  s.closed = !k.boundary;
-  s.orientable = !k.conflict;
-  s.euler = static_cast<std::int64_t>(k.vertices) - static_cast<std::int64_t>(k.edges) +
-            static_cast<std::int64_t>(k.triangles);
-  if (s.closed && s.orientable && !k.nonmanifold) s.genus = static_cast<int>((2 - s.euler) / 2);
-  return s;
+  return detail::component_summary(k.triangles, k.vertices, k.edges, k.boundary, k.nonmanifold, k.conflict);
 }
 
 std::vector<ComponentSummary> component_summaries(const Mesh& mesh, const std::vector<HalfEdge>& h) {

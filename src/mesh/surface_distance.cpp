@@ -180,6 +180,28 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, std::size_t n, std::uint64_t 
   return samples;
 }
 
+std::vector<Vec3> subsample_points(const std::vector<Vec3>& points, std::size_t n, std::uint64_t seed) {
+  return subsample(points, n, seed);
+}
+
+std::vector<double> distances_to_mesh(const Mesh& mesh, const std::vector<Vec3>& queries) {
+  Bounds b;
+  for (const Vec3& q : queries) b.extend(q);
+  const Vec3 frame = b.empty() ? Vec3{} : b.centre();
+  return MeshDistance(mesh, frame)(relative_to(queries, frame));
+}
+
+std::vector<double> distances_to_point_set(const std::vector<Vec3>& points, const std::vector<Vec3>& queries) {
+  Bounds b;
+  for (const Vec3& p : points) b.extend(p);
+  const Vec3 frame = b.empty() ? Vec3{} : b.centre();
+  return distances_to_points(relative_to(points, frame), relative_to(queries, frame));
+}
+
+DistanceSummary combine_distances(const std::vector<double>& to_ref, const std::vector<double>& to_recon, double diagonal) {
+  return combine(summarize(to_ref, diagonal), summarize(to_recon, diagonal), diagonal);
+}
+
 DistanceSummary surface_distances(const Mesh& recon, const Mesh* ref_mesh, const std::vector<Vec3>* ref_points,
                                   std::size_t samples, std::uint64_t seed) {
   Bounds bounds;

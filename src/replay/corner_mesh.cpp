@@ -222,4 +222,47 @@ CornerMesh build_corner_mesh(const Mesh& mesh) {
   return m;
 }
 
+void compact_corner_mesh(CornerMesh& m, std::initializer_list<std::vector<std::uint32_t>*> per_vertex,
+                         std::vector<std::uint32_t>& vertex_refs, std::vector<std::uint32_t>& triangle_refs) {
+  const std::size_t nv = m.vertices(), nt = m.triangles();
+  std::vector<std::uint32_t> new_t(nt, kNoVertex), new_v(nv, kNoVertex);
+  std::uint32_t live_t = 0, live_v = 0;
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    if (m.hole(t)) continue;
+    new_t[t] = live_t++;
+    for (std::uint32_t c = 3 * t; c < 3 * t + 3; ++c) new_v[m.vertex[c]] = 0;  // used
+  }
+  for (std::uint32_t v = 0; v < nv; ++v)
+    if (new_v[v] == 0) new_v[v] = live_v++;
+  CornerMesh out;
+  out.nodes = m.nodes;
+  out.position = {};
+  out.node.resize(live_v);
+  out.vertex_corner.assign(live_v, kNoCorner);
+  for (std::uint32_t v = 0; v < nv; ++v)
+    if (new_v[v] != kNoVertex) out.node[new_v[v]] = m.node[v];
+  for (std::vector<std::uint32_t>* a : per_vertex) {
+    std::vector<std::uint32_t> kept(live_v);
+    for (std::uint32_t v = 0; v < nv; ++v)
+      if (new_v[v] != kNoVertex) kept[new_v[v]] = (*a)[v];
+    *a = std::move(kept);
+  }
+  out.vertex.resize(3 * std::size_t{live_t});
+  out.opposite.resize(3 * std::size_t{live_t});
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    if (new_t[t] == kNoVertex) continue;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t c = 3 * new_t[t] + k, o = m.opposite[3 * t + k];
+      out.vertex[c] = new_v[m.vertex[3 * t + k]];
+      out.opposite[c] = o == kNoCorner ? kNoCorner : 3 * new_t[o / 3] + o % 3;
+      if (out.vertex_corner[out.vertex[c]] == kNoCorner) out.vertex_corner[out.vertex[c]] = c;
+    }
+  }
+  for (std::uint32_t& v : vertex_refs)
+    if (v != kNoVertex) v = new_v[v];
+  for (std::uint32_t& t : triangle_refs)
+    if (t != kNoVertex) t = new_t[t];
+  m = std::move(out);
+}
+
 }  // namespace crust::replay

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "crust/decimate/merge_graph.hpp"
@@ -83,6 +84,13 @@ std::vector<std::uint8_t> reorder_spatially(CornerMesh& m, std::size_t vertex_ca
 /// the finest level has about `cell_vertices` vertices per cell (at least 1 cell).
 std::vector<std::vector<std::uint32_t>> morton_cells(const std::vector<std::uint8_t>& cell_levels,
                                                      std::uint32_t cell_vertices, int levels);
+
+/// Drops the holes of `m` and the vertices no triangle uses, keeping the order of the rest:
+/// renumbers the vertices' per-vertex arrays `per_vertex` alongside, and the vertex and
+/// triangle numbers held in `vertex_refs` and `triangle_refs` (kNoVertex stays; a dropped
+/// one becomes kNoVertex). Every vertex's corner is one of its triangles' after it.
+void compact_corner_mesh(CornerMesh& m, std::initializer_list<std::vector<std::uint32_t>*> per_vertex,
+                         std::vector<std::uint32_t>& vertex_refs, std::vector<std::uint32_t>& triangle_refs);
 
 /// Builds the corner table of a consistently oriented mesh (node 0 for every vertex); edges with more than two
 /// triangles or with clashing orientation are left unlinked (treated as boundaries).

@@ -76,4 +76,21 @@ ReducedTable reduced_table(const Mesh& reduced, const DecimationResult& decimati
   return out;
 }
 
+std::vector<std::uint32_t> region_starts(const CornerMesh& m, std::uint64_t points, std::vector<std::uint32_t>& region_of) {
+  region_of.assign(m.vertices(), 0);
+  std::vector<std::uint32_t> starts{0};
+  std::uint64_t weight = 0;
+  for (std::uint32_t u = 0; u < m.vertices(); ++u) {
+    const std::uint64_t w = m.node[u] == kNoNode ? 0 : m.nodes[m.node[u].value].weight;
+    if (weight > 0 && weight + w > points) {
+      starts.push_back(u);
+      weight = 0;
+    }
+    weight += w;
+    region_of[u] = static_cast<std::uint32_t>(starts.size() - 1);
+  }
+  starts.push_back(static_cast<std::uint32_t>(m.vertices()));
+  return starts;
+}
+
 }  // namespace crust::replay

@@ -30,4 +30,9 @@ ReducedTable reduced_table(const Mesh& reduced, const DecimationResult& decimati
 std::uint64_t leaves_under(const std::vector<std::uint64_t>* left_out, const DecimationResult& decimation,
                            const io::MappedFile& node_map);
 
+/// The streamed replay's regions: runs of consecutive vertices of `m` (in Morton order) of at
+/// most `points` original points each (node weights). Returns each region's first vertex and,
+/// last, the vertex count; `region_of` gets each vertex's region.
+std::vector<std::uint32_t> region_starts(const CornerMesh& m, std::uint64_t points, std::vector<std::uint32_t>& region_of);
+
 }  // namespace crust::replay

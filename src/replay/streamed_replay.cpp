@@ -13,6 +13,7 @@
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
+#include "crust/util/morton.hpp"
 #include "replay/corner_mesh.hpp"
 #include "replay/replay_setup.hpp"
 #include "replay/split_geometry.hpp"
@@ -79,23 +80,7 @@ class StreamedReplay {
   std::size_t peak_bytes() const { return peak_bytes_; }
 
  private:
-  /// Regions: runs of consecutive reduced vertices (Morton order) of at most region_points
-  /// original points each.
-  void assign_regions() {
-    region_of_.assign(m0_.vertices(), 0);
-    region_start_ = {0};
-    std::uint64_t weight = 0;
-    for (std::uint32_t u = 0; u < m0_.vertices(); ++u) {
-      const std::uint64_t w = m0_.node[u] == kNoNode ? 0 : m0_.nodes[m0_.node[u].value].weight;
-      if (weight > 0 && weight + w > params_.region_points) {
-        region_start_.push_back(u);
-        weight = 0;
-      }
-      weight += w;
-      region_of_[u] = static_cast<std::uint32_t>(region_start_.size() - 1);
-    }
-    region_start_.push_back(static_cast<std::uint32_t>(m0_.vertices()));
-  }
+  void assign_regions() { region_start_ = replay::region_starts(m0_, params_.region_points, region_of_); }
 
   /// The reduced triangles around reduced vertex u.
   template <class F>
@@ -333,60 +318,14 @@ class StreamedReplay {
   Vec3 centre(std::uint32_t t) const {
     return (w_.pos(w_.vertex[3 * t]) + w_.pos(w_.vertex[3 * t + 1]) + w_.pos(w_.vertex[3 * t + 2])) / 3.0;
   }
-  /// A 63-bit Morton code of p within the reduced mesh's bounds.
-  std::uint64_t morton_of(const Vec3& p) const {
-    const Vec3 size = bounds_.max - bounds_.min;
-    const double extent = std::max({size.x, size.y, size.z, 1e-30});
-    const auto cell = [&](double x, double lo) {
-      return static_cast<std::uint64_t>(std::clamp((x - lo) / extent, 0.0, 1.0) * 2097151.0);
-    };
-    const std::uint64_t c[3] = {cell(p.x, bounds_.min.x), cell(p.y, bounds_.min.y), cell(p.z, bounds_.min.z)};
-    std::uint64_t code = 0;
-    for (int bit = 20; bit >= 0; --bit)
-      for (int k = 0; k < 3; ++k) code = code << 1 | ((c[k] >> bit) & 1);
-    return code;
+  std::uint64_t morton_of(const Vec3& p) const {  // clamped: a leaf can lie beyond the reduced mesh
+    return morton_code({std::clamp(p.x, bounds_.min.x, bounds_.max.x), std::clamp(p.y, bounds_.min.y, bounds_.max.y),
+                        std::clamp(p.z, bounds_.min.z, bounds_.max.z)},
+                       bounds_);
   }
 
   /// Drops the holes and the vertices no triangle in memory uses any more.
-  void compact() {
-    const std::size_t nv = w_.vertices(), nt = w_.triangles();
-    std::vector<std::uint32_t> new_t(nt, kNoVertex), new_v(nv, kNoVertex);
-    std::uint32_t live_t = 0, live_v = 0;
-    for (std::uint32_t t = 0; t < nt; ++t) {
-      if (w_.hole(t)) continue;
-      new_t[t] = live_t++;
-      for (std::uint32_t c = 3 * t; c < 3 * t + 3; ++c) new_v[w_.vertex[c]] = 0;  // used
-    }
-    for (std::uint32_t v = 0; v < nv; ++v)
-      if (new_v[v] == 0) new_v[v] = live_v++;
-    CornerMesh m;
-    m.nodes = w_.nodes;
-    m.node.resize(live_v);
-    m.vertex_corner.assign(live_v, kNoCorner);
-    std::vector<std::uint32_t> owner(live_v), frontier(live_v), out_id(live_v);
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      if (new_v[v] == kNoVertex) continue;
-      m.node[new_v[v]] = w_.node[v];
-      owner[new_v[v]] = owner_[v], frontier[new_v[v]] = frontier_[v], out_id[new_v[v]] = out_id_[v];
-    }
-    m.vertex.resize(3 * std::size_t{live_t});
-    m.opposite.resize(3 * std::size_t{live_t});
-    for (std::uint32_t t = 0; t < nt; ++t) {
-      if (new_t[t] == kNoVertex) continue;
-      for (std::uint32_t k = 0; k < 3; ++k) {
-        const std::uint32_t c = 3 * new_t[t] + k, o = w_.opposite[3 * t + k];
-        m.vertex[c] = new_v[w_.vertex[3 * t + k]];
-        m.opposite[c] = o == kNoCorner ? kNoCorner : 3 * new_t[o / 3] + o % 3;
-        if (m.vertex_corner[m.vertex[c]] == kNoCorner) m.vertex_corner[m.vertex[c]] = c;
-      }
-    }
-    for (std::uint32_t& v : w_of_v0_)
-      if (v != kNoVertex) v = new_v[v];
-    for (std::uint32_t& t : w_of_t0_)
-      if (t != kNoVertex) t = new_t[t];
-    w_ = std::move(m);
-    owner_ = std::move(owner), frontier_ = std::move(frontier), out_id_ = std::move(out_id);
-  }
+  void compact() { replay::compact_corner_mesh(w_, {&owner_, &frontier_, &out_id_}, w_of_v0_, w_of_t0_); }
 
   std::size_t bytes_in_memory() const {
     return w_.node.capacity() * 4 + w_.vertex_corner.capacity() * 4 + w_.vertex.capacity() * 4 +

@@ -15,6 +15,8 @@
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
 #include "crust/mesh/inspect.hpp"
+#include "crust/pipeline/inspect_file.hpp"
+#include "crust/util/memory.hpp"
 #include "crust/pipeline/html_report.hpp"
 #include "crust/pipeline/job.hpp"
 #include "crust/io/mesh_io.hpp"
@@ -80,54 +82,25 @@ int run_report(const std::string& path, const std::string& out) {
 }
 
 struct InspectArgs {
-  std::string mesh, reference, points;
-  bool json = false;
+  std::string mesh, reference, points, budget;
+  bool json = false, streamed = false;
   std::size_t samples = crust::InspectOptions{}.samples;
   unsigned seed = 0;
 };
 
-/// What --ref names: a mesh when the file is in a mesh format and has faces, else points.
-struct Reference {
-  crust::Mesh mesh;
-  std::vector<crust::Vec3> points;
-};
-
-bool is_mesh_file(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".ply" || ext == ".off" || ext == ".obj";
-}
-
-void load_reference(const std::string& path, Reference& ref, crust::InspectOptions& options) {
-  if (is_mesh_file(path)) ref.mesh = crust::read_mesh(path);
-  if (!ref.mesh.triangles.empty()) {
-    options.reference_mesh = &ref.mesh;
-    return;
-  }
-  ref.points = crust::read_points(path).positions;
-  options.reference_points = &ref.points;
-}
-
 int run_inspect(const InspectArgs& a) {
-  const crust::Mesh mesh = crust::read_mesh(a.mesh);
-  crust::InspectOptions options;
+  crust::InspectFileOptions options;
+  options.reference = a.reference;
+  options.points = a.points;
   options.samples = a.samples;
   options.seed = a.seed;
-  std::vector<crust::Vec3> input;
-  if (!a.points.empty()) {
-    input = crust::read_points(a.points).positions;
-    options.input_points = &input;
-    options.input_tolerance = crust::mesh_position_step(a.mesh);  // a .drc: vertices on its quantization grid
+  if (!a.budget.empty()) {
+    const std::optional<std::uint64_t> bytes = crust::parse_byte_size(a.budget);
+    if (!bytes) throw crust::Error(crust::Error::Kind::usage, "--memory-budget: not a size: " + a.budget);
+    options.memory_budget = *bytes;
   }
-  Reference reference;
-  if (!a.reference.empty()) load_reference(a.reference, reference, options);
-  crust::Inspection inspection;
-  try {
-    inspection = crust::inspect_mesh(mesh, options);
-  } catch (const crust::Error& e) {  // the measures know no file names: say which files
-    const std::string files = a.reference.empty() ? a.mesh : a.mesh + " (reference " + a.reference + ")";
-    throw crust::Error(e.kind(), files + ": " + e.what());
-  }
+  if (a.streamed) options.mode = crust::InspectFileOptions::Mode::streamed;
+  const crust::Inspection inspection = crust::inspect_file(a.mesh, options);
   std::cout << (a.json ? crust::inspection_json(inspection) : crust::inspection_text(inspection));
   return 0;
 }
@@ -202,13 +175,17 @@ int main(int argc, char** argv) {
 
   InspectArgs ins;
   auto* inspect = app.add_subcommand("inspect", "print the topology of a mesh and its distances to a reference");
-  inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj .drc)")->required();
+  inspect->add_option("MESH", ins.mesh, "mesh file (.ply .off .obj .drc) or tileset")->required();
   inspect->add_option("--ref", ins.reference, "reference surface: a mesh (.ply .off .obj with faces) or a point file");
   inspect->add_option("--points", ins.points, "the input points: report the fraction that are mesh vertices");
   inspect->add_flag("--json", ins.json, "print one JSON object instead of text");
   inspect->add_option("--samples", ins.samples, "samples per surface for the distances")
       ->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 32));
   inspect->add_option("--seed", ins.seed, "seed of the surface sampling")->capture_default_str();
+  inspect->add_option("--memory-budget", ins.budget,
+                      "memory to stay within (e.g. 2GiB; default: as grid.memory_budget's): a bigger binary PLY or "
+                      "tileset is inspected as a stream, with external sorts on disk");
+  inspect->add_flag("--streamed", ins.streamed, "inspect as a stream whatever the size (the figures are the same)");
 
   std::string report_path, report_out;
   auto* report_cmd = app.add_subcommand("report", "write the HTML report of an earlier run from its JSON");

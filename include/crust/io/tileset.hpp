@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <vector>
 
 #include "crust/io/output_params.hpp"
 #include "crust/io/staged_mesh.hpp"
@@ -39,6 +41,15 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
 /// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).
 /// Throws crust::Error (input) naming the file for a missing or malformed tileset or tile.
 Mesh read_tileset(const std::filesystem::path& path);
+
+/// Calls visit(positions, triangles) for each tile (absolute positions), in tileset.json's
+/// order. Throws crust::Error (input) naming the file for a missing or malformed one.
+using TileVisitor = std::function<void(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles)>;
+void for_each_tile(const std::filesystem::path& path, const TileVisitor& visit);
+/// The triangles tileset.json's tiles say they hold.
+std::uint64_t tileset_faces(const std::filesystem::path& path);
+/// The root bounding box of tileset.json.
+Bounds tileset_bounds(const std::filesystem::path& path);
 
 /// Whether `path` names a tileset (a tileset.json, or a directory holding one).
 bool is_tileset_path(const std::filesystem::path& path);
