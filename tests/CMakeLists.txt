@@ -84,6 +84,9 @@ if(TARGET viewer)
   add_test(NAME Browser.TilesetReport
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR} tileset)
   set_tests_properties(Browser.TilesetReport PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
+  add_test(NAME Browser.TilesetTileByTile
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_report.sh $<TARGET_FILE:crust> ${PROJECT_BINARY_DIR} stream)
+  set_tests_properties(Browser.TilesetTileByTile PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
   # the viewer's edge analysis (welding, boundary and non-manifold edges, hole loops) in Node
   add_test(NAME Viewer.MeshEdges COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/mesh_edges_test.mjs)
   set_tests_properties(Viewer.MeshEdges PROPERTIES LABELS unit TIMEOUT 120)

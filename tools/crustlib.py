@@ -71,13 +71,15 @@ def sample(mesh, out, n, seed, noise=None, outliers=None):
     return out
 
 
-def inspect(mesh, ref=None, points=None):
-    """`crust inspect MESH [--ref REF] [--points POINTS] --json` as a dict."""
+def inspect(mesh, ref=None, points=None, budget=None):
+    """`crust inspect MESH [--ref REF] [--points POINTS] [--memory-budget B] --json` as a dict."""
     cmd = [CRUST, "inspect", mesh, "--json"]
     if ref:
         cmd += ["--ref", ref]
     if points:
         cmd += ["--points", points]
+    if budget:
+        cmd += ["--memory-budget", budget]
     return json.loads(run(cmd, capture_output=True, text=True).stdout)
 
 

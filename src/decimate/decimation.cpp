@@ -139,10 +139,15 @@ struct LevelWriter {
   }
 };
 
+/// Cells of the levels' grids, in expected spacings of the level's points: 10 gives about 20
+/// points per cell on a surface (measured: 4 gave 3.4 points per cell, 2M cells for 6.9M
+/// points, and the cell directory then took 44 bytes per point: 3 GiB at 100M points), few
+/// enough for the nearest-neighbour queries, while the thesis's rule gives hundreds.
+constexpr double kLevelCellSpacings = 10;
+
 /// Builds the next level's grid from `level_file` in the other of two level directories
-/// (`level_dir` flips), with cells of 4 times `spacing` (the next level's expected spacing:
-/// about 20 points per cell on a surface, so that the nearest-neighbour queries look at few
-/// points; the thesis's rule gives hundreds per cell on a surface). The previous level's
+/// (`level_dir` flips), with cells of kLevelCellSpacings times `spacing` (the next level's
+/// expected spacing). The previous level's
 /// files go with it (`had_level`: `level` held a level of its own, not the first grid).
 void build_next_level(const fs::path& workdir, const fs::path& level_file, const GridParams& grid_params,
                       double spacing, bool had_level, std::optional<DiskGrid>& level, int& level_dir) {
@@ -153,7 +158,7 @@ void build_next_level(const fs::path& workdir, const fs::path& level_file, const
   fs::create_directories(dir, ec);
   if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
   GridParams level_params = grid_params;
-  level_params.cell_size = 4 * spacing;
+  level_params.cell_size = kLevelCellSpacings * spacing;
   const io::MappedFile level_points(level_file);
   DiskGrid next = DiskGrid::build(level_scan(level_points), dir, level_params);
   level.reset();  // the previous level's files go with it
@@ -214,6 +219,7 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
         *current, plan, [&](const GridBrick& b) { return decimate_brick(*current, b, node, origin0, first_level); },
         [&](std::span<BrickOutput> outputs) { writer.append(outputs); });
     next_id = writer.next_id;
+    release_free_memory();  // the bricks' outputs, freed in many arenas, before the level's grid
     const std::uint64_t written = writer.written, merged_pairs = writer.merged_pairs;
     const double nn_distance_sum = writer.nn_distance_sum;
     graph.end_iteration();

@@ -162,7 +162,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
       ++count[c];
     }
   });
-  spdlog::debug("grid: pass 2 (cell counts) done at {:.3f} s", since());
+  spdlog::debug("grid: pass 2 (cell counts) done at {:.3f} s, {} private", since(), format_byte_size(current_private_bytes()));
   const std::uint64_t budget = resolve_memory_budget(params.memory_budget);
   const std::size_t cells = table.size();
   check_cell_budget(workdir, cells, budget);
@@ -182,6 +182,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
   }
   by_rank = {};
   count = {};
+  spdlog::debug("grid: directory of {} cells done, {} private", cells, format_byte_size(current_private_bytes()));
 
   // Pass 3: records to their buckets (runs of cells), then each bucket sorted into cells.
   impl->point_file = workdir / "points.bin";
@@ -199,7 +200,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
                                           static_cast<float>(r.z), batch.input_index[i]});
         }
       });
-      spdlog::debug("grid: pass 3 records in {} buckets at {:.3f} s", scatter.bucket_count(), since());
+      spdlog::debug("grid: pass 3 records in {} buckets at {:.3f} s, {} private", scatter.bucket_count(), since(), format_byte_size(current_private_bytes()));
       scatter.finish([&](const GridRecord& r) { return rank[table.find(layout.code(r))]; });
       out.close();
     }

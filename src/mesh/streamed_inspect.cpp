@@ -73,10 +73,12 @@ std::array<std::int64_t, 3> position_key(const Vec3& p, double step) {
 }
 
 struct StreamedInspector::Impl {
-  Impl(const std::filesystem::path& scratch, std::size_t memory, const InspectOptions& o, std::uint64_t vertex_count)
+  Impl(const std::filesystem::path& scratch, std::size_t memory, const InspectOptions& o, std::uint64_t vertex_count,
+       std::uint64_t expected_triangles)
       : options(o), file_vertices(vertex_count), batch_faces(std::max<std::size_t>(65536, memory / 4 / 400)),
         edges(scratch, "edges", memory / 4), corners(scratch, "corners", memory / 4),
-        triples(scratch, "triples", memory / 8), keys(scratch, "keys", memory / 8), faces(0), rng(o.seed),
+        triples(scratch, "triples", memory / 8), keys(scratch, "keys", memory / 8),
+        faces(static_cast<std::size_t>(std::min<std::uint64_t>(expected_triangles, 0x7fffffff))), rng(o.seed),
         reservoir_size(std::max<std::size_t>(o.samples, 65536)) {
     if (o.reference_mesh || o.reference_points) prepare_reference();
   }
@@ -364,8 +366,8 @@ struct StreamedInspector::Impl {
 };
 
 StreamedInspector::StreamedInspector(const std::filesystem::path& scratch, std::size_t memory_bytes,
-                                     const InspectOptions& options, std::uint64_t vertices)
-    : impl_(std::make_unique<Impl>(scratch, memory_bytes, options, vertices)) {}
+                                     const InspectOptions& options, std::uint64_t vertices, std::uint64_t triangles)
+    : impl_(std::make_unique<Impl>(scratch, memory_bytes, options, vertices, triangles)) {}
 
 StreamedInspector::~StreamedInspector() = default;
 

@@ -21,6 +21,8 @@ namespace {
 /// half-edges, the union-finds over faces and corners (measured: 20 GiB for the 60M
 /// triangles of a 30M-point mesh, 350 per triangle).
 constexpr double kInMemoryBytesPerTriangle = 360;
+/// Bytes per triangle a streamed inspection keeps in memory (its union-find with parity).
+constexpr double kStreamedBytesPerTriangle = 5;
 
 struct Reference {
   Mesh mesh;
@@ -55,7 +57,10 @@ Inspection streamed(const std::filesystem::path& mesh, const InspectFileOptions&
                     std::uint64_t budget) {
   const MeshStreamInfo info = mesh_stream_info(mesh);
   const Scratch scratch;
-  StreamedInspector inspector(scratch.path, budget / 2, options, info.vertices);
+  // The union-find takes 5 bytes per triangle; the sorts and the distance batches share most of the rest.
+  const double rest = static_cast<double>(budget) - kStreamedBytesPerTriangle * static_cast<double>(info.triangles);
+  const auto sorts = static_cast<std::size_t>(std::max(64.0 * (1 << 20), 0.6 * rest));
+  StreamedInspector inspector(scratch.path, sorts, options, info.vertices, info.triangles);
   if (!o.points.empty()) inspector.match_inputs();
   stream_mesh_triangles(mesh, [&](const std::array<std::uint64_t, 3>& k, const std::array<Vec3, 3>& p) {
     inspector.add(k, p);

@@ -288,7 +288,8 @@ constexpr RunStep kRunSteps[] = {
     {"input_positions", [](const RunContext& r) { return !r.denoised; },
      [](RunContext& r) {
        StageTimer stage(r.report, StageId::input_positions);
-       stage.count("vertices", static_cast<double>(r.staged ? restore_staged_positions(*r.staged, r.stream, r.workdir)
+       const std::uint64_t window = resolve_memory_budget(r.config.grid.memory_budget) / 4;  // of the staged vertices
+       stage.count("vertices", static_cast<double>(r.staged ? restore_staged_positions(*r.staged, r.stream, r.workdir, window)
                                                             : restore_input_positions(r.mesh, r.stream)));
      }},
     {"translate_back", [](const RunContext& r) { return r.denoised && r.config.denoise.translate_back; },
@@ -358,6 +359,7 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   for (const RunStep& step : kRunSteps) {
     if (!step.applies(run)) continue;
     run_step(step, run);
+    release_free_memory();  // what the step freed, before the next one allocates
     workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
   }
   record_work_directory_peak(report, workdir_peak);

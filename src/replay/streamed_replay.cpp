@@ -2,6 +2,8 @@
 #include "crust/replay/streamed_replay.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,6 +11,8 @@
 #include <spdlog/spdlog.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/util/error.hpp"
@@ -53,16 +57,31 @@ class StreamedReplay {
     w_of_v0_.assign(m0_.vertices(), kNoVertex);
     w_of_t0_.assign(m0_.triangles(), kNoVertex);
     loaded_.assign(m0_.triangles(), 0);
+    double seconds[5] = {0, 0, 0, 0, 0};  // load, split, unfold, stream out, compact
+    auto t = std::chrono::steady_clock::now();
+    const auto lap = [&](int phase) {
+      const auto now = std::chrono::steady_clock::now();
+      seconds[phase] += std::chrono::duration<double>(now - t).count();
+      t = now;
+    };
     for (std::uint32_t r = 0; r < region_start_.size() - 1; ++r) {
       load(r);
+      lap(0);
       split_region(r);
+      lap(1);
       splitter_.unfold_all(&walls_);
+      lap(2);
       peak_vertices_ = std::max<std::uint64_t>(peak_vertices_, w_.vertices());
       peak_triangles_ = std::max<std::uint64_t>(peak_triangles_, w_.triangles());
       peak_bytes_ = std::max(peak_bytes_, bytes_in_memory());
       stream_out(r);
+      lap(3);
       compact();
+      lap(4);
     }
+    spdlog::debug("streamed replay: load {:.2f} s, splits {:.2f} s, unfolding {:.2f} s, stream out {:.2f} s, "
+                  "compaction {:.2f} s",
+                  seconds[0], seconds[1], seconds[2], seconds[3], seconds[4]);
   }
 
   replay::SplitStats split_stats() const {
@@ -263,17 +282,18 @@ class StreamedReplay {
   void stream_out(std::uint32_t r) {
     const std::size_t nv = w_.vertices(), nt = w_.triangles();
     std::vector<std::uint8_t> near(nv, 0);  // 1: unfinished, 2: a ring from one, ...
-    for (std::size_t v = 0; v < nv; ++v)
-      if (owner_[v] > r) near[v] = 1;
+    tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) { near[v] = owner_[v] > r ? 1 : 0; });
     for (std::uint8_t level = 1; level <= kKeptRings; ++level) {
       std::vector<std::uint8_t> next = near;
-      for (std::size_t t = 0; t < nt; ++t) {
-        if (w_.hole(static_cast<std::uint32_t>(t))) continue;
+      tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
+        if (w_.hole(static_cast<std::uint32_t>(t))) return;
         const std::uint32_t* tv = &w_.vertex[3 * t];
-        if (near[tv[0]] != level && near[tv[1]] != level && near[tv[2]] != level) continue;
-        for (int k = 0; k < 3; ++k)
-          if (next[tv[k]] == 0) next[tv[k]] = static_cast<std::uint8_t>(level + 1);
-      }
+        if (near[tv[0]] != level && near[tv[1]] != level && near[tv[2]] != level) return;
+        for (int k = 0; k < 3; ++k) {  // every writer writes the same value
+          std::atomic_ref<std::uint8_t> at(next[tv[k]]);
+          if (at.load(std::memory_order_relaxed) == 0) at.store(static_cast<std::uint8_t>(level + 1), std::memory_order_relaxed);
+        }
+      });
       near = std::move(next);
     }
     std::vector<std::uint32_t> finished;
@@ -283,16 +303,18 @@ class StreamedReplay {
       if (near[tv[0]] == 0 && near[tv[1]] == 0 && near[tv[2]] == 0) finished.push_back(t);
     }
     // In Morton order of their centres: consecutive triangles of the output are neighbours.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
-    order.reserve(finished.size());
-    for (const std::uint32_t t : finished) order.emplace_back(morton_of(centre(t)), t);
-    std::sort(order.begin(), order.end());
-    for (const auto& [code, t] : order) {
-      folds_ += replay::detail::folded(w_, t) ? 1 : 0;
-      StagedFace f{};
-      for (int k = 0; k < 3; ++k) f.v[k] = emit_vertex(w_.vertex[3 * t + k]);
-      out_.face(f);
-    }
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(finished.size());
+    tbb::parallel_for(std::size_t{0}, finished.size(),
+                      [&](std::size_t i) { order[i] = {morton_of(centre(finished[i])), finished[i]}; });
+    tbb::parallel_sort(order.begin(), order.end());
+    folds_ += tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, order.size()), std::uint64_t{0},
+        [&](const auto& range, std::uint64_t n) {
+          for (std::size_t i = range.begin(); i < range.end(); ++i) n += replay::detail::folded(w_, order[i].second) ? 1 : 0;
+          return n;
+        },
+        std::plus<>());
+    emit(order);
     for (const std::uint32_t t : finished) w_.vertex[3 * t] = kNoVertex;  // a hole now
     for (const std::uint32_t t : finished) {
       for (std::uint32_t c = 3 * t; c < 3 * t + 3; ++c) {
@@ -304,15 +326,33 @@ class StreamedReplay {
     }
   }
 
-  std::uint32_t emit_vertex(std::uint32_t v) {
-    if (out_id_[v] != kNoVertex) return out_id_[v];
-    if (out_.vertices() >= kNoVertex) throw resource_error("the streamed replay: too many vertices for 32-bit numbers");
-    out_id_[v] = static_cast<std::uint32_t>(out_.vertices());
-    const Vec3 p = grid_.origin() + w_.pos(v);
-    const std::uint64_t node = w_.node[v].value;
-    leaf_vertices_ += node < leaves_ ? 1 : 0;
-    out_.vertex({p.x, p.y, p.z, node < leaves_ ? grid_.record(node).index : kNoInputIndex});
-    return out_id_[v];
+  /// Writes the triangles (in this order) and, before, each vertex the first time one uses it.
+  void emit(const std::vector<std::pair<std::uint64_t, std::uint32_t>>& order) {
+    std::vector<std::uint32_t> fresh;
+    std::vector<StagedFace> faces(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = w_.vertex[3 * order[i].second + k];
+        if (out_id_[v] == kNoVertex) {
+          if (out_.vertices() + fresh.size() >= kNoVertex)
+            throw resource_error("the streamed replay: too many vertices for 32-bit numbers");
+          out_id_[v] = static_cast<std::uint32_t>(out_.vertices() + fresh.size());
+          fresh.push_back(v);
+        }
+        faces[i].v[k] = out_id_[v];
+      }
+    }
+    std::vector<StagedVertex> records(fresh.size());
+    tbb::parallel_for(std::size_t{0}, fresh.size(), [&](std::size_t i) {
+      const Vec3 p = grid_.origin() + w_.pos(fresh[i]);
+      const std::uint64_t node = w_.node[fresh[i]].value;
+      records[i] = {p.x, p.y, p.z, node < leaves_ ? grid_.record(node).index : kNoInputIndex};
+    });
+    for (const StagedVertex& v : records) {
+      leaf_vertices_ += v.input_index != kNoInputIndex ? 1 : 0;
+      out_.vertex(v);
+    }
+    for (const StagedFace& f : faces) out_.face(f);
   }
 
   Vec3 centre(std::uint32_t t) const {

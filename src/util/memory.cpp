@@ -1,6 +1,8 @@
 // Memory figures from /proc/self/status.
 #include "crust/util/memory.hpp"
 
+#include <malloc.h>
+
 #include <array>
 #include <cctype>
 #include <charconv>
@@ -36,6 +38,12 @@ std::uint64_t status_kib(const char* field) {
 std::uint64_t peak_rss_bytes() { return status_kib("VmHWM"); }
 std::uint64_t current_rss_bytes() { return status_kib("VmRSS"); }
 std::uint64_t current_private_bytes() { return status_kib("RssAnon"); }
+
+void release_free_memory() {
+#if defined(__GLIBC__)
+  ::malloc_trim(0);
+#endif
+}
 
 std::uint64_t physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);

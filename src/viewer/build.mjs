@@ -56,6 +56,21 @@ await esbuild.build({
   plugins: [dracoDecoderFiles],
   logLevel: 'warning',
 });
+// The tileset check of tests/browser/tileset_test.mjs (a page of its own, not inlined).
+await esbuild.build({
+  entryPoints: [path.join(src, 'tileset_check.js')],
+  outfile: path.join(outDir, 'crust-tileset-check.js'),
+  bundle: true,
+  format: 'iife',
+  platform: 'browser',
+  target: 'es2022',
+  minify: true,
+  legalComments: 'eof',
+  nodePaths: [nodeModules],
+  define: { 'import.meta.url': JSON.stringify('crust-embedded://bundle/three/') },
+  plugins: [dracoDecoderFiles],
+  logLevel: 'warning',
+});
 // crust writes the bundle verbatim into a <script> element, which these would end early.
 const text = await readFile(outfile, 'utf8');
 for (const bad of ['</script', '<!--']) {

@@ -28,10 +28,11 @@ namespace crust {
 class StreamedInspector {
  public:
   /// `scratch`: a directory for the sort runs; `memory_bytes`: what the sorts and the batches
-  /// may hold; `vertices`: the vertex count of the file (0: those referenced, as a tileset's).
+  /// may hold; `vertices`: the vertex count of the file (0: those referenced, as a tileset's);
+  /// `triangles`: how many are expected (the union-find is sized for them at once).
   /// options.input_points is not used (see add_input_point).
   StreamedInspector(const std::filesystem::path& scratch, std::size_t memory_bytes, const InspectOptions& options,
-                    std::uint64_t vertices = 0);
+                    std::uint64_t vertices = 0, std::uint64_t triangles = 0);
   ~StreamedInspector();
   StreamedInspector(const StreamedInspector&) = delete;
   StreamedInspector& operator=(const StreamedInspector&) = delete;

@@ -34,8 +34,8 @@ namespace crust {
 struct StreamedReplayParams {
   std::uint64_t region_points = 4000000;  // original points per region (node weights) at most
   int margin_rings = 2;                    // rings of reduced triangles loaded around a region
-  std::size_t cell_splits = 4096;           // an iteration's splits per parallel cell
-  std::size_t parallel_min_splits = 16384;  // iterations with fewer splits in a region run sequentially
+  std::size_t cell_splits = 16384;          // an iteration's splits per parallel cell
+  std::size_t parallel_min_splits = 32768;  // iterations with fewer splits in a region run sequentially
 };
 
 struct StreamedReplayStats {

@@ -38,6 +38,7 @@ class ExternalSorter {
   }
 
   void add(const T& record) {
+    if (buffer_.capacity() < capacity_ && buffer_.size() == buffer_.capacity()) buffer_.reserve(capacity_);  // no growth by doubling
     if (buffer_.size() >= capacity_) spill();
     buffer_.push_back(record);
     sorted_ = false;

@@ -18,6 +18,11 @@ std::uint64_t peak_rss_bytes();       // VmHWM
 std::uint64_t current_rss_bytes();    // VmRSS
 std::uint64_t current_private_bytes();  // RssAnon
 
+/// Hands the heap's free memory back to the system (glibc's malloc_trim): memory freed by a
+/// stage's many medium-sized blocks stays in malloc's arenas, counted as private memory,
+/// until then (measured: 10M points, 620 MiB after the decimation, 120 MiB after the trim).
+void release_free_memory();
+
 std::uint64_t physical_memory_bytes();  // total RAM (sysconf)
 
 /// The memory budget in bytes: `configured`, or half of the physical memory when 0.
