@@ -159,6 +159,11 @@ struct RunStep {
   Resumable resumable{};
 };
 
+/// What the grids hold in memory through the in-memory stages: their cell directories.
+std::uint64_t held_by_grids(const RunContext& r) {
+  return (r.input_grid ? r.input_grid->directory_bytes() : 0) + (r.preprocessed ? r.preprocessed->directory_bytes() : 0);
+}
+
 /// A grid's files, relative to the work directory.
 std::vector<std::string> grid_files(const RunContext& r, const DiskGrid& grid) {
   const std::filesystem::path dir = std::filesystem::relative(grid.point_file().parent_path(), r.workdir);
@@ -197,7 +202,7 @@ void run_preprocess_passes(RunContext& r) {
 }
 
 bool decimating(const RunContext& r) {
-  return r.config.decimate.enabled && r.grid().size() > decimation_target(r.config);
+  return r.config.decimate.enabled && r.grid().size() > decimation_target(r.config, held_by_grids(r));
 }
 
 /// The run, in the order of the stage list.
@@ -218,11 +223,12 @@ constexpr RunStep kRunSteps[] = {
     {"outliers analyse denoise", [](const RunContext&) { return true; }, run_preprocess_passes},
     {"decimate", decimating,
      [](RunContext& r) {
-       const std::uint64_t target = decimation_target(r.config);
+       const std::uint64_t target = decimation_target(r.config, held_by_grids(r));
        if (r.config.decimate.target_points == 0) {
          spdlog::info("decimating to {} points: what grid.memory_budget = {} allows at {:.0f} bytes per point for the "
-                      "Delaunay and CRUST stages",
-                      target, format_byte_size(resolve_memory_budget(r.config.grid.memory_budget)), kCoreBytesPerPoint);
+                      "Delaunay and CRUST stages, beside the grids' {} of cell directories",
+                      target, format_byte_size(resolve_memory_budget(r.config.grid.memory_budget)), kCoreBytesPerPoint,
+                      format_byte_size(held_by_grids(r)));
        }
        StageTimer stage(r.report, StageId::decimate);
        r.decimation.emplace(decimate(r.grid(), r.workdir, target, r.config.decimate, r.config.grid,

@@ -105,10 +105,12 @@ void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report
 
 /// How many points the in-memory stages may take: decimate.target_points, or what the memory
 /// budget allows at the measured bytes per point.
-std::uint64_t decimation_target(const Config& config) {
+std::uint64_t decimation_target(const Config& config, std::uint64_t held_bytes) {
   if (config.decimate.target_points > 0) return config.decimate.target_points;
-  return static_cast<std::uint64_t>(static_cast<double>(resolve_memory_budget(config.grid.memory_budget)) /
-                                    kCoreBytesPerPoint);
+  const auto budget = static_cast<double>(resolve_memory_budget(config.grid.memory_budget));
+  // What stays held through the in-memory stages comes off first, but never more than half.
+  const double left = std::max(budget / 2, budget - static_cast<double>(held_bytes));
+  return static_cast<std::uint64_t>(left / kCoreBytesPerPoint);
 }
 
 namespace {

@@ -47,8 +47,9 @@ PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Con
 void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report& report);
 
 /// How many points the in-memory stages may take: decimate.target_points, or what the memory
-/// budget allows at kCoreBytesPerPoint.
-std::uint64_t decimation_target(const Config& config);
+/// budget allows at kCoreBytesPerPoint after `held_bytes` that stay held through them (the
+/// grids' cell directories: 359 MiB at 100M points; deterministic, unlike a measurement).
+std::uint64_t decimation_target(const Config& config, std::uint64_t held_bytes = 0);
 
 /// Stage translate_back (7.2.2): every vertex back to its raw input point where no fold follows.
 void translate_back(Mesh& mesh, PointStream& stream, Report& report);

@@ -1,6 +1,7 @@
 #include "replay/corner_mesh.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <bit>
 #include <numeric>
@@ -220,6 +221,22 @@ CornerMesh build_corner_mesh(const Mesh& mesh) {
     m.vertex_corner[v] = c;
   }
   return m;
+}
+
+void mark_rings(const CornerMesh& m, std::vector<std::uint8_t>& level, int rings) {
+  for (int ring = 1; ring <= rings; ++ring) {
+    std::vector<std::uint8_t> next = level;
+    tbb::parallel_for(std::size_t{0}, m.triangles(), [&](std::size_t t) {
+      if (m.hole(static_cast<std::uint32_t>(t))) return;
+      const std::uint32_t* tv = &m.vertex[3 * t];
+      if (level[tv[0]] != ring && level[tv[1]] != ring && level[tv[2]] != ring) return;
+      for (int k = 0; k < 3; ++k) {  // every writer writes the same value
+        std::atomic_ref<std::uint8_t> at(next[tv[k]]);
+        if (at.load(std::memory_order_relaxed) == 0) at.store(static_cast<std::uint8_t>(ring + 1), std::memory_order_relaxed);
+      }
+    });
+    level = std::move(next);
+  }
 }
 
 void compact_corner_mesh(CornerMesh& m, std::initializer_list<std::vector<std::uint32_t>*> per_vertex,

@@ -85,6 +85,10 @@ std::vector<std::uint8_t> reorder_spatially(CornerMesh& m, std::size_t vertex_ca
 std::vector<std::vector<std::uint32_t>> morton_cells(const std::vector<std::uint8_t>& cell_levels,
                                                      std::uint32_t cell_vertices, int levels);
 
+/// Rings around marked vertices: `level` is 1 at the seeds and 0 elsewhere; afterwards a
+/// vertex k rings from the nearest seed (k <= rings) has k + 1 (in parallel).
+void mark_rings(const CornerMesh& m, std::vector<std::uint8_t>& level, int rings);
+
 /// Drops the holes of `m` and the vertices no triangle uses, keeping the order of the rest:
 /// renumbers the vertices' per-vertex arrays `per_vertex` alongside, and the vertex and
 /// triangle numbers held in `vertex_refs` and `triangle_refs` (kNoVertex stays; a dropped

@@ -2,8 +2,6 @@
 #include "crust/replay/streamed_replay.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,31 +55,16 @@ class StreamedReplay {
     w_of_v0_.assign(m0_.vertices(), kNoVertex);
     w_of_t0_.assign(m0_.triangles(), kNoVertex);
     loaded_.assign(m0_.triangles(), 0);
-    double seconds[5] = {0, 0, 0, 0, 0};  // load, split, unfold, stream out, compact
-    auto t = std::chrono::steady_clock::now();
-    const auto lap = [&](int phase) {
-      const auto now = std::chrono::steady_clock::now();
-      seconds[phase] += std::chrono::duration<double>(now - t).count();
-      t = now;
-    };
     for (std::uint32_t r = 0; r < region_start_.size() - 1; ++r) {
       load(r);
-      lap(0);
       split_region(r);
-      lap(1);
       splitter_.unfold_all(&walls_);
-      lap(2);
       peak_vertices_ = std::max<std::uint64_t>(peak_vertices_, w_.vertices());
       peak_triangles_ = std::max<std::uint64_t>(peak_triangles_, w_.triangles());
       peak_bytes_ = std::max(peak_bytes_, bytes_in_memory());
       stream_out(r);
-      lap(3);
       compact();
-      lap(4);
     }
-    spdlog::debug("streamed replay: load {:.2f} s, splits {:.2f} s, unfolding {:.2f} s, stream out {:.2f} s, "
-                  "compaction {:.2f} s",
-                  seconds[0], seconds[1], seconds[2], seconds[3], seconds[4]);
   }
 
   replay::SplitStats split_stats() const {
@@ -283,19 +266,7 @@ class StreamedReplay {
     const std::size_t nv = w_.vertices(), nt = w_.triangles();
     std::vector<std::uint8_t> near(nv, 0);  // 1: unfinished, 2: a ring from one, ...
     tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t v) { near[v] = owner_[v] > r ? 1 : 0; });
-    for (std::uint8_t level = 1; level <= kKeptRings; ++level) {
-      std::vector<std::uint8_t> next = near;
-      tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
-        if (w_.hole(static_cast<std::uint32_t>(t))) return;
-        const std::uint32_t* tv = &w_.vertex[3 * t];
-        if (near[tv[0]] != level && near[tv[1]] != level && near[tv[2]] != level) return;
-        for (int k = 0; k < 3; ++k) {  // every writer writes the same value
-          std::atomic_ref<std::uint8_t> at(next[tv[k]]);
-          if (at.load(std::memory_order_relaxed) == 0) at.store(static_cast<std::uint8_t>(level + 1), std::memory_order_relaxed);
-        }
-      });
-      near = std::move(next);
-    }
+    replay::mark_rings(w_, near, kKeptRings);
     std::vector<std::uint32_t> finished;
     for (std::uint32_t t = 0; t < nt; ++t) {
       if (w_.hole(t)) continue;

@@ -43,8 +43,8 @@ async function checkTileset(url) {
   tiles.errorTarget = 0;
   tiles.displayActiveTiles = false;
   tiles.lruCache.minSize = 0;
-  tiles.lruCache.maxSize = 6;
-  const camera = new PerspectiveCamera(0.5, 1, 1e-6, 1e12);
+  tiles.lruCache.maxSize = 32;  // the tiles whose boxes the thin view crosses: none refused
+  const camera = new PerspectiveCamera(1, 1, 1, 2);
   tiles.setCamera(camera);
   tiles.setResolution(camera, 64, 64);
   const loaded = new Map();  // content uri -> triangles
@@ -54,8 +54,11 @@ async function checkTileset(url) {
   for (const child of children) {
     const uri = child.content?.uri;
     const { centre, radius } = tileSphere(child);
-    // The tiles are z-up; the renderer's group turns nothing here: look down at the tile's centre.
-    camera.position.copy(centre).add(new Vector3(0, 0, Math.max(radius, 1e-3) * 0.5));
+    const r = Math.max(radius, 1e-9);
+    camera.position.copy(centre).add(new Vector3(0, 0, 0.01 * r));  // a thin cone down from the centre
+    camera.near = 1e-4 * r;  // a depth range the frustum's planes survive in float
+    camera.far = 10 * r;
+    camera.updateProjectionMatrix();
     camera.lookAt(centre);
     camera.updateMatrixWorld(true);
     const until = performance.now() + TILE_TIMEOUT_MS;

@@ -38,7 +38,7 @@ if (!existsSync(CHROMIUM)) {
   process.exit(77);
 }
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const viewer = process.env.CRUST_VIEWER_DIR ?? path.join(repo, 'build', 'viewer');
+const viewer = path.resolve(process.env.CRUST_VIEWER_DIR ?? path.join(repo, 'build', 'viewer'));
 const bundle = path.join(viewer, 'crust-tileset-check.js');
 if (!existsSync(bundle)) fail(`${bundle} does not exist: build the viewer target`);
 const require = createRequire(path.join(viewer, 'node_modules', 'crust-tileset-test.js'));
@@ -47,7 +47,12 @@ const { chromium } = require('playwright-core');
 const page_html = '<!doctype html><meta charset="utf-8"><title>crust tileset check</title><script src="/check.js"></script>';
 const server = createServer((request, response) => {
   const url = decodeURIComponent(new URL(request.url, 'http://x').pathname);
+  if (process.env.CRUST_TEST_VERBOSE) console.log(`GET ${url}`);
   if (url === '/') return response.end(page_html);
+  if (url === '/favicon.ico') {
+    response.statusCode = 204;
+    return response.end();
+  }
   const file = url === '/check.js' ? bundle : url.startsWith('/tileset/') ? path.join(dir, url.slice('/tileset/'.length)) : null;
   if (!file || !path.resolve(file).startsWith(url === '/check.js' ? viewer : dir) || !existsSync(file) || !statSync(file).isFile()) {
     response.statusCode = 404;
@@ -66,6 +71,8 @@ try {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('crash', () => errors.push('the page crashed'));
+  if (process.env.CRUST_TEST_VERBOSE) page.on('console', (m) => console.log(`console.${m.type()}: ${m.text()}`));
   await page.goto(`http://127.0.0.1:${port}/`);
   const result = await page.evaluate(() => window.crustTilesetCheck('/tileset/tileset.json'));
   console.log(`tileset ${dir}: ${result.loadedTiles} of ${result.expectedTiles} tiles, ${result.triangles} of ` +
