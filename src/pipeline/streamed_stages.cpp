@@ -73,7 +73,7 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Co
   } else if (ext == ".drc" && (config.output.tiles || kDracoBytesPerFace * faces > static_cast<double>(budget))) {
     const std::filesystem::path dir = file.parent_path() / file.stem();
     output.become_directory(dir);
-    const TilesetStats tiles = write_staged_tileset(output.temp_path(), staged, config.output);
+    const TilesetStats tiles = write_staged_tileset(output.temp_path(), staged, config.output, budget / 4);
     spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles ({}): {}/tileset.json, position step {}",
                  file.string(), tiles.tiles,
                  config.output.tiles ? "output.tiles = true"

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "crust/io/point_io.hpp"
 #include "crust/io/point_stream.hpp"
 #include "crust/io/staged_mesh.hpp"
+#include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/replay/replay.hpp"
@@ -261,6 +263,22 @@ TEST(StreamedReplay, TheFileJobStreamsAPlyAndATilesetThroughEveryInputPoint) {
   const Mesh tiles = read_mesh(dir / "s");
   EXPECT_EQ(tiles.vertices.size(), points.size());
   test::expect_closed_oriented_manifold(analyze_topology(tiles), 2);
+}
+
+TEST(StreamedReplay, AStagedTilesetRaisesItsBitsUntilNoTwoVerticesShareAGridPoint) {
+  test::TempDir dir("streamed_bits");
+  StagedMeshWriter writer(dir / "v.bin", dir / "f.bin");
+  // A unit square and a fifth vertex 1e-6 from a corner: 14 bits (a step of 2^-14) would join them.
+  for (const Vec3& p : std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1e-6, 0, 1e-6}})
+    writer.vertex({p.x, p.y, p.z, kNoInputIndex});
+  for (const StagedFace& f : std::vector<StagedFace>{{{0, 1, 2}}, {{0, 2, 3}}, {{4, 1, 0}}}) writer.face(f);
+  const StagedMesh staged = writer.finish();
+  OutputParams params;
+  params.draco_position_bits = 14;
+  const TilesetStats stats = write_staged_tileset(dir / "tiles", staged, params);
+  EXPECT_LT(stats.position_step, std::ldexp(1.0, -15)) << "raised from the 2^-14 of 14 bits";
+  EXPECT_EQ(read_tileset(dir / "tiles").vertices.size(), 5u);
+  EXPECT_EQ(test::dir_entries(dir / "tiles"), (std::vector<std::string>{"tiles", "tileset.json"})) << "no sort run left";
 }
 
 }  // namespace

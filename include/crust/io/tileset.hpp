@@ -33,9 +33,11 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
 
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
-/// in the replay's order), on the grid of draco_position_bits over its bounds (no collision
-/// check: that needs the whole mesh), encoded in parallel.
-TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params);
+/// in the replay's order), encoded in parallel, on the grid of draco_position_bits over its
+/// bounds, raised (up to 23) until no two vertices share a grid point (an external sort of
+/// the grid points per candidate, within `memory` bytes, its runs in `dir`).
+TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
+                                  std::size_t memory = std::size_t{256} << 20);
 
 /// Reads a tileset written by write_tileset (the path of its tileset.json or its directory):
 /// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).
