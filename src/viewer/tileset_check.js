@@ -66,6 +66,9 @@ async function checkTileset(url) {
       if (failure) throw failure;
       if (performance.now() > until) throw new Error(`${uri}: not loaded within ${TILE_TIMEOUT_MS / 1000} s`);
       tiles.update();
+      // Tiles whose boxes cross the view are all in use: a cache smaller than them refuses the
+      // rest silently, so it grows to what is in view (their boxes overlap: consecutive runs).
+      tiles.lruCache.maxSize = Math.max(32, tiles.stats.inFrustum + 4);
       await sleep(10);
     }
   }
