@@ -53,9 +53,8 @@ struct Scratch {
   std::filesystem::path path;
 };
 
-Inspection streamed(const std::filesystem::path& mesh, const InspectFileOptions& o, InspectOptions& options,
-                    std::uint64_t budget) {
-  const MeshStreamInfo info = mesh_stream_info(mesh);
+Inspection streamed(const std::filesystem::path& mesh, const MeshStreamInfo& info, const InspectFileOptions& o,
+                    InspectOptions& options, std::uint64_t budget) {
   const Scratch scratch;
   // The union-find takes 5 bytes per triangle; the sorts and the distance batches share most of the rest.
   const double rest = static_cast<double>(budget) - kStreamedBytesPerTriangle * static_cast<double>(info.triangles);
@@ -93,7 +92,7 @@ Inspection inspect_file(const std::filesystem::path& mesh, const InspectFileOpti
       spdlog::info("{}: inspected as a stream ({} triangles; in memory it would need about {}, the budget is {})",
                    mesh.string(), info.triangles, format_byte_size(static_cast<std::uint64_t>(needed)),
                    format_byte_size(budget));
-      return streamed(mesh, o, options, budget);
+      return streamed(mesh, info, o, options, budget);
     }
     const Mesh m = read_mesh(mesh);
     std::vector<Vec3> input;

@@ -39,9 +39,8 @@ const dracoDecoderFiles = {
 
 const outfile = path.join(outDir, 'crust-report.js');
 const started = performance.now();
-await esbuild.build({
-  entryPoints: [path.join(src, 'main.js')],
-  outfile,
+// Both bundles: one classic script each, the Draco decoder inside.
+const classicScript = {
   bundle: true,
   format: 'iife',
   platform: 'browser',
@@ -55,21 +54,13 @@ await esbuild.build({
   define: { 'import.meta.url': JSON.stringify('crust-embedded://bundle/three/') },
   plugins: [dracoDecoderFiles],
   logLevel: 'warning',
-});
+};
+await esbuild.build({ ...classicScript, entryPoints: [path.join(src, 'main.js')], outfile });
 // The tileset check of tests/browser/tileset_test.mjs (a page of its own, not inlined).
 await esbuild.build({
+  ...classicScript,
   entryPoints: [path.join(src, 'tileset_check.js')],
   outfile: path.join(outDir, 'crust-tileset-check.js'),
-  bundle: true,
-  format: 'iife',
-  platform: 'browser',
-  target: 'es2022',
-  minify: true,
-  legalComments: 'eof',
-  nodePaths: [nodeModules],
-  define: { 'import.meta.url': JSON.stringify('crust-embedded://bundle/three/') },
-  plugins: [dracoDecoderFiles],
-  logLevel: 'warning',
 });
 // crust writes the bundle verbatim into a <script> element, which these would end early.
 const text = await readFile(outfile, 'utf8');
