@@ -1,6 +1,7 @@
-// Internal: occupied cells while the grid is built: Morton code -> dense cell number, an
-// open-addressing hash table (linear probing), several times faster than a node-based map
-// for the per-point lookups of the build's passes.
+// Internal: occupied cells while the grid is built: Morton code -> dense cell number and the
+// points counted in it, an open-addressing hash table (linear probing) whose slot holds the
+// code, the number and the count together (one cache line for a lookup, which prefetch()
+// can start ahead: the build's per-point lookups are cache misses in random input order).
 #pragma once
 
 #include <bit>
@@ -16,54 +17,69 @@ class CellTable {
 
   CellTable() { rehash(1024); }
 
-  /// The number of `code`'s cell, numbering new cells 0, 1, 2, ... in order of appearance.
+  /// The number of `code`'s cell, numbering new cells 0, 1, 2, ... in order of appearance;
+  /// counts one more point in it.
   std::uint32_t insert(std::uint64_t code) {
     std::size_t i = slot_of(code);
     for (;; i = (i + 1) & mask_) {
-      if (keys_[i] == code && ids_[i] != kMissing) return ids_[i];
-      if (ids_[i] == kMissing) break;
+      Slot& s = slots_[i];
+      if (s.id == kMissing) break;
+      if (s.key == code) {
+        ++s.count;
+        return s.id;
+      }
     }
-    if ((codes_.size() + 1) * 2 > keys_.size()) {
-      rehash(keys_.size() * 2);
+    if ((codes_.size() + 1) * 2 > slots_.size()) {
+      rehash(slots_.size() * 2);
       return insert(code);
     }
-    keys_[i] = code;
-    ids_[i] = static_cast<std::uint32_t>(codes_.size());
+    slots_[i] = {code, static_cast<std::uint32_t>(codes_.size()), 1};
     codes_.push_back(code);
-    return ids_[i];
+    return slots_[i].id;
   }
   std::uint32_t find(std::uint64_t code) const {
     for (std::size_t i = slot_of(code);; i = (i + 1) & mask_) {
-      if (ids_[i] == kMissing) return kMissing;
-      if (keys_[i] == code) return ids_[i];
+      if (slots_[i].id == kMissing) return kMissing;
+      if (slots_[i].key == code) return slots_[i].id;
     }
   }
+  /// Starts loading `code`'s slot into the cache.
+  void prefetch(std::uint64_t code) const { __builtin_prefetch(&slots_[slot_of(code)]); }
   std::size_t size() const { return codes_.size(); }
   /// Codes by cell number.
   const std::vector<std::uint64_t>& codes() const { return codes_; }
-  std::uint64_t memory_bytes() const {
-    return keys_.size() * (sizeof(std::uint64_t) + sizeof(std::uint32_t)) + codes_.capacity() * 8;
+  /// Points counted by cell number.
+  std::vector<std::uint64_t> counts() const {
+    std::vector<std::uint64_t> c(codes_.size(), 0);
+    for (const Slot& s : slots_)
+      if (s.id != kMissing) c[s.id] = s.count;
+    return c;
   }
+  std::uint64_t memory_bytes() const { return slots_.size() * sizeof(Slot) + codes_.capacity() * 8; }
 
  private:
+  struct Slot {
+    std::uint64_t key = 0;
+    std::uint32_t id = kMissing;
+    std::uint32_t count = 0;
+  };
   std::size_t slot_of(std::uint64_t code) const {
     return static_cast<std::size_t>((code * 0x9E3779B97F4A7C15ULL) >> shift_);
   }
   void rehash(std::size_t capacity) {
-    keys_.assign(capacity, 0);
-    ids_.assign(capacity, kMissing);
+    std::vector<Slot> old(capacity);
+    old.swap(slots_);
     mask_ = capacity - 1;
     shift_ = 64 - std::countr_zero(capacity);
-    for (std::uint32_t id = 0; id < codes_.size(); ++id) {
-      std::size_t i = slot_of(codes_[id]);
-      while (ids_[i] != kMissing) i = (i + 1) & mask_;
-      keys_[i] = codes_[id];
-      ids_[i] = id;
+    for (const Slot& s : old) {
+      if (s.id == kMissing) continue;
+      std::size_t i = slot_of(s.key);
+      while (slots_[i].id != kMissing) i = (i + 1) & mask_;
+      slots_[i] = s;
     }
   }
 
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> ids_;
+  std::vector<Slot> slots_;
   std::vector<std::uint64_t> codes_;
   std::size_t mask_ = 0;
   int shift_ = 64;

@@ -9,12 +9,14 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
 #include "grid/bucket_scatter.hpp"
-#include "grid/cell_table.hpp"
+#include "grid/cell_choice.hpp"
 #include "grid/grid_layout.hpp"
 #include "io/positioned_file.hpp"
 #include "io/text_scan.hpp"
@@ -39,51 +41,6 @@ SourceSummary summarize(const DiskGrid::Scan& scan) {
   });
   if (s.count == 0) s.bounds = Bounds{{0, 0, 0}, {0, 0, 0}};
   return s;
-}
-
-/// Private bytes per occupied cell while building: the count map (node, bucket) and the
-/// sorted code list, plus the directory's two trees.
-constexpr std::uint64_t kBuildBytesPerCell = 96;
-/// The cells of an occupancy target take at most this share of the memory budget (the
-/// target grows for inputs whose cells would take more: 52 points per cell for 100M points
-/// in 2 GiB).
-constexpr double kCellBudgetShare = 1.0 / 8;
-
-double choose_cell_size(const DiskGrid::Scan& scan, const SourceSummary& s, const Vec3& origin,
-                        const GridParams& params) {
-  const Vec3 size = s.bounds.max - s.bounds.min;
-  const double extent = std::fmax(size.x, std::fmax(size.y, size.z));
-  const double n = static_cast<double>(s.count);
-  if (!(extent > 0)) return 1.0;
-  if (params.cell_size > 0) return params.cell_size;
-  if (params.points_per_cell == 0) {
-    const double d = params.density > 0 ? params.density : GridParams{}.density;
-    return extent / (std::cbrt(n) / d);
-  }
-  // Target occupancy: the cell size from the measured mean of non-empty cells. The mean grows
-  // as a power of the cell size: 2 on a surface (cells cut it in patches of the cell's area),
-  // 3 in a volume; it starts at 2 and is then measured between the last two passes, so a
-  // scan usually needs two counting passes.
-  const double budget = static_cast<double>(resolve_memory_budget(params.memory_budget));
-  const double target = std::fmax(static_cast<double>(params.points_per_cell),
-                                  n * static_cast<double>(kBuildBytesPerCell) / (kCellBudgetShare * budget));
-  double cell = extent / std::cbrt(std::fmax(n / target, 1.0));
-  double exponent = 2, last_cell = 0, last_mean = 0;
-  for (int pass = 0; pass < 8; ++pass) {  // clusters far apart: the first cells hold whole clusters
-    const Layout l = grid::make_layout(s.bounds, origin, cell);
-    grid::CellTable occupied;
-    scan([&](const PointBatch& batch) {
-      for (const Vec3& p : batch.positions) occupied.insert(l.code(grid::relative(p, origin)));
-    });
-    const double mean = n / static_cast<double>(occupied.size());
-    if (std::fabs(mean / target - 1) < 0.15) break;
-    if (last_cell > 0 && mean != last_mean && l.cell != last_cell)
-      exponent = std::clamp(std::log(mean / last_mean) / std::log(l.cell / last_cell), 1.0, 3.0);
-    last_cell = l.cell;
-    last_mean = mean;
-    cell = l.cell * std::pow(target / mean, 1 / exponent);
-  }
-  return cell;
 }
 
 /// Whether `p` - `origin` fits the float32 coordinates of a record (NaN does not).
@@ -128,9 +85,9 @@ void check_workdir(const fs::path& workdir) {
 }
 
 void check_cell_budget(const fs::path& workdir, std::size_t cells, std::uint64_t budget) {
-  if (cells * kBuildBytesPerCell <= budget) return;
+  if (cells * grid::kBuildBytesPerCell <= budget) return;
   throw resource_error(workdir.string() + ": the grid's " + std::to_string(cells) + " cells need about " +
-                       format_byte_size(cells * kBuildBytesPerCell) + ", more than grid.memory_budget = " +
+                       format_byte_size(cells * grid::kBuildBytesPerCell) + ", more than grid.memory_budget = " +
                        format_byte_size(budget) +
                        "; raise the budget or make the cells larger (grid.density, grid.points_per_cell)");
 }
@@ -148,20 +105,11 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
   const std::uint64_t n = summary.count;
   impl->origin = summary.bounds.centre();
   check_float_range(scan, summary, impl->origin, source);
-  impl->layout = grid::make_layout(summary.bounds, impl->origin,
-                                   choose_cell_size(scan, summary, impl->origin, params));
+  grid::CellCounts counted = grid::choose_cells(scan, summary.bounds, n, impl->origin, params);
+  impl->layout = counted.layout;
   const Layout& layout = impl->layout;
-
-  // Pass 2: points per cell.
-  grid::CellTable table;
-  std::vector<std::uint64_t> count;  // by cell number
-  scan([&](const PointBatch& batch) {
-    for (const Vec3& p : batch.positions) {
-      const std::uint32_t c = table.insert(layout.code(grid::relative(p, impl->origin)));
-      if (c == count.size()) count.push_back(0);
-      ++count[c];
-    }
-  });
+  const grid::CellTable& table = counted.table;
+  std::vector<std::uint64_t>& count = counted.count;
   spdlog::debug("grid: pass 2 (cell counts) done at {:.3f} s, {} private", since(), format_byte_size(current_private_bytes()));
   const std::uint64_t budget = resolve_memory_budget(params.memory_budget);
   const std::size_t cells = table.size();
@@ -191,13 +139,24 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
     {
       io::PositionedFile out(output.temp_path());
       grid::BucketScatter scatter(out, first, budget);
+      std::vector<std::uint64_t> codes;
+      std::vector<std::uint32_t> ranks;
       scan([&](const PointBatch& batch) {
-        for (std::size_t i = 0; i < batch.positions.size(); ++i) {
+        // The cells' ranks in parallel (prefetched lookups), then the records in order.
+        grid::cell_codes(batch, layout, impl->origin, codes);
+        ranks.resize(codes.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& range) {
+          for (std::size_t i = range.begin(); i < range.end(); ++i) {
+            if (i + grid::kPrefetchAhead < range.end()) table.prefetch(codes[i + grid::kPrefetchAhead]);
+            const std::uint32_t c = table.find(codes[i]);
+            ranks[i] = c == grid::CellTable::kMissing ? grid::CellTable::kMissing : rank[c];
+          }
+        });
+        for (std::size_t i = 0; i < codes.size(); ++i) {
+          if (ranks[i] == grid::CellTable::kMissing) throw resource_error("the point source changed between passes");
           const Vec3 r = grid::relative(batch.positions[i], impl->origin);
-          const std::uint32_t c = table.find(layout.code(r));
-          if (c == grid::CellTable::kMissing) throw resource_error("the point source changed between passes");
-          scatter.add(rank[c], GridRecord{static_cast<float>(r.x), static_cast<float>(r.y),
-                                          static_cast<float>(r.z), batch.input_index[i]});
+          scatter.add(ranks[i], GridRecord{static_cast<float>(r.x), static_cast<float>(r.y),
+                                           static_cast<float>(r.z), batch.input_index[i]});
         }
       });
       spdlog::debug("grid: pass 3 records in {} buckets at {:.3f} s, {} private", scatter.bucket_count(), since(), format_byte_size(current_private_bytes()));

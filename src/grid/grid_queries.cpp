@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -16,6 +16,39 @@ using grid::Layout;
 namespace {
 
 using Candidate = std::pair<double, std::size_t>;  // squared distance, record
+
+/// The k best candidates so far, in increasing order: an insertion into a small array (no
+/// allocation for k up to kInline), which beats a heap for the k of the passes (2 to 30).
+class KBest {
+ public:
+  explicit KBest(std::size_t k) : k_(k) {
+    if (k > kInline) big_.resize(k);
+    data_ = k > kInline ? big_.data() : inline_.data();
+  }
+  bool full() const { return n_ == k_; }
+  double worst() const { return data_[n_ - 1].first; }  // when full
+  void offer(const Candidate& c) {
+    if (n_ == k_) {
+      if (!(c < data_[n_ - 1])) return;
+      --n_;
+    }
+    std::size_t i = n_++;
+    for (; i > 0 && c < data_[i - 1]; --i) data_[i] = data_[i - 1];
+    data_[i] = c;
+  }
+  std::vector<std::size_t> indices() const {
+    std::vector<std::size_t> out(n_);
+    for (std::size_t i = 0; i < n_; ++i) out[i] = data_[i].second;
+    return out;
+  }
+
+ private:
+  static constexpr std::size_t kInline = 32;
+  std::array<Candidate, kInline> inline_;
+  std::vector<Candidate> big_;
+  Candidate* data_ = nullptr;
+  std::size_t k_, n_ = 0;
+};
 
 std::vector<std::size_t> sorted_indices(std::vector<Candidate> c) {
   std::sort(c.begin(), c.end());
@@ -33,7 +66,7 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
   if (k == 0) return {};
   const Vec3 p = q - g.origin;
   const std::array<std::int64_t, 3> c{l.raw(p.x, 0), l.raw(p.y, 1), l.raw(p.z, 2)};
-  std::priority_queue<Candidate> heap;  // the k best so far, worst on top
+  KBest best(k);
   // Squared distance from p to cell (i, j, m); border cells reach out to infinity, since
   // points beyond the grid are clamped into them.
   const auto cell_distance = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
@@ -50,17 +83,11 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
   };
   const auto visit = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
     // A cell farther than the k-th candidate cannot improve the result (ties included).
-    if (heap.size() == k && cell_distance(i, j, m) > heap.top().first) return;
+    if (best.full() && cell_distance(i, j, m) > best.worst()) return;
     const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
     const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
     for (std::size_t r = 0; r < cell.size(); ++r) {
-      const Candidate cand{squared_norm(g.rel(cell[r]) - p), base + r};
-      if (heap.size() < k) {
-        heap.push(cand);
-      } else if (cand < heap.top()) {
-        heap.pop();
-        heap.push(cand);
-      }
+      best.offer({squared_norm(g.rel(cell[r]) - p), base + r});
     }
   };
   const auto lo = [&](int a, std::int64_t r) { return std::max<std::int64_t>(0, c[a] - r); };
@@ -97,12 +124,9 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
       }
     }
     if (covered) break;
-    if (heap.size() == k && heap.top().first < inner * inner) break;
+    if (best.full() && best.worst() < inner * inner) break;
   }
-  std::vector<Candidate> best;
-  best.reserve(heap.size());
-  for (; !heap.empty(); heap.pop()) best.push_back(heap.top());
-  return sorted_indices(std::move(best));
+  return best.indices();
 }
 
 std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const {

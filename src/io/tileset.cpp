@@ -17,10 +17,10 @@
 #include <unordered_map>
 
 #include "crust/util/error.hpp"
-#include "crust/util/external_sort.hpp"
 #include "io/mapped_file.hpp"
 #include "io/point_sink.hpp"
 #include "io/readers.hpp"
+#include "io/staged_grid.hpp"
 #include "io/position_bits.hpp"
 #include "io/position_key.hpp"
 #include "io/tile_split.hpp"
@@ -190,34 +190,6 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   return finish_tileset(dir, tiles, bytes, b, step);
 }
 
-namespace {
-
-/// The fewest bits from `bits` on (at most the 23 the tiles allow) whose grid gives every
-/// staged vertex a grid point of its own: an external sort of the grid points per candidate.
-int collision_free_staged_bits(const StagedVertex* vertices, const StagedMesh& staged, int bits,
-                               const std::filesystem::path& scratch, std::size_t memory) {
-  for (;; ++bits) {
-    const double step = io::tile_grid_step(staged.bounds, bits);
-    ExternalSorter<std::array<std::int64_t, 3>> keys(scratch, "grid-keys", memory);
-    for (std::uint64_t v = 0; v < staged.vertex_count; ++v)
-      keys.add({std::llround(vertices[v].x / step), std::llround(vertices[v].y / step), std::llround(vertices[v].z / step)});
-    std::uint64_t shared = 0;
-    bool first = true;
-    std::array<std::int64_t, 3> last{};
-    keys.for_each([&](const std::array<std::int64_t, 3>& k) {
-      shared += !first && k == last ? 1 : 0;
-      last = k, first = false;
-    });
-    if (shared == 0 || bits >= 23) {
-      if (shared > 0)
-        spdlog::warn("{}: {} vertices share a grid point with another even at 23 bits", scratch.string(), shared);
-      return bits;
-    }
-  }
-}
-
-}  // namespace
-
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
                                   std::size_t memory) {
   create_tileset_directory(dir);
@@ -225,8 +197,8 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
   if (vmap.size() < staged.vertex_count * sizeof(StagedVertex) || fmap.size() < staged.face_count * sizeof(StagedFace))
     throw input_error(staged.vertices.string(), "the staged mesh files are truncated");
   const auto* vertices = static_cast<const StagedVertex*>(vmap.data());
-  const double step = io::tile_grid_step(
-      staged.bounds, collision_free_staged_bits(vertices, staged, params.draco_position_bits, dir, memory));
+  const io::StagedGrid grid = io::staged_grid(vertices, staged, params.draco_position_bits, dir, memory);
+  const double step = grid.step;
   const auto* faces = static_cast<const StagedFace*>(fmap.data());
   const std::size_t per_tile = std::max<std::size_t>(1, params.tile_max_faces);
   const std::size_t count = (staged.face_count + per_tile - 1) / per_tile;
@@ -245,7 +217,10 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
         const std::uint32_t v = faces[f].v[k];
         if (v >= staged.vertex_count) throw input_error(staged.faces.string(), "a staged triangle names a missing vertex");
         const auto [it, fresh] = local.emplace(v, static_cast<PointId>(mesh.vertices.size()));
-        if (fresh) mesh.vertices.push_back({vertices[v].x, vertices[v].y, vertices[v].z});
+        if (fresh) {
+          const auto moved = grid.moved.find(v);
+          mesh.vertices.push_back(moved != grid.moved.end() ? moved->second : Vec3{vertices[v].x, vertices[v].y, vertices[v].z});
+        }
         t[k] = it->second;
       }
       ids.push_back(static_cast<FaceId>(mesh.triangles.size()));
@@ -253,7 +228,9 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
     }
     tiles[i] = write_tile(dir, i, mesh, ids, step, params, bytes[i]);
   });
-  return finish_tileset(dir, tiles, bytes, staged.bounds, step);
+  TilesetStats stats = finish_tileset(dir, tiles, bytes, staged.bounds, step);
+  stats.moved_vertices = grid.moved.size();
+  return stats;
 }
 
 namespace {

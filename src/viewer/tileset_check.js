@@ -4,7 +4,8 @@
 // through the renderer's glTF plugin), its triangles counted; tiles out of view are disposed
 // by the renderer's cache, so the page never holds the whole mesh. Bundled by build.mjs as
 // crust-tileset-check.js, which sets window.crustTilesetCheck(url) ->
-// Promise<{ expectedTiles, loadedTiles, expectedFaces, triangles, seconds }>.
+// Promise<{ expectedTiles, loadedTiles, expectedFaces, triangles, peakCachedBytes,
+// peakTilesInView, seconds }>.
 import { Matrix4, PerspectiveCamera, Vector3 } from 'three';
 import { TilesRenderer } from '3d-tiles-renderer';
 import { GLTFExtensionsPlugin } from '3d-tiles-renderer/plugins';
@@ -44,6 +45,13 @@ async function checkTileset(url) {
   tiles.displayActiveTiles = false;
   tiles.lruCache.minSize = 0;
   tiles.lruCache.maxSize = 32;  // the tiles whose boxes the thin view crosses: none refused
+  // The cache also refuses tiles beyond 0.4 GB of geometry (its default maxBytesSize): 100M
+  // triangles in tiles of 1M hold 24 MB each, so a view crossing 17 of them stalled. The
+  // count bound above is the one that keeps the page small; bytes are tracked, not bounded.
+  tiles.lruCache.minBytesSize = 0;
+  tiles.lruCache.maxBytesSize = Infinity;
+  let peakBytes = 0;
+  let peakInView = 0;
   const camera = new PerspectiveCamera(1, 1, 1, 2);
   tiles.setCamera(camera);
   tiles.setResolution(camera, 64, 64);
@@ -69,13 +77,16 @@ async function checkTileset(url) {
       // Tiles whose boxes cross the view are all in use: a cache smaller than them refuses the
       // rest silently, so it grows to what is in view (their boxes overlap: consecutive runs).
       tiles.lruCache.maxSize = Math.max(32, tiles.stats.inFrustum + 4);
+      peakBytes = Math.max(peakBytes, tiles.lruCache.cachedBytes);
+      peakInView = Math.max(peakInView, tiles.stats.inFrustum);
       await sleep(10);
     }
   }
   const expectedFaces = children.reduce((sum, c) => sum + (c.extras?.faces ?? 0), 0);
   const triangles = [...loaded.values()].reduce((a, b) => a + b, 0);
   tiles.dispose();
-  return { expectedTiles: children.length, loadedTiles: loaded.size, expectedFaces, triangles, seconds: (performance.now() - started) / 1000 };
+  return { expectedTiles: children.length, loadedTiles: loaded.size, expectedFaces, triangles,
+           peakCachedBytes: peakBytes, peakTilesInView: peakInView, seconds: (performance.now() - started) / 1000 };
 }
 
 window.crustTilesetCheck = checkTileset;

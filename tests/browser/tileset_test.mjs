@@ -76,7 +76,8 @@ try {
   await page.goto(`http://127.0.0.1:${port}/`);
   const result = await page.evaluate(() => window.crustTilesetCheck('/tileset/tileset.json'));
   console.log(`tileset ${dir}: ${result.loadedTiles} of ${result.expectedTiles} tiles, ${result.triangles} of ` +
-              `${result.expectedFaces} triangles, ${result.seconds.toFixed(1)} s`);
+              `${result.expectedFaces} triangles, ${result.seconds.toFixed(1)} s, at most ${result.peakTilesInView} tiles in view, ` +
+              `${(result.peakCachedBytes / 1048576).toFixed(0)} MiB cached`);
   if (resultJson) writeFileSync(resultJson, JSON.stringify(result, null, 1));
   if (errors.length) throw new Error(`console errors: ${errors.slice(0, 3).join(' | ')}`);
   if (result.expectedTiles === 0) throw new Error('the tileset has no tile');

@@ -265,19 +265,29 @@ TEST(StreamedReplay, TheFileJobStreamsAPlyAndATilesetThroughEveryInputPoint) {
   test::expect_closed_oriented_manifold(analyze_topology(tiles), 2);
 }
 
-TEST(StreamedReplay, AStagedTilesetRaisesItsBitsUntilNoTwoVerticesShareAGridPoint) {
+TEST(StreamedReplay, AStagedTilesetGivesEveryVertexAGridPointOfItsOwn) {
   test::TempDir dir("streamed_bits");
   StagedMeshWriter writer(dir / "v.bin", dir / "f.bin");
-  // A unit square and a fifth vertex 1e-6 from a corner: 14 bits (a step of 2^-14) would join them.
-  for (const Vec3& p : std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1e-6, 0, 1e-6}})
-    writer.vertex({p.x, p.y, p.z, kNoInputIndex});
-  for (const StagedFace& f : std::vector<StagedFace>{{{0, 1, 2}}, {{0, 2, 3}}, {{4, 1, 0}}}) writer.face(f);
+  // A unit square, a fifth vertex 1e-6 from a corner (14 bits, a step of 2^-14, would join
+  // them; 23 bits do not) and a sixth 1e-9 from the second corner (no grid of 23 bits, a
+  // step of 2^-23 = 1.2e-7, separates them: it moves to a free neighbouring grid point).
+  const std::vector<Vec3> points{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1e-6, 0, 1e-6}, {1 + 1e-9, 1e-9, 0}};
+  for (const Vec3& p : points) writer.vertex({p.x, p.y, p.z, kNoInputIndex});
+  for (const StagedFace& f : std::vector<StagedFace>{{{0, 1, 2}}, {{0, 2, 3}}, {{4, 1, 0}}, {{5, 2, 1}}}) writer.face(f);
   const StagedMesh staged = writer.finish();
   OutputParams params;
   params.draco_position_bits = 14;
   const TilesetStats stats = write_staged_tileset(dir / "tiles", staged, params);
-  EXPECT_LT(stats.position_step, std::ldexp(1.0, -15)) << "raised from the 2^-14 of 14 bits";
-  EXPECT_EQ(read_tileset(dir / "tiles").vertices.size(), 5u);
+  EXPECT_EQ(stats.position_step, std::ldexp(1.0, -23)) << "raised from the 2^-14 of 14 bits to 23";
+  EXPECT_EQ(stats.moved_vertices, 1u);
+  const Mesh read = read_tileset(dir / "tiles");
+  ASSERT_EQ(read.vertices.size(), points.size()) << "no two vertices joined";
+  ASSERT_EQ(read.triangles.size(), 4u);
+  for (const Vec3& p : points) {
+    double nearest = 1e9;
+    for (const Vec3& v : read.vertices) nearest = std::min(nearest, norm(read.origin + v - p));
+    EXPECT_LE(nearest, (std::sqrt(3.0) + 0.5 * std::sqrt(3.0)) * stats.position_step) << "moved by at most a step";
+  }
   EXPECT_EQ(test::dir_entries(dir / "tiles"), (std::vector<std::string>{"tiles", "tileset.json"})) << "no sort run left";
 }
 

@@ -24,6 +24,7 @@ struct TilesetStats {
   std::size_t tiles = 0;
   std::uint64_t bytes = 0;     // of every file written
   double position_step = 0;    // the shared quantization grid's spacing
+  std::uint64_t moved_vertices = 0;  // moved to a free neighbouring grid point (staged tilesets)
 };
 
 /// Writes the tileset of `mesh` into the directory `dir` (created if missing; its
@@ -34,8 +35,9 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
 /// in the replay's order), encoded in parallel, on the grid of draco_position_bits over its
-/// bounds, raised (up to 23) until no two vertices share a grid point (an external sort of
-/// the grid points per candidate, within `memory` bytes, its runs in `dir`).
+/// bounds, or of 23 bits when two vertices share a grid point at those, with the vertices
+/// that still share one moved to a free neighbouring point (io/staged_grid.hpp; external
+/// sorts within `memory` bytes, their runs in `dir`).
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
                                   std::size_t memory = std::size_t{256} << 20);
 
