@@ -186,24 +186,37 @@ PointCloud reduced_points(const DiskGrid& grid, const DiskGrid& current, std::ve
 }  // namespace
 
 DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::uint64_t target,
-                          const DecimateParams& params, const GridParams& grid_params, int threads) {
+                          const DecimateParams& params, const GridParams& grid_params, int threads,
+                          const DecimationCheckpoints& checkpoints) {
   DecimationResult result;
   result.leaves = grid.size();
   result.merges = workdir / "merges.bin";
   result.nodes = workdir / "nodes.bin";
   const Vec3 origin0 = grid.origin();
+  const std::optional<DecimationLevel>& from = checkpoints.resume_from;
   // Leaf r is record r of the first grid: the records' index field becomes the node id.
-  io::PositionedFile nodes(result.nodes);
-  write_leaves(grid, nodes);
-  MergeGraphWriter graph(result.merges, grid.size());
-  std::uint64_t next_id = grid.size();
+  io::PositionedFile nodes = from ? io::PositionedFile(result.nodes, from->next_id * sizeof(GraphNode))
+                                  : io::PositionedFile(result.nodes);
+  if (!from) write_leaves(grid, nodes);
+  MergeGraphWriter graph = from ? MergeGraphWriter::resume(result.merges, from->merges_bytes)
+                                : MergeGraphWriter(result.merges, grid.size());
+  std::uint64_t next_id = from ? from->next_id : grid.size();
 
   const std::uint64_t budget = resolve_memory_budget(grid_params.memory_budget);
   std::optional<DiskGrid> level;  // the current level when it is not `grid`
   const DiskGrid* current = &grid;
   int level_dir = 0;
+  bool stopped = from && from->stopped;
+  if (from) {
+    level.emplace(DiskGrid::open(workdir / from->level_directory));
+    current = &*level;
+    level_dir = from->level_directory == "level-0" ? 1 : 0;  // the next level goes to the other
+    result.iterations = from->iterations;
+    spdlog::info("decimation: continuing after iteration {} ({} points) from {}", from->iterations, current->size(),
+                 (workdir / from->level_directory).string());
+  }
   const std::uint64_t before = grid.size();
-  while (current->size() > target && static_cast<int>(result.iterations) < params.max_iterations) {
+  while (!stopped && current->size() > target && static_cast<int>(result.iterations) < params.max_iterations) {
     const io::MappedFile node_map(result.nodes);
     const auto* node = static_cast<const GraphNode*>(node_map.data());
     // Level 0's records carry file indices; its node ids are the record numbers.
@@ -235,7 +248,10 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     std::error_code ec;
     fs::remove(level_file, ec);
     current = &*level;
-    if (merged_pairs == 0) break;
+    stopped = merged_pairs == 0;
+    if (checkpoints.level_done) {
+      checkpoints.level_done({result.iterations, next_id, graph.bytes(), "level-" + std::to_string(level_dir ^ 1), stopped});
+    }
   }
   graph.close();
   nodes.close();

@@ -29,6 +29,7 @@ struct MergeGraphWriter::Impl {
   std::uint64_t iteration_at = 0;  // header of the open iteration
   std::uint64_t count = 0;         // its merges so far
   explicit Impl(const std::filesystem::path& p) : file(p) {}
+  Impl(const std::filesystem::path& p, std::uint64_t keep) : file(p, keep), offset(keep) {}
 };
 
 MergeGraphWriter::MergeGraphWriter(const std::filesystem::path& path, std::uint64_t leaves)
@@ -43,7 +44,16 @@ MergeGraphWriter::MergeGraphWriter(const std::filesystem::path& path, std::uint6
   impl_->offset = kHeader;
 }
 
+MergeGraphWriter::MergeGraphWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+MergeGraphWriter::MergeGraphWriter(MergeGraphWriter&&) noexcept = default;
 MergeGraphWriter::~MergeGraphWriter() = default;
+
+MergeGraphWriter MergeGraphWriter::resume(const std::filesystem::path& path, std::uint64_t bytes) {
+  if (bytes < kHeader) throw input_error(path.string(), "a merge graph to continue holds its header at least");
+  return MergeGraphWriter(std::make_unique<Impl>(path, bytes));
+}
+
+std::uint64_t MergeGraphWriter::bytes() const { return impl_->offset; }
 
 void MergeGraphWriter::begin_iteration(std::uint32_t iteration) {
   std::array<char, kIterHeader> h{};

@@ -6,15 +6,19 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "io/position_key.hpp"
 
 namespace crust::io {
 namespace {
+
+constexpr int kMaxBits = 30;  // Draco's
 
 /// The mesh's distinct vertex positions (relative to its origin: quantization only sees
 /// differences).
@@ -27,19 +31,22 @@ std::vector<Vec3> distinct_positions(const Mesh& mesh) {
   return out;
 }
 
-/// Positions that share a quantized position with an earlier one, at `bits`.
+/// Positions that share a quantized position with an earlier one, at `bits` (the keys
+/// sorted in parallel: a hash set of 10M keys took 2 s and 480 MB per candidate).
 std::size_t collisions(const std::vector<Vec3>& positions, const Vec3& low, double range, int bits) {
   const double scale = static_cast<double>((std::uint64_t{1} << bits) - 1) / range;
-  std::unordered_set<PositionKey, PositionKeyHash> seen;
-  seen.reserve(positions.size());
+  std::vector<PositionKey> keys(positions.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size()), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const Vec3 d = positions[i] - low;
+      keys[i] = {static_cast<std::uint64_t>(std::floor(d.x * scale + 0.5)),
+                 static_cast<std::uint64_t>(std::floor(d.y * scale + 0.5)),
+                 static_cast<std::uint64_t>(std::floor(d.z * scale + 0.5))};
+    }
+  });
+  tbb::parallel_sort(keys.begin(), keys.end());
   std::size_t shared = 0;
-  for (const Vec3& p : positions) {
-    const Vec3 d = p - low;
-    const PositionKey key{static_cast<std::uint64_t>(std::floor(d.x * scale + 0.5)),
-                                           static_cast<std::uint64_t>(std::floor(d.y * scale + 0.5)),
-                                           static_cast<std::uint64_t>(std::floor(d.z * scale + 0.5))};
-    shared += !seen.insert(key).second;
-  }
+  for (std::size_t i = 1; i < keys.size(); ++i) shared += keys[i] == keys[i - 1];
   return shared;
 }
 
@@ -54,8 +61,19 @@ int collision_free_position_bits(const Mesh& mesh, int bits, const std::string& 
   const double range = std::max({size.x, size.y, size.z});
   if (!(range > 0)) return bits;
   const std::size_t at_configured = collisions(positions, b.min, range, bits);
+  // The fewest bits without a collision, by bisection between the configured bits (which
+  // collide) and Draco's 30 (fewer collisions with every bit: 4 times fewer on a surface).
   int need = bits;
-  for (std::size_t shared = at_configured; shared > 0 && need < 30;) shared = collisions(positions, b.min, range, ++need);
+  if (at_configured > 0 && bits < kMaxBits) {
+    int low = bits, high = kMaxBits;
+    if (collisions(positions, b.min, range, high) == 0) {
+      while (high - low > 1) {
+        const int mid = (low + high) / 2;
+        (collisions(positions, b.min, range, mid) == 0 ? high : low) = mid;
+      }
+    }
+    need = high;
+  }
   if (need > bits)
     spdlog::info("{}: positions quantized with {} bits instead of output.draco_position_bits = {}: at {} bits, {} "
                  "vertices would share their quantized position with another (degenerate triangles)",

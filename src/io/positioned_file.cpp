@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "crust/util/error.hpp"
@@ -22,6 +23,18 @@ namespace {
 PositionedFile::PositionedFile(std::filesystem::path path) : path_(std::move(path)) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) fail(path_, "cannot create the file");
+}
+
+PositionedFile::PositionedFile(std::filesystem::path path, std::uint64_t keep_bytes) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd_ < 0) fail(path_, "cannot open the file");
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0) fail(path_, "cannot read its size");
+  if (static_cast<std::uint64_t>(st.st_size) < keep_bytes) {
+    errno = EINVAL;
+    fail(path_, "shorter than the " + std::to_string(keep_bytes) + " bytes to keep");
+  }
+  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0) fail(path_, "cannot cut the file");
 }
 
 PositionedFile::~PositionedFile() {

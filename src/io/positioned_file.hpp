@@ -13,6 +13,9 @@ class PositionedFile {
  public:
   /// Creates (truncates) `path` for reading and writing. Throws crust::Error (resource).
   explicit PositionedFile(std::filesystem::path path);
+  /// Opens the existing `path` for reading and writing, cut to its first `keep_bytes` (a
+  /// resumed run continuing a file). Throws crust::Error (resource) when it is shorter.
+  PositionedFile(std::filesystem::path path, std::uint64_t keep_bytes);
   ~PositionedFile();
   PositionedFile(const PositionedFile&) = delete;
   PositionedFile& operator=(const PositionedFile&) = delete;

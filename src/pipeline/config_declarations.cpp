@@ -29,10 +29,12 @@ std::vector<KeyDecl> job_keys() {
                "keep the work directory after the run (it is removed otherwise, also when the run fails)"),
       bool_key("run.resume", [](Config& c) -> bool& { return c.run.resume; },
                "take the steps a killed run completed (grid, outliers, denoise, decimate, reconstruct) from its work "
-               "directory when their manifests match; crust run resumes by default (--restart: not)"),
+               "directory when their manifests match, and continue a killed decimation after its last complete "
+               "iteration; crust run resumes by default (--restart: not)"),
       string_key("run.debug_stop_after", [](Config& c) -> std::string& { return c.run.debug_stop_after; },
                  "test hook: the process kills itself (SIGKILL) once this step (grid, outliers, denoise, "
-                 "decimate, reconstruct) is complete; empty for none"),
+                 "decimate, reconstruct) is complete, or decimate-level-N once the decimation's iteration N "
+                 "is checkpointed; empty for none"),
   };
 }
 

@@ -34,6 +34,7 @@
 #include "crust/io/restore_positions.hpp"
 #include "crust/pipeline/work_directory.hpp"
 #include "pipeline/checkpoints.hpp"
+#include "pipeline/decimation_checkpoints.hpp"
 #include "pipeline/resumable_step.hpp"
 #include "pipeline/run_stages.hpp"
 #include "crust/pipeline/resume.hpp"
@@ -232,7 +233,8 @@ constexpr RunStep kRunSteps[] = {
        }
        StageTimer stage(r.report, StageId::decimate);
        r.decimation.emplace(decimate(r.grid(), r.workdir, target, r.config.decimate, r.config.grid,
-                                     effective_threads(r.config)));
+                                     effective_threads(r.config),
+                                     detail::decimation_checkpoints(*r.resume, r.workdir, r.config)));
        record(stage, r.decimation->stats);
        r.decimation->reduced.points_in_file = r.stream.points_in_file();
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();

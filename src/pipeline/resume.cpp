@@ -93,10 +93,41 @@ struct ResumeState::Impl {
   Json input;
   bool reusing = false;   // still taking steps from the work directory
   std::string previous;   // the key of the last step
+  std::string step;       // the last step whose key was made
+  std::optional<Json> partial;  // its checkpoint's state, when it can continue from there
   std::set<std::string> kept_files;      // named by the manifests reused so far
   std::set<std::string> kept_manifests;  // their file names in stages/
   fs::path manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".json"); }
+  fs::path partial_manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".partial.json"); }
+  /// Why the files of manifest `m` cannot be taken, or empty when they can.
+  std::string files_differ(const Json& m) const;
 };
+
+std::string ResumeState::Impl::files_differ(const Json& m) const {
+  for (const Json& f : m["files"]) {
+    const std::string name = f["name"].get<std::string>();
+    std::error_code ec;
+    const auto size = fs::file_size(workdir / name, ec);
+    if (ec) return name + " is missing";
+    if (size != f["size"].get<std::uint64_t>()) return name + " has another size";
+    if (hex(file_checksum(workdir / name)) != f["checksum"].get<std::string>()) return name + " has other contents";
+  }
+  return {};
+}
+
+namespace {
+
+std::optional<Json> read_manifest(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return Json::parse(in);
+  } catch (const Json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
 
 ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) : impl_(std::make_unique<Impl>()) {
   impl_->workdir = std::move(workdir);
@@ -114,6 +145,8 @@ ResumeState::~ResumeState() = default;
 
 std::string ResumeState::key(const std::string& step, const std::string& config_values) {
   impl_->previous = hex(checksum_of(impl_->previous + "\n" + step + "\n" + config_values));
+  impl_->step = step;
+  impl_->partial.reset();
   return impl_->previous;
 }
 
@@ -121,7 +154,20 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
   if (!impl_->reusing) return std::nullopt;
   const fs::path path = impl_->manifest(step);
   const auto stop = [&](const std::string& why) -> std::optional<nlohmann::json> {
-    spdlog::info("resume: step {} runs again: {}", step, why);
+    // A checkpoint of the step's progress with the same key: its files stay, the step goes on from it.
+    const std::optional<Json> p = read_manifest(impl_->partial_manifest(step));
+    if (p && p->value("key", std::string()) == key && p->contains("files") && impl_->files_differ(*p).empty()) {
+      for (const Json& f : (*p)["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
+      impl_->kept_manifests.insert(impl_->partial_manifest(step).filename().string());
+      impl_->partial = (*p)["state"];
+      spdlog::info("resume: step {} continues from its checkpoint ({})", step, why);
+    } else if (p) {
+      spdlog::info("resume: step {} runs again: {}; its checkpoint cannot be continued ({})", step, why,
+                   p->value("key", std::string()) != key ? "the configuration it depends on changed"
+                                                          : impl_->files_differ(*p));
+    } else {
+      spdlog::info("resume: step {} runs again: {}", step, why);
+    }
     discard_from_here();
     return std::nullopt;
   };
@@ -137,15 +183,7 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
     return stop(m.value("input", Json()) != impl_->input ? "the input file changed"
                                                          : "the configuration it depends on changed");
   }
-  for (const Json& f : m["files"]) {
-    const fs::path file = impl_->workdir / f["name"].get<std::string>();
-    std::error_code ec;
-    const auto size = fs::file_size(file, ec);
-    if (ec) return stop(f["name"].get<std::string>() + " is missing");
-    if (size != f["size"].get<std::uint64_t>()) return stop(f["name"].get<std::string>() + " has another size");
-    if (hex(file_checksum(file)) != f["checksum"].get<std::string>())
-      return stop(f["name"].get<std::string>() + " has other contents");
-  }
+  if (const std::string why = impl_->files_differ(m); !why.empty()) return stop(why);
   for (const Json& f : m["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
   impl_->kept_manifests.insert(path.filename().string());
   for (const Json& r : m["records"]) {
@@ -172,7 +210,24 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
     m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
   }
   for (std::size_t i = first_record; i < report.stages.size(); ++i) m["records"].push_back(record_json(report.stages[i]));
-  write_file_atomically(impl_->manifest(step), m.dump(1) + "\n", "step's manifest", true);
+  write_file_atomically(impl_->manifest(step), m.dump(1) + "\n", "step's manifest", true);  std::error_code ec;
+  fs::remove(impl_->partial_manifest(step), ec);  // complete: its progress is history
+}
+
+void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohmann::json& state) {
+  Json m{{"version", kManifestVersion}, {"step", impl_->step}, {"key", impl_->previous}, {"input", impl_->input},
+         {"files", Json::array()}, {"state", Json(state)}};
+  for (const std::string& name : files) {
+    const fs::path file = impl_->workdir / name;
+    sync_to_disk(file);
+    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
+  }
+  write_file_atomically(impl_->partial_manifest(impl_->step), m.dump(1) + "\n", "step's checkpoint", true);
+}
+
+std::optional<nlohmann::json> ResumeState::partial() const {
+  if (!impl_->partial) return std::nullopt;
+  return nlohmann::json(*impl_->partial);
 }
 
 /// From the first step that is not reused on: the later manifests go, and every file that

@@ -144,6 +144,41 @@ TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
   EXPECT_TRUE(has(input.err, "step grid runs again: the input file changed")) << input.err;
 }
 
+TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
+  const Scan scan;
+  const Args deep = {"--set", "decimate.target_points=500"};  // 4000 -> 500 points: several iterations
+  const auto reference = run_cli(scan.reconstruct(deep));
+  ASSERT_EQ(reference.status, 0) << reference.err;
+  ASSERT_TRUE(has(reference.err, "decimation iteration 3:")) << reference.err;
+  const std::string expected = read_file(scan.output);
+  fs::remove(scan.output);
+
+  Args kill = deep;
+  kill.insert(kill.end(), {"--set", "run.debug_stop_after=decimate-level-2"});
+  const auto killed = run_cli(scan.reconstruct(kill));
+  ASSERT_EQ(killed.status, kKilled) << killed.err;
+  EXPECT_TRUE(has(killed.err, "decimation iteration 2:") && !has(killed.err, "decimation iteration 3:")) << killed.err;
+  Args resume = deep;
+  resume.push_back("--resume");
+  const auto resumed = run_cli(scan.reconstruct(resume));
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_TRUE(has(resumed.err, "resume: step decimate continues from its checkpoint")) << resumed.err;
+  EXPECT_TRUE(has(resumed.err, "decimation: continuing after iteration 2")) << resumed.err;
+  EXPECT_FALSE(has(resumed.err, "decimation iteration 1:") || has(resumed.err, "decimation iteration 2:"))
+      << "the completed iterations are not run again\n" << resumed.err;
+  EXPECT_TRUE(has(resumed.err, "decimation iteration 3:")) << resumed.err;
+  EXPECT_EQ(read_file(scan.output), expected) << "the same bytes as the uninterrupted run";
+
+  // A checkpoint of another configuration is not continued: the decimation starts over.
+  fs::remove(scan.output);
+  ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, kKilled);
+  const auto changed = run_cli(scan.reconstruct({"--set", "decimate.target_points=400", "--resume"}));
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_TRUE(has(changed.err, "its checkpoint cannot be continued (the configuration it depends on changed)"))
+      << changed.err;
+  EXPECT_TRUE(has(changed.err, "decimation iteration 1:")) << changed.err;
+}
+
 TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
   const Scan scan;
   test::write_text(scan.dir / "job.toml", "inputs = [\"noisy.xyz\"]\noutput = \"{stem}.ply\"\n"

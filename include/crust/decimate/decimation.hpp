@@ -7,6 +7,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "crust/decimate/decimate_params.hpp"
@@ -35,10 +38,29 @@ struct DecimationResult {
   DecimationStats stats;
 };
 
+/// Where a decimation stands after a complete iteration, enough to continue from there: the
+/// files it had then are merges.bin (its first merges_bytes), nodes.bin (next_id nodes) and
+/// the current level's grid in `level_directory`.
+struct DecimationLevel {
+  std::size_t iterations = 0;
+  std::uint64_t next_id = 0, merges_bytes = 0;
+  std::string level_directory;  // relative to the work directory
+  bool stopped = false;         // the iteration merged nothing: the decimation ends there
+};
+
+/// A decimation's checkpoints (resume after a crash): `level_done` is called after every
+/// complete iteration, once its level grid is built and the previous one removed;
+/// `resume_from` continues a decimation from such a level.
+struct DecimationCheckpoints {
+  std::function<void(const DecimationLevel&)> level_done;
+  std::optional<DecimationLevel> resume_from;
+};
+
 /// Decimates the points of `grid` (built in `workdir`) until at most `target` remain, or
 /// params.max_iterations have run. Level grids go to `workdir`/level-*, removed as soon as the
 /// next level exists.
 DecimationResult decimate(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
-                          const DecimateParams& params, const GridParams& grid_params, int threads);
+                          const DecimateParams& params, const GridParams& grid_params, int threads,
+                          const DecimationCheckpoints& checkpoints = {});
 
 }  // namespace crust

@@ -35,9 +35,15 @@ inline constexpr std::uint32_t kMergeGraphVersion = 1;
 class MergeGraphWriter {
  public:
   MergeGraphWriter(const std::filesystem::path& path, std::uint64_t leaves);
+  /// Continues the graph of `path` after its first `bytes` (complete iterations; a resumed
+  /// decimation), cutting what a killed run wrote after them.
+  static MergeGraphWriter resume(const std::filesystem::path& path, std::uint64_t bytes);
+  /// The bytes written so far (complete iterations after end_iteration).
+  std::uint64_t bytes() const;
   ~MergeGraphWriter();
   MergeGraphWriter(const MergeGraphWriter&) = delete;
   MergeGraphWriter& operator=(const MergeGraphWriter&) = delete;
+  MergeGraphWriter(MergeGraphWriter&&) noexcept;
   /// An iteration's merges may come in several pieces, between begin and end.
   void begin_iteration(std::uint32_t iteration);
   void append(std::span<const Merge> merges);
@@ -46,6 +52,7 @@ class MergeGraphWriter {
 
  private:
   struct Impl;
+  explicit MergeGraphWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -47,6 +47,15 @@ class ResumeState {
   void complete(const std::string& step, const std::string& key, const std::vector<std::string>& files,
                 const Report& report, std::size_t first_record, const nlohmann::json& state);
 
+  /// A long step's progress (a decimation level): records that the step whose key was made
+  /// last has its partial result in `files` with `state` (`stages/<step>.partial.json`,
+  /// replaced by each later checkpoint and removed when the step is complete).
+  void checkpoint(const std::vector<std::string>& files, const nlohmann::json& state);
+  /// The state of the last checkpoint of the step whose key was made last, when its key
+  /// matches and its files are there unchanged (reuse() keeps them then, instead of
+  /// discarding them with the rest): the step continues from it.
+  std::optional<nlohmann::json> partial() const;
+
  private:
   void discard_from_here();
   struct Impl;
