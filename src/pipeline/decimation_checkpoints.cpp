@@ -31,13 +31,11 @@ DecimationCheckpoints decimation_checkpoints(ResumeState& resume, const std::fil
   DecimationCheckpoints c;
   if (const std::optional<nlohmann::json> state = resume.partial()) c.resume_from = level_of(*state);
   c.level_done = [&resume, workdir, stop = config.run.debug_stop_after](const DecimationLevel& l) {
-    std::vector<std::string> files{"merges.bin", "nodes.bin"};
     std::vector<std::string> level;
     for (const auto& e : std::filesystem::directory_iterator(workdir / l.level_directory))
       if (e.is_regular_file()) level.push_back(l.level_directory + "/" + e.path().filename().string());
     std::sort(level.begin(), level.end());
-    files.insert(files.end(), level.begin(), level.end());
-    resume.checkpoint(files, level_json(l));
+    resume.checkpoint(level, level_json(l), {"merges.bin", "nodes.bin"});  // the merge graph only grows
     if (stop == "decimate-level-" + std::to_string(l.iterations)) {
       spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", stop);
       spdlog::default_logger()->flush();

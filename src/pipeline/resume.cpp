@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sys/stat.h>
 #include <nlohmann/json.hpp>
@@ -88,6 +89,53 @@ std::uint64_t file_checksum(const fs::path& path) {
   return c.h;
 }
 
+namespace {
+
+/// The checksum of bytes [from, to) of `path`.
+std::uint64_t range_checksum(const fs::path& path, std::uint64_t from, std::uint64_t to) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw resource_error(path.string() + ": cannot read it to check it");
+  in.seekg(static_cast<std::streamoff>(from));
+  Checksum c;
+  std::vector<char> buffer(1 << 20);
+  for (std::uint64_t left = to - from; left > 0 && in;) {
+    in.read(buffer.data(), static_cast<std::streamsize>(std::min<std::uint64_t>(left, buffer.size())));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    c.add(buffer.data(), got);
+    left -= got;
+  }
+  return c.h;
+}
+
+/// A chain of range checksums over an append-only file: each checkpoint checksums only what
+/// was appended since the one before (at 100M points the decimation's merge graph and nodes
+/// grow to 5.6 GB over 13 iterations: whole-file checksums would read 60 GB).
+struct AppendLog {
+  std::vector<std::uint64_t> sizes;  // the file's size at each checkpoint
+  std::uint64_t chain = 0;
+  void extend(const fs::path& path, std::uint64_t size) {
+    const std::uint64_t from = sizes.empty() ? 0 : sizes.back();
+    Checksum c;
+    c.mix(chain);
+    c.mix(range_checksum(path, from, size));
+    c.mix(size);
+    chain = c.h;
+    sizes.push_back(size);
+  }
+};
+
+/// The chain of `sizes` recomputed from the file, or nullopt when it is shorter than the last.
+std::optional<std::uint64_t> chain_of(const fs::path& path, const std::vector<std::uint64_t>& sizes) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec || (!sizes.empty() && size < sizes.back())) return std::nullopt;
+  AppendLog log;
+  for (const std::uint64_t s : sizes) log.extend(path, s);
+  return log.chain;
+}
+
+}  // namespace
+
 struct ResumeState::Impl {
   fs::path workdir;
   Json input;
@@ -95,6 +143,7 @@ struct ResumeState::Impl {
   std::string previous;   // the key of the last step
   std::string step;       // the last step whose key was made
   std::optional<Json> partial;  // its checkpoint's state, when it can continue from there
+  std::map<std::string, AppendLog> appended;  // the checkpointed step's append-only files
   std::set<std::string> kept_files;      // named by the manifests reused so far
   std::set<std::string> kept_manifests;  // their file names in stages/
   fs::path manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".json"); }
@@ -104,6 +153,12 @@ struct ResumeState::Impl {
 };
 
 std::string ResumeState::Impl::files_differ(const Json& m) const {
+  for (const Json& f : m.value("appended", Json::array())) {  // a prefix of each, as recorded
+    const std::string name = f["name"].get<std::string>();
+    const std::optional<std::uint64_t> chain = chain_of(workdir / name, f["sizes"].get<std::vector<std::uint64_t>>());
+    if (!chain) return name + " is missing or shorter than at the checkpoint";
+    if (hex(*chain) != f["chain"].get<std::string>()) return name + " has other contents";
+  }
   for (const Json& f : m["files"]) {
     const std::string name = f["name"].get<std::string>();
     std::error_code ec;
@@ -147,6 +202,7 @@ std::string ResumeState::key(const std::string& step, const std::string& config_
   impl_->previous = hex(checksum_of(impl_->previous + "\n" + step + "\n" + config_values));
   impl_->step = step;
   impl_->partial.reset();
+  impl_->appended.clear();
   return impl_->previous;
 }
 
@@ -158,6 +214,11 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
     const std::optional<Json> p = read_manifest(impl_->partial_manifest(step));
     if (p && p->value("key", std::string()) == key && p->contains("files") && impl_->files_differ(*p).empty()) {
       for (const Json& f : (*p)["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
+      for (const Json& f : p->value("appended", Json::array())) {
+        impl_->kept_files.insert(f["name"].get<std::string>());
+        impl_->appended[f["name"].get<std::string>()] = {f["sizes"].get<std::vector<std::uint64_t>>(),
+                                                         std::stoull(f["chain"].get<std::string>(), nullptr, 16)};
+      }
       impl_->kept_manifests.insert(impl_->partial_manifest(step).filename().string());
       impl_->partial = (*p)["state"];
       spdlog::info("resume: step {} continues from its checkpoint ({})", step, why);
@@ -214,9 +275,19 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
   fs::remove(impl_->partial_manifest(step), ec);  // complete: its progress is history
 }
 
-void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohmann::json& state) {
+void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohmann::json& state,
+                             const std::vector<std::string>& appended) {
   Json m{{"version", kManifestVersion}, {"step", impl_->step}, {"key", impl_->previous}, {"input", impl_->input},
-         {"files", Json::array()}, {"state", Json(state)}};
+         {"files", Json::array()}, {"appended", Json::array()}, {"state", Json(state)}};
+  for (const std::string& name : appended) {
+    const fs::path file = impl_->workdir / name;
+    sync_to_disk(file);
+    AppendLog& log = impl_->appended[name];
+    const std::uint64_t size = fs::file_size(file);
+    if (!log.sizes.empty() && size < log.sizes.back()) log = {};  // cut back: a chain of its own
+    log.extend(file, size);
+    m["appended"].push_back({{"name", name}, {"sizes", log.sizes}, {"chain", hex(log.chain)}});
+  }
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
     sync_to_disk(file);

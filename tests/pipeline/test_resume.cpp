@@ -169,6 +169,27 @@ TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
   EXPECT_TRUE(has(resumed.err, "decimation iteration 3:")) << resumed.err;
   EXPECT_EQ(read_file(scan.output), expected) << "the same bytes as the uninterrupted run";
 
+  // What a run killed inside iteration 3 appended after the checkpoint is cut off; a change
+  // inside the checkpointed prefix is found by its checksums, and the decimation starts over.
+  const fs::path merges = scan.dir / "noisy.crust-work" / "merges.bin";
+  for (const bool corrupt : {false, true}) {
+    fs::remove(scan.output);
+    ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, kKilled);
+    ASSERT_TRUE(fs::exists(merges));
+    if (corrupt) {
+      std::fstream f(merges, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(40);
+      f.put('\x7f');
+    } else {
+      std::ofstream(merges, std::ios::app | std::ios::binary) << std::string(1000, '\x55');
+    }
+    const auto again = run_cli(scan.reconstruct(resume));
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(has(again.err, "decimation: continuing after iteration 2"), !corrupt) << again.err;
+    if (corrupt) EXPECT_TRUE(has(again.err, "merges.bin has other contents")) << again.err;
+    EXPECT_EQ(read_file(scan.output), expected) << (corrupt ? "corrupted" : "appended to");
+  }
+
   // A checkpoint of another configuration is not continued: the decimation starts over.
   fs::remove(scan.output);
   ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, kKilled);

@@ -49,8 +49,12 @@ class ResumeState {
 
   /// A long step's progress (a decimation level): records that the step whose key was made
   /// last has its partial result in `files` with `state` (`stages/<step>.partial.json`,
-  /// replaced by each later checkpoint and removed when the step is complete).
-  void checkpoint(const std::vector<std::string>& files, const nlohmann::json& state);
+  /// replaced by each later checkpoint and removed when the step is complete). Files in
+  /// `appended` only grow between checkpoints: each is recorded by a chain of checksums of
+  /// what was appended since the last checkpoint, and a resumed run takes the prefix recorded
+  /// (a killed run may have appended more).
+  void checkpoint(const std::vector<std::string>& files, const nlohmann::json& state,
+                  const std::vector<std::string>& appended = {});
   /// The state of the last checkpoint of the step whose key was made last, when its key
   /// matches and its files are there unchanged (reuse() keeps them then, instead of
   /// discarding them with the rest): the step continues from it.
