@@ -19,7 +19,7 @@ namespace crust::io {
 
 namespace {
 
-constexpr int kMaxTileBits = 23;  // tile_grid_step's limit
+constexpr int kMaxTileBits = kMaxTileGridBits;
 
 using Key = std::array<std::int64_t, 3>;
 

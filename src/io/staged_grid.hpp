@@ -22,7 +22,7 @@ struct StagedGrid {
 };
 
 /// The grid for `vertices` (the staged mesh's): `bits` when every vertex has a grid point of
-/// its own there, else 23 (the most a tile's float32 coordinates keep exact), with the
+/// its own there, else 22 (the most tile_grid_step allows), with the
 /// vertices that still share a point moved to free neighbouring points. An external sort of
 /// the grid points (within `memory` bytes, its runs in `scratch`) per candidate.
 StagedGrid staged_grid(const StagedVertex* vertices, const StagedMesh& staged, int bits,

@@ -18,7 +18,7 @@ double tile_grid_step(const Bounds& b, int bits) {
   if (!b.empty())
     for (int i = 0; i < 3; ++i) extent = std::max(extent, b.max[i] - b.min[i]);
   if (!(extent > 0)) return 1.0;
-  const int kept = std::clamp(bits, 1, 23);
+  const int kept = std::clamp(bits, 1, kMaxTileGridBits);
   const double wanted = extent / static_cast<double>((std::int64_t{1} << kept) - 1);
   return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(wanted))));
 }

@@ -10,10 +10,18 @@
 
 namespace crust::io {
 
+/// The finest grid the tiles take: 22 bits over the extent, rounded down to a power of two,
+/// span fewer than 2^23 steps, the range in which Draco's float quantization (x + 0.5,
+/// floored, in float32) is exact. At 23 bits a tile could span up to 2^24 steps, and grid
+/// values from 2^23 on, where a float's spacing is 1, were rounded to the wrong step: 8.6% of
+/// the vertices of a tile spanning the whole mesh moved by a step, and tiles no longer
+/// shared their seam vertices.
+inline constexpr int kMaxTileGridBits = 22;
+
 /// The grid every tile's vertices are snapped to: spacing a power of two, at most the
-/// spacing `bits` bits give over the mesh's largest extent (and at least 2^-23 of it, so that
-/// a tile's coordinates stay exact in float32); grid points are multiples of the spacing in
-/// the input's coordinates, so a tile centre plus a tile coordinate is exact in double.
+/// spacing `bits` bits give over the mesh's largest extent (and at least 2^-kMaxTileGridBits
+/// of it, rounded down); grid points are multiples of the spacing in the input's
+/// coordinates, so a tile centre plus a tile coordinate is exact in double.
 double tile_grid_step(const Mesh& mesh, int bits);
 double tile_grid_step(const Bounds& bounds, int bits);  // the same over given bounds
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <tuple>
 #include <vector>
 
 #include "crust/decimate/decimation.hpp"
@@ -269,8 +270,8 @@ TEST(StreamedReplay, AStagedTilesetGivesEveryVertexAGridPointOfItsOwn) {
   test::TempDir dir("streamed_bits");
   StagedMeshWriter writer(dir / "v.bin", dir / "f.bin");
   // A unit square, a fifth vertex 1e-6 from a corner (14 bits, a step of 2^-14, would join
-  // them; 23 bits do not) and a sixth 1e-9 from the second corner (no grid of 23 bits, a
-  // step of 2^-23 = 1.2e-7, separates them: it moves to a free neighbouring grid point).
+  // them; 22 bits do not) and a sixth 1e-9 from the second corner (no grid of 22 bits, a
+  // step of 2^-22 = 2.4e-7, separates them: it moves to a free neighbouring grid point).
   const std::vector<Vec3> points{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1e-6, 0, 1e-6}, {1 + 1e-9, 1e-9, 0}};
   for (const Vec3& p : points) writer.vertex({p.x, p.y, p.z, kNoInputIndex});
   for (const StagedFace& f : std::vector<StagedFace>{{{0, 1, 2}}, {{0, 2, 3}}, {{4, 1, 0}}, {{5, 2, 1}}}) writer.face(f);
@@ -278,7 +279,7 @@ TEST(StreamedReplay, AStagedTilesetGivesEveryVertexAGridPointOfItsOwn) {
   OutputParams params;
   params.draco_position_bits = 14;
   const TilesetStats stats = write_staged_tileset(dir / "tiles", staged, params);
-  EXPECT_EQ(stats.position_step, std::ldexp(1.0, -23)) << "raised from the 2^-14 of 14 bits to 23";
+  EXPECT_EQ(stats.position_step, std::ldexp(1.0, -22)) << "raised from the 2^-14 of 14 bits to 22";
   EXPECT_EQ(stats.moved_vertices, 1u);
   const Mesh read = read_tileset(dir / "tiles");
   ASSERT_EQ(read.vertices.size(), points.size()) << "no two vertices joined";
@@ -289,6 +290,46 @@ TEST(StreamedReplay, AStagedTilesetGivesEveryVertexAGridPointOfItsOwn) {
     EXPECT_LE(nearest, (std::sqrt(3.0) + 0.5 * std::sqrt(3.0)) * stats.position_step) << "moved by at most a step";
   }
   EXPECT_EQ(test::dir_entries(dir / "tiles"), (std::vector<std::string>{"tiles", "tileset.json"})) << "no sort run left";
+}
+
+TEST(StreamedReplay, ATileSpanningTheWholeMeshOnTheFinestGridDecodesEveryVertexWithinAStep) {
+  // A jittered 300 x 300 height field as one tile on the finest grid (two vertices 1e-9
+  // apart force it): Draco's float quantization must stay exact over the tile's whole span
+  // (at 23 bits, 8.6% of such a tile's vertices came back a step off).
+  test::TempDir dir("finest_grid");
+  StagedMeshWriter writer(dir / "v.bin", dir / "f.bin");
+  constexpr std::uint32_t n = 300;
+  std::vector<Vec3> points;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = 0; j < n; ++j)
+      points.push_back({i + 0.37 * std::sin(7.0 * j + i), j + 0.41 * std::cos(3.0 * i + j), std::sin(0.1 * i) * 5});
+  points[1] = points[0] + Vec3{1e-9, 0, 0};
+  for (const Vec3& p : points) writer.vertex({p.x, p.y, p.z, kNoInputIndex});
+  for (std::uint32_t i = 0; i + 1 < n; ++i)
+    for (std::uint32_t j = 0; j + 1 < n; ++j) {
+      const std::uint32_t a = i * n + j, b = a + n;
+      writer.face({{a, b, a + 1}});
+      writer.face({{a + 1, b, b + 1}});
+    }
+  const StagedMesh staged = writer.finish();
+  OutputParams params;
+  params.tile_max_faces = 1u << 20;  // one tile
+  const TilesetStats stats = write_staged_tileset(dir / "tiles", staged, params);
+  ASSERT_EQ(stats.tiles, 1u);
+  const Mesh read = read_tileset(dir / "tiles");
+  ASSERT_EQ(read.vertices.size(), points.size());
+  std::vector<Vec3> decoded;
+  for (const Vec3& v : read.vertices) decoded.push_back(read.origin + v);
+  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  std::sort(decoded.begin(), decoded.end(), less);
+  std::size_t off = 0;
+  for (const Vec3& p : points) {  // its decoded vertex: the nearest in x order within a step
+    const auto from = std::lower_bound(decoded.begin(), decoded.end(), p - Vec3{stats.position_step, 0, 0}, less);
+    double best = 1e9;
+    for (auto it = from; it != decoded.end() && it->x <= p.x + stats.position_step; ++it) best = std::min(best, norm(*it - p));
+    off += best > 0.87 * stats.position_step;  // sqrt(3) / 2 steps: quantization rounds each axis
+  }
+  EXPECT_EQ(off, 0u) << "every point has a decoded vertex within the quantization (the moved one: its twin)";
 }
 
 }  // namespace

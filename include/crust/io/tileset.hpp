@@ -35,7 +35,7 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
 /// in the replay's order), encoded in parallel, on the grid of draco_position_bits over its
-/// bounds, or of 23 bits when two vertices share a grid point at those, with the vertices
+/// bounds, or of 22 bits when two vertices share a grid point at those, with the vertices
 /// that still share one moved to a free neighbouring point (io/staged_grid.hpp; external
 /// sorts within `memory` bytes, their runs in `dir`).
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
