@@ -281,16 +281,17 @@ void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohma
          {"files", Json::array()}, {"appended", Json::array()}, {"state", Json(state)}};
   for (const std::string& name : appended) {
     const fs::path file = impl_->workdir / name;
-    sync_to_disk(file);
     AppendLog& log = impl_->appended[name];
     const std::uint64_t size = fs::file_size(file);
     if (!log.sizes.empty() && size < log.sizes.back()) log = {};  // cut back: a chain of its own
     log.extend(file, size);
     m["appended"].push_back({{"name", name}, {"sizes", log.sizes}, {"chain", hex(log.chain)}});
   }
+  // The files are not synced (a step's result is): a SIGKILL or the OOM killer leaves the page
+  // cache intact, and after a power cut a checkpoint whose files were lost fails its checksums
+  // and the step starts over. Syncing every level cost the 10M decimation 40% (16.5 -> 23.1 s).
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
-    sync_to_disk(file);
     m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
   }
   write_file_atomically(impl_->partial_manifest(impl_->step), m.dump(1) + "\n", "step's checkpoint", true);
