@@ -47,10 +47,7 @@ double sampled_mean(const DiskGrid::Scan& scan, const Layout& l, const Vec3& ori
     codes.clear();
     for (std::size_t i = 0; i < batch.positions.size(); ++i)
       if (in_sample(batch.input_index[i])) codes.push_back(l.code(relative(batch.positions[i], origin)));
-    for (std::size_t i = 0; i < codes.size(); ++i) {
-      if (i + kPrefetchAhead < codes.size()) occupied.prefetch(codes[i + kPrefetchAhead]);
-      occupied.insert(codes[i]);
-    }
+    occupied.insert_all(codes);
     sampled += codes.size();
   });
   const std::vector<std::uint64_t> count = occupied.counts();  // sampled points by cell number
@@ -68,10 +65,7 @@ CellCounts count_cells(const DiskGrid::Scan& scan, const Bounds& bounds, const V
   std::vector<std::uint64_t> codes;
   scan([&](const PointBatch& batch) {
     cell_codes(batch, c.layout, origin, codes);
-    for (std::size_t i = 0; i < codes.size(); ++i) {
-      if (i + kPrefetchAhead < codes.size()) c.table.prefetch(codes[i + kPrefetchAhead]);
-      c.table.insert(codes[i]);
-    }
+    c.table.insert_all(codes);
   });
   c.count = c.table.counts();
   return c;

@@ -24,9 +24,6 @@ struct CellCounts {
 /// The cell codes of a batch's points (in parallel).
 void cell_codes(const PointBatch& batch, const Layout& layout, const Vec3& origin, std::vector<std::uint64_t>& codes);
 
-/// How far ahead of a lookup its table slot is prefetched.
-inline constexpr std::size_t kPrefetchAhead = 16;
-
 /// Counts the points of every cell of `cell`'s layout in one pass over the source.
 CellCounts count_cells(const DiskGrid::Scan& scan, const Bounds& bounds, const Vec3& origin, double cell);
 

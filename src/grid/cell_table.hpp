@@ -7,6 +7,7 @@
 #include <bit>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace crust::grid {
@@ -14,6 +15,8 @@ namespace crust::grid {
 class CellTable {
  public:
   static constexpr std::uint32_t kMissing = std::numeric_limits<std::uint32_t>::max();
+  /// How far ahead of a lookup its slot is prefetched.
+  static constexpr std::size_t kPrefetchAhead = 16;
 
   CellTable() { rehash(1024); }
 
@@ -41,6 +44,13 @@ class CellTable {
     for (std::size_t i = slot_of(code);; i = (i + 1) & mask_) {
       if (slots_[i].id == kMissing) return kMissing;
       if (slots_[i].key == code) return slots_[i].id;
+    }
+  }
+  /// Inserts every code in order, each slot prefetched kPrefetchAhead codes ahead.
+  void insert_all(std::span<const std::uint64_t> codes) {
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      if (i + kPrefetchAhead < codes.size()) prefetch(codes[i + kPrefetchAhead]);
+      insert(codes[i]);
     }
   }
   /// Starts loading `code`'s slot into the cache.

@@ -147,7 +147,7 @@ DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridPa
         ranks.resize(codes.size());
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& range) {
           for (std::size_t i = range.begin(); i < range.end(); ++i) {
-            if (i + grid::kPrefetchAhead < range.end()) table.prefetch(codes[i + grid::kPrefetchAhead]);
+            if (i + grid::CellTable::kPrefetchAhead < range.end()) table.prefetch(codes[i + grid::CellTable::kPrefetchAhead]);
             const std::uint32_t c = table.find(codes[i]);
             ranks[i] = c == grid::CellTable::kMissing ? grid::CellTable::kMissing : rank[c];
           }
