@@ -21,6 +21,10 @@ namespace {
 class Appender {
  public:
   explicit Appender(const std::filesystem::path& path) : file_(path) { buffer_.reserve(kBlock); }
+  /// Continues the file after its first `keep` bytes (what follows is cut off).
+  Appender(const std::filesystem::path& path, std::uint64_t keep) : file_(path, keep), offset_(keep) {
+    buffer_.reserve(kBlock);
+  }
   void append(const void* data, std::size_t bytes) {
     const auto* p = static_cast<const char*>(data);
     buffer_.insert(buffer_.end(), p, p + bytes);
@@ -53,17 +57,26 @@ std::span<const T> records(const io::MappedFile& map, std::uint64_t count, const
 }  // namespace
 
 struct StagedMeshWriter::Impl {
-  Impl(const std::filesystem::path& v, const std::filesystem::path& f) : vertices(v), faces(f), vpath(v), fpath(f) {}
+  Impl(const std::filesystem::path& v, const std::filesystem::path& f) : vertices(v), faces(f) {}
+  Impl(const std::filesystem::path& v, const std::filesystem::path& f, const StagedMesh& s)
+      : vertices(v, s.vertex_count * sizeof(StagedVertex)), faces(f, s.face_count * sizeof(StagedFace)), staged(s) {}
   Appender vertices, faces;
   StagedMesh staged;
-  std::filesystem::path vpath, fpath;
 };
 
-StagedMeshWriter::StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces)
-    : impl_(std::make_unique<Impl>(vertices, faces)) {
+StagedMeshWriter::StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces,
+                                   const StagedMesh* so_far)
+    : impl_(so_far ? std::make_unique<Impl>(vertices, faces, *so_far) : std::make_unique<Impl>(vertices, faces)) {
   impl_->staged.vertices = vertices;
   impl_->staged.faces = faces;
 }
+
+void StagedMeshWriter::flush() {
+  impl_->vertices.flush();
+  impl_->faces.flush();
+}
+
+const StagedMesh& StagedMeshWriter::so_far() const { return impl_->staged; }
 
 StagedMeshWriter::~StagedMeshWriter() = default;
 
@@ -137,8 +150,13 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
   // Windows of vertices whose positions fit `window_bytes`: one pass over the input each,
   // the positions gathered in memory, then written over the window's records in order.
   const std::uint64_t window = std::max<std::uint64_t>(1 << 16, window_bytes / sizeof(StagedVertex));
-  std::fstream file(staged.vertices, std::ios::in | std::ios::out | std::ios::binary);
+  // Into a new file, renamed over the old one at the end: until then the old one is intact
+  // (a resumed run's checkpoint of the replay names it).
+  std::ifstream file(staged.vertices, std::ios::binary);
   if (!file) throw resource_error(staged.vertices.string() + ": cannot open the staged vertices");
+  const std::filesystem::path exact_file = staged.vertices.string() + ".exact";
+  std::ofstream exact(exact_file, std::ios::binary | std::ios::trunc);
+  if (!exact) throw resource_error(exact_file.string() + ": cannot create it");
   std::uint64_t set = 0;
   Bounds bounds;
   std::vector<StagedVertex> block;
@@ -161,11 +179,12 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
       }
     });
     for (const StagedVertex& r : block) bounds.extend({r.x, r.y, r.z});
-    file.seekp(static_cast<std::streamoff>(lo * sizeof(StagedVertex)));
-    file.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(StagedVertex)));
-    if (!file) throw resource_error(staged.vertices.string() + ": writing the staged vertices failed; is the disk full?");
+    exact.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(StagedVertex)));
+    if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed; is the disk full?");
   }
   file.close();
+  exact.close();
+  if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed; is the disk full?");
   if (set != wanted) {
     for (std::uint64_t i = 0; i < end; ++i)
       if (index[i] != 0)
@@ -176,6 +195,8 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
   index_map = {};
   std::error_code ec;
   std::filesystem::remove(index_file, ec);
+  std::filesystem::rename(exact_file, staged.vertices, ec);
+  if (ec) throw resource_error(staged.vertices.string() + ": cannot replace it (" + ec.message() + ")");
   return set;
 }
 

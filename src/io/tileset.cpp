@@ -24,20 +24,15 @@
 #include "io/position_bits.hpp"
 #include "io/position_key.hpp"
 #include "io/tile_split.hpp"
+#include "io/tile_writer.hpp"
+#include "crust/util/checksum.hpp"
 
 namespace crust {
 
 namespace {
 
 using nlohmann::json;
-
-/// What tileset.json says of one tile.
-struct TileEntry {
-  std::string glb, drc;
-  Vec3 corner;                      // the tile's lowest grid point
-  std::array<double, 3> high{};     // its extent in grid steps
-  std::size_t vertices = 0, faces = 0;
-};
+using io::TileEntry;
 
 void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -133,7 +128,7 @@ json tileset_json(const std::vector<TileEntry>& tiles, const Bounds& b, double s
 
 }  // namespace
 
-namespace {
+namespace io {
 
 void create_tileset_directory(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -143,7 +138,7 @@ void create_tileset_directory(const std::filesystem::path& dir) {
 
 /// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and .glb.
 TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
-                     double step, const OutputParams& params, std::uint64_t& bytes) {
+                     double step, const OutputParams& params, std::uint64_t& bytes, std::array<WrittenFile, 2>* written) {
   const io::GridTile tile = io::make_grid_tile(mesh, faces, step);
   std::ostringstream name;
   name << "tiles/" << std::setw(4) << std::setfill('0') << i;
@@ -159,6 +154,7 @@ TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh
   const std::string glb = tile_glb(drc, tile);
   write_file(dir / e.glb, glb);
   bytes = drc.size() + glb.size();
+  if (written) *written = {WrittenFile{e.drc, drc.size(), bytes_checksum(drc)}, WrittenFile{e.glb, glb.size(), bytes_checksum(glb)}};
   return e;
 }
 
@@ -174,9 +170,10 @@ TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<
   return stats;
 }
 
-}  // namespace
+}  // namespace io
 
 TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
+  using namespace io;
   create_tileset_directory(dir);
   const double step =
       io::tile_grid_step(mesh, io::collision_free_position_bits(mesh, params.draco_position_bits, dir.string()));
@@ -188,49 +185,6 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   Bounds b;
   for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
   return finish_tileset(dir, tiles, bytes, b, step);
-}
-
-TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
-                                  std::size_t memory) {
-  create_tileset_directory(dir);
-  const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
-  if (vmap.size() < staged.vertex_count * sizeof(StagedVertex) || fmap.size() < staged.face_count * sizeof(StagedFace))
-    throw input_error(staged.vertices.string(), "the staged mesh files are truncated");
-  const auto* vertices = static_cast<const StagedVertex*>(vmap.data());
-  const io::StagedGrid grid = io::staged_grid(vertices, staged, params.draco_position_bits, dir, memory);
-  const double step = grid.step;
-  const auto* faces = static_cast<const StagedFace*>(fmap.data());
-  const std::size_t per_tile = std::max<std::size_t>(1, params.tile_max_faces);
-  const std::size_t count = (staged.face_count + per_tile - 1) / per_tile;
-  std::vector<TileEntry> tiles(count);
-  std::vector<std::uint64_t> bytes(count, 0);
-  // The faces come in the streamed replay's order (regions along a Morton curve, each in
-  // Morton order of the triangle centres): consecutive runs are compact tiles.
-  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
-    const std::size_t begin = i * per_tile, end = std::min<std::size_t>(staged.face_count, begin + per_tile);
-    Mesh mesh;
-    std::unordered_map<std::uint32_t, PointId> local;
-    std::vector<FaceId> ids;
-    for (std::size_t f = begin; f < end; ++f) {
-      Triangle t{};
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = faces[f].v[k];
-        if (v >= staged.vertex_count) throw input_error(staged.faces.string(), "a staged triangle names a missing vertex");
-        const auto [it, fresh] = local.emplace(v, static_cast<PointId>(mesh.vertices.size()));
-        if (fresh) {
-          const auto moved = grid.moved.find(v);
-          mesh.vertices.push_back(moved != grid.moved.end() ? moved->second : Vec3{vertices[v].x, vertices[v].y, vertices[v].z});
-        }
-        t[k] = it->second;
-      }
-      ids.push_back(static_cast<FaceId>(mesh.triangles.size()));
-      mesh.triangles.push_back(t);
-    }
-    tiles[i] = write_tile(dir, i, mesh, ids, step, params, bytes[i]);
-  });
-  TilesetStats stats = finish_tileset(dir, tiles, bytes, staged.bounds, step);
-  stats.moved_vertices = grid.moved.size();
-  return stats;
 }
 
 namespace {

@@ -1,76 +1,23 @@
 // The in-memory results of resumable steps as work files (checkpoints.hpp).
 #include "pipeline/checkpoints.hpp"
 
-#include <cstring>
-#include <fstream>
-#include <string>
+#include <bit>
 
-#include "crust/util/error.hpp"
+#include <nlohmann/json.hpp>
+
+#include "crust/util/binary_archive.hpp"
+#include "pipeline/replay_checkpoints.hpp"
 
 namespace crust::detail {
 namespace {
 
 constexpr char kMagic[8] = {'c', 'r', 'u', 's', 't', 'c', 'k', '1'};
 
-class Writer {
- public:
-  explicit Writer(const std::filesystem::path& file) : file_(file), out_(file, std::ios::binary | std::ios::trunc) {
-    out_.write(kMagic, sizeof kMagic);
-  }
-  template <class T>
-  void value(const T& v) {
-    out_.write(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  template <class T>
-  void array(const std::vector<T>& v) {
-    value(static_cast<std::uint64_t>(v.size()));
-    out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
-  }
-  void finish() {
-    out_.flush();
-    if (!out_) throw resource_error(file_.string() + ": cannot write the checkpoint");
-  }
-
- private:
-  std::filesystem::path file_;
-  std::ofstream out_;
+struct Writer : ArchiveWriter {
+  explicit Writer(const std::filesystem::path& file) : ArchiveWriter(file, kMagic, "checkpoint") {}
 };
-
-class Reader {
- public:
-  explicit Reader(const std::filesystem::path& file) : file_(file), in_(file, std::ios::binary) {
-    char magic[sizeof kMagic] = {};
-    in_.read(magic, sizeof magic);
-    if (!in_ || std::memcmp(magic, kMagic, sizeof magic) != 0) fail("not a crust checkpoint");
-    bytes_left_ = std::filesystem::file_size(file) - sizeof kMagic;
-  }
-  template <class T>
-  void value(T& v) {
-    take(sizeof v);
-    in_.read(reinterpret_cast<char*>(&v), sizeof v);
-  }
-  template <class T>
-  void array(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    value(n);
-    if (n > bytes_left_ / sizeof(T)) fail("an array longer than the file");
-    take(n * sizeof(T));
-    v.resize(n);
-    in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-  }
-  void finish() {
-    if (!in_ || bytes_left_ != 0) fail("truncated or with trailing bytes");
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) { throw input_error(file_.string(), what); }
-  void take(std::uint64_t n) {
-    if (n > bytes_left_) fail("truncated");
-    bytes_left_ -= n;
-  }
-  std::filesystem::path file_;
-  std::ifstream in_;
-  std::uint64_t bytes_left_ = 0;
+struct Reader : ArchiveReader {
+  explicit Reader(const std::filesystem::path& file) : ArchiveReader(file, kMagic) {}
 };
 
 }  // namespace
@@ -118,6 +65,33 @@ void save_mesh(const Mesh& mesh, const std::vector<std::uint64_t>& stray_points,
 void load_mesh(Mesh& mesh, std::vector<std::uint64_t>& stray_points, const std::filesystem::path& file) {
   Reader r(file);
   mesh_fields(r, mesh, stray_points);
+}
+
+StepResult save_replay_result(const StagedMesh* staged, const Mesh& mesh, const std::filesystem::path& workdir) {
+  // In memory, the replay takes seconds and its mesh fits the budget: keeping it would write
+  // a file as large as the output on every run. It runs again.
+  if (!staged) return {{}, nlohmann::json::object(), false};
+  const Bounds& b = staged->bounds;  // as bit patterns: an empty mesh's are infinite
+  nlohmann::json bounds = nlohmann::json::array();
+  for (const double v : {b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z}) bounds.push_back(std::bit_cast<std::uint64_t>(v));
+  return {{kStagedVerticesFile, kStagedFacesFile},
+          {{"staged", {{"vertices", staged->vertex_count}, {"faces", staged->face_count}, {"bounds", bounds},
+                       {"wide_index", staged->wide_index}}}}};
+}
+
+void load_replay_result(const nlohmann::json& state, const std::filesystem::path& workdir,
+                        std::optional<StagedMesh>& staged, Mesh& mesh) {
+  const nlohmann::json& j = state.at("staged");  // only a streamed replay is kept
+  StagedMesh& s = staged.emplace();
+  s.vertices = workdir / kStagedVerticesFile;
+  s.faces = workdir / kStagedFacesFile;
+  s.vertex_count = j.at("vertices").get<std::uint64_t>();
+  s.face_count = j.at("faces").get<std::uint64_t>();
+  s.wide_index = j.at("wide_index").get<bool>();
+  const auto at = [&](int i) { return std::bit_cast<double>(j.at("bounds").at(i).get<std::uint64_t>()); };
+  s.bounds.min = {at(0), at(1), at(2)};
+  s.bounds.max = {at(3), at(4), at(5)};
+  mesh = {};
 }
 
 }  // namespace crust::detail

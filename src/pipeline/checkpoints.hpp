@@ -8,8 +8,14 @@
 #include <filesystem>
 #include <vector>
 
+#include <optional>
+
+#include <nlohmann/json_fwd.hpp>
+
 #include "crust/decimate/decimation.hpp"
+#include "crust/io/staged_mesh.hpp"
 #include "crust/util/types.hpp"
+#include "pipeline/resumable_step.hpp"
 
 namespace crust::detail {
 
@@ -22,5 +28,12 @@ void load_reduced_points(DecimationResult& decimation, const std::filesystem::pa
 
 void save_mesh(const Mesh& mesh, const std::vector<std::uint64_t>& stray_points, const std::filesystem::path& file);
 void load_mesh(Mesh& mesh, std::vector<std::uint64_t>& stray_points, const std::filesystem::path& file);
+
+/// The replay's result: a streamed replay's staged files, where they are (their counts,
+/// bounds and index width as the state); an in-memory replay's is not kept.
+StepResult save_replay_result(const StagedMesh* staged, const Mesh& mesh, const std::filesystem::path& workdir);
+/// That result back into `staged` (`mesh` emptied).
+void load_replay_result(const nlohmann::json& state, const std::filesystem::path& workdir,
+                        std::optional<StagedMesh>& staged, Mesh& mesh);
 
 }  // namespace crust::detail

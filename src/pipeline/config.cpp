@@ -47,13 +47,17 @@ const KeyDecl& find_key(const std::string& raw_name, const std::string& where) {
   for (const auto& k : keys)
     if (k.name == name) return k;
   const KeyDecl* best = nullptr;
+  const std::size_t near = std::max<std::size_t>(3, name.size() / 3);  // a suggestion's distance at most
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& k : keys) {
+    // The distance is at least the difference in length: a name of thousands of characters
+    // (fuzzing found one) costs no quadratic comparisons with keys it cannot be near.
+    if (std::max(name.size(), k.name.size()) - std::min(name.size(), k.name.size()) > near) continue;
     const std::size_t d = edit_distance(name, k.name);
     if (d < best_d) best_d = d, best = &k;
   }
   std::string msg = where + ": unknown key '" + name + "'";
-  if (best && best_d <= std::max<std::size_t>(3, name.size() / 3))
+  if (best && best_d <= near)
     msg += " (did you mean '" + best->name + "'?)";
   msg += "; `crust config --defaults` lists every key";
   throw config_error(msg);
@@ -100,8 +104,9 @@ std::string render(const Config& config, bool with_descriptions) {
 
 void load_config_file(const std::filesystem::path& path, Config& config) {
   const std::string where = path.string();
-  if (!std::filesystem::exists(path)) throw config_error(where + ": config file not found");
-  if (std::filesystem::is_directory(path)) throw config_error(where + ": is a directory, not a config file (TOML)");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw config_error(where + ": config file not found" + (ec ? " (" + ec.message() + ")" : ""));
+  if (std::filesystem::is_directory(path, ec)) throw config_error(where + ": is a directory, not a config file (TOML)");
   toml::table table;
   try {
     table = toml::parse_file(where);

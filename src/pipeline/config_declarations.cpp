@@ -28,13 +28,16 @@ std::vector<KeyDecl> job_keys() {
       bool_key("run.keep_workdir", [](Config& c) -> bool& { return c.run.keep_workdir; },
                "keep the work directory after the run (it is removed otherwise, also when the run fails)"),
       bool_key("run.resume", [](Config& c) -> bool& { return c.run.resume; },
-               "take the steps a killed run completed (grid, outliers, denoise, decimate, reconstruct) from its work "
-               "directory when their manifests match, and continue a killed decimation after its last complete "
-               "iteration; crust run resumes by default (--restart: not)"),
+               "take the steps a killed run completed (grid, outliers, denoise, decimate, reconstruct, a streamed "
+               "replay, a streamed tileset's tiles) from its work directory when their manifests match, and "
+               "continue a killed decimation after its last complete iteration, a streamed replay after its last "
+               "complete region, a tileset after its last batch of tiles; crust run resumes by default "
+               "(--restart: not)"),
       string_key("run.debug_stop_after", [](Config& c) -> std::string& { return c.run.debug_stop_after; },
                  "test hook: the process kills itself (SIGKILL) once this step (grid, outliers, denoise, "
-                 "decimate, reconstruct) is complete, or decimate-level-N once the decimation's iteration N "
-                 "is checkpointed; empty for none"),
+                 "decimate, reconstruct, replay, tiles) is complete, or at a checkpoint: decimate-level-N (the "
+                 "decimation's iteration N), replay-region-N (the streamed replay's region N), tiles-batch-N "
+                 "(a tileset's batch N of tiles); empty for none"),
   };
 }
 

@@ -1,13 +1,12 @@
 // The decimation's level checkpoints (decimation_checkpoints.hpp).
 #include "pipeline/decimation_checkpoints.hpp"
+#include "pipeline/resumable_step.hpp"
 
 #include <algorithm>
-#include <csignal>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 namespace crust::detail {
 
@@ -30,17 +29,13 @@ DecimationCheckpoints decimation_checkpoints(ResumeState& resume, const std::fil
                                              const Config& config) {
   DecimationCheckpoints c;
   if (const std::optional<nlohmann::json> state = resume.partial()) c.resume_from = level_of(*state);
-  c.level_done = [&resume, workdir, stop = config.run.debug_stop_after](const DecimationLevel& l) {
+  c.level_done = [&resume, workdir, &config](const DecimationLevel& l) {
     std::vector<std::string> level;
     for (const auto& e : std::filesystem::directory_iterator(workdir / l.level_directory))
       if (e.is_regular_file()) level.push_back(l.level_directory + "/" + e.path().filename().string());
     std::sort(level.begin(), level.end());
     resume.checkpoint(level, level_json(l), {"merges.bin", "nodes.bin"});  // the merge graph only grows
-    if (stop == "decimate-level-" + std::to_string(l.iterations)) {
-      spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", stop);
-      spdlog::default_logger()->flush();
-      std::raise(SIGKILL);
-    }
+    debug_stop(config, "decimate-level-" + std::to_string(l.iterations));
   };
   return c;
 }

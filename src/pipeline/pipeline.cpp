@@ -278,7 +278,8 @@ constexpr RunStep kRunSteps[] = {
                                                                  r.denoised && r.config.denoise.translate_back);
                   !why.empty()) {
          spdlog::info("replay: streamed region by region to the output ({})", why);
-         r.staged = streamed_replay_stage(r.mesh, *r.decimation, r.grid(), r.workdir, r.stray_points, r.config, r.report);
+         r.staged = streamed_replay_stage(r.mesh, *r.decimation, r.grid(), r.workdir, r.stray_points, r.config, r.report,
+                                          *r.resume, r.denoised ? nullptr : &r.stream);  // and the exact positions
          r.mesh = {};
        } else {
          StageTimer stage(r.report, StageId::replay);
@@ -286,26 +287,27 @@ constexpr RunStep kRunSteps[] = {
          r.mesh = replay_merges(r.mesh, *r.decimation, r.grid(), {}, &stats, &r.stray_points);
          record(stage, stats);
        }
-     }},
+     },
+     {"replay", "decimate.replay decimate.stream_replay",
+      [](RunContext& r) { return detail::save_replay_result(r.staged ? &*r.staged : nullptr, r.mesh, r.workdir); },
+      [](RunContext& r, const nlohmann::json& state) { detail::load_replay_result(state, r.workdir, r.staged, r.mesh); }}},
     {"", [](const RunContext&) { return true; },
      [](RunContext& r) {  // the grids and the merge graph are done with: their memory goes
        r.decimation.reset();
        r.preprocessed.reset();
        r.input_grid.reset();
      }},
-    {"input_positions", [](const RunContext& r) { return !r.denoised; },
+    {"input_positions", [](const RunContext& r) { return !r.denoised && !r.staged; },  // a streamed replay's: in it
      [](RunContext& r) {
        StageTimer stage(r.report, StageId::input_positions);
-       const std::uint64_t window = resolve_memory_budget(r.config.grid.memory_budget) / 4;  // of the staged vertices
-       stage.count("vertices", static_cast<double>(r.staged ? restore_staged_positions(*r.staged, r.stream, r.workdir, window)
-                                                            : restore_input_positions(r.mesh, r.stream)));
+       stage.count("vertices", static_cast<double>(restore_input_positions(r.mesh, r.stream)));
      }},
     {"translate_back", [](const RunContext& r) { return r.denoised && r.config.denoise.translate_back; },
      [](RunContext& r) { translate_back(r.mesh, r.stream, r.report); }},
     {"write", [](const RunContext&) { return true; },
      [](RunContext& r) {
        if (r.staged) {
-         write_staged_stage(r.mesh_output, *r.staged, r.config, r.report);
+         write_staged_stage(r.mesh_output, *r.staged, r.workdir, r.config, r.report, *r.resume);
        } else {
          write_stage(r.mesh_output, r.mesh, r.inspect, r.config, r.report);
        }

@@ -13,12 +13,15 @@ void run_resumable(const ResumableStep& step, ResumeState& resume, const Config&
   const std::size_t first_record = report.stages.size();
   step.run();
   const StepResult result = step.save();
-  resume.complete(step.name, key, result.files, report, first_record, result.state);
-  if (config.run.debug_stop_after == step.name) {
-    spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", step.name);
-    spdlog::default_logger()->flush();
-    std::raise(SIGKILL);
-  }
+  if (result.kept) resume.complete(step.name, key, result.files, report, first_record, result.state);
+  debug_stop(config, step.name);
+}
+
+void debug_stop(const Config& config, const std::string& point) {
+  if (config.run.debug_stop_after != point) return;
+  spdlog::warn("run.debug_stop_after = {}: killing this process (SIGKILL)", point);
+  spdlog::default_logger()->flush();
+  std::raise(SIGKILL);
 }
 
 }  // namespace crust::detail

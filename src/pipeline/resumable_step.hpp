@@ -21,6 +21,7 @@ namespace crust::detail {
 struct StepResult {
   std::vector<std::string> files;
   nlohmann::json state = nlohmann::json::object();
+  bool kept = true;  // false: not marked complete (a resumed run runs the step again)
 };
 
 struct ResumableStep {
@@ -32,5 +33,9 @@ struct ResumableStep {
 };
 
 void run_resumable(const ResumableStep& step, ResumeState& resume, const Config& config, Report& report);
+
+/// The test hook: kills the process (SIGKILL, as the OOM killer would) when
+/// run.debug_stop_after is `point` (a step, or a checkpoint such as "decimate-level-2").
+void debug_stop(const Config& config, const std::string& point);
 
 }  // namespace crust::detail

@@ -11,6 +11,7 @@
 
 #include "crust/pipeline/work_directory.hpp"
 #include "crust/util/atomic_file.hpp"
+#include "crust/util/checksum.hpp"
 #include "crust/util/error.hpp"
 
 namespace crust {
@@ -23,38 +24,10 @@ constexpr int kManifestVersion = 1;
 constexpr std::size_t kHeaderBytes = 64 << 10;  // the input's identity checksums its first 64 KiB
 constexpr const char* kManifestDir = "stages";
 
-/// 64-bit mixing of 8-byte words (a checksum against truncated or changed files, not a
-/// cryptographic hash).
-struct Checksum {
-  std::uint64_t h = 0x9E3779B97F4A7C15ull;
-  void add(const char* data, std::size_t n) {
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, data + i, 8);
-      mix(w);
-    }
-    std::uint64_t tail = 0;
-    std::memcpy(&tail, data + i, n - i);
-    mix(tail ^ (static_cast<std::uint64_t>(n - i) << 56));
-  }
-  void mix(std::uint64_t w) {
-    h ^= w + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h *= 0xFF51AFD7ED558CCDull;
-    h ^= h >> 33;
-  }
-};
-
 std::string hex(std::uint64_t v) {
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
   return text;
-}
-
-std::uint64_t checksum_of(const std::string& text) {
-  Checksum c;
-  c.add(text.data(), text.size());
-  return c.h;
 }
 
 /// The input file as the manifests know it: size, modification time, its first bytes.
@@ -66,45 +39,13 @@ Json input_identity(const fs::path& input) {
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
   const auto mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-  return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}, {"head", hex(checksum_of(head))}};
+  return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}, {"head", hex(bytes_checksum(head))}};
 }
 
 Json record_json(const StageRecord& r) {
   Json counts = Json::object();
   for (const auto& [k, v] : r.counts) counts[k] = v;
   return Json{{"name", r.name}, {"seconds", r.seconds}, {"counts", counts}};
-}
-
-}  // namespace
-
-std::uint64_t file_checksum(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw resource_error(path.string() + ": cannot read it to check it");
-  Checksum c;
-  std::vector<char> buffer(1 << 20);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    c.add(buffer.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  return c.h;
-}
-
-namespace {
-
-/// The checksum of bytes [from, to) of `path`.
-std::uint64_t range_checksum(const fs::path& path, std::uint64_t from, std::uint64_t to) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw resource_error(path.string() + ": cannot read it to check it");
-  in.seekg(static_cast<std::streamoff>(from));
-  Checksum c;
-  std::vector<char> buffer(1 << 20);
-  for (std::uint64_t left = to - from; left > 0 && in;) {
-    in.read(buffer.data(), static_cast<std::streamsize>(std::min<std::uint64_t>(left, buffer.size())));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    c.add(buffer.data(), got);
-    left -= got;
-  }
-  return c.h;
 }
 
 /// A chain of range checksums over an append-only file: each checkpoint checksums only what
@@ -188,7 +129,7 @@ ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) :
   impl_->workdir = std::move(workdir);
   impl_->input = input_identity(input);
   impl_->reusing = resume;
-  impl_->previous = hex(checksum_of("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
+  impl_->previous = hex(bytes_checksum("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
   std::error_code ec;
   fs::create_directories(impl_->workdir / kManifestDir, ec);
   if (ec) throw resource_error((impl_->workdir / kManifestDir).string() + ": cannot create it (" + ec.message() + ")");
@@ -199,7 +140,7 @@ ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) :
 ResumeState::~ResumeState() = default;
 
 std::string ResumeState::key(const std::string& step, const std::string& config_values) {
-  impl_->previous = hex(checksum_of(impl_->previous + "\n" + step + "\n" + config_values));
+  impl_->previous = hex(bytes_checksum(impl_->previous + "\n" + step + "\n" + config_values));
   impl_->step = step;
   impl_->partial.reset();
   impl_->appended.clear();
@@ -276,7 +217,7 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
 }
 
 void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohmann::json& state,
-                             const std::vector<std::string>& appended) {
+                             const std::vector<std::string>& appended, const std::vector<KnownFile>& known) {
   Json m{{"version", kManifestVersion}, {"step", impl_->step}, {"key", impl_->previous}, {"input", impl_->input},
          {"files", Json::array()}, {"appended", Json::array()}, {"state", Json(state)}};
   for (const std::string& name : appended) {
@@ -294,6 +235,7 @@ void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohma
     const fs::path file = impl_->workdir / name;
     m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
   }
+  for (const KnownFile& f : known) m["files"].push_back({{"name", f.name}, {"size", f.size}, {"checksum", hex(f.checksum)}});
   write_file_atomically(impl_->partial_manifest(impl_->step), m.dump(1) + "\n", "step's checkpoint", true);
 }
 

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fnmatch.h>
 #include <spdlog/spdlog.h>
 
 #include "crust/pipeline/html_report.hpp"
@@ -18,52 +17,11 @@
 namespace crust {
 namespace {
 
-std::string replace_all(std::string text, const std::string& what, const std::string& with) {
-  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + with.size()))
-    text.replace(pos, what.size(), with);
-  return text;
-}
-
-std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
-  const std::filesystem::path path(p);
-  return path.is_absolute() ? path : (base / path).lexically_normal();
-}
-
-// A pattern with * ? or [ in its file name matches the files of its directory (sorted);
-// other entries are taken as they are (a missing file fails later, with its name).
-std::vector<std::filesystem::path> expand(const std::filesystem::path& pattern) {
-  const std::string name = pattern.filename().string();
-  if (name.find_first_of("*?[") == std::string::npos) return {pattern};
-  std::vector<std::filesystem::path> found;
-  std::error_code ec;
-  const std::filesystem::path dir = pattern.parent_path().empty() ? "." : pattern.parent_path();
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
-    if (entry.is_regular_file() && ::fnmatch(name.c_str(), entry.path().filename().c_str(), 0) == 0)
-      found.push_back(entry.path());
-  if (found.empty()) throw config_error("inputs: no file matches " + pattern.string());
-  std::sort(found.begin(), found.end());
-  return found;
-}
-
-/// The placeholders an output or report pattern may use.
-constexpr const char* kPlaceholders[] = {"{stem}"};
-
-void check_placeholders(const std::string& key, const std::string& pattern) {
-  for (auto open = pattern.find('{'); open != std::string::npos; open = pattern.find('{', open + 1)) {
-    const auto close = pattern.find('}', open);
-    const std::string name = pattern.substr(open, close == std::string::npos ? std::string::npos : close - open + 1);
-    if (std::find(std::begin(kPlaceholders), std::end(kPlaceholders), name) != std::end(kPlaceholders)) continue;
-    std::string valid;
-    for (const char* p : kPlaceholders) valid += (valid.empty() ? "" : ", ") + std::string(p);
-    throw config_error(key + " = '" + pattern + "': unknown placeholder " + name + " (valid: " + valid + ")");
-  }
-}
-
 /// The item's work directory: run.workdir relative to the job file, one per input when several.
 std::filesystem::path item_work_directory(const JobItem& item, const Config& config,
                                           const std::filesystem::path& job_dir, std::size_t items) {
   if (config.run.workdir.empty()) return work_directory_for(item.output, config);
-  std::filesystem::path dir = resolve(job_dir, config.run.workdir);
+  std::filesystem::path dir = resolve_job_path(job_dir, config.run.workdir);
   if (items > 1) dir /= item.output.stem().string() + ".crust-work";
   return dir;
 }
@@ -74,7 +32,7 @@ std::filesystem::path html_report_path(const std::filesystem::path& job_file, co
                                        const std::vector<JobItem>& items) {
   if (config.job.html == "none" || items.empty()) return {};
   if (config.job.html.empty()) return items.front().output.parent_path() / "report.html";
-  return resolve(job_file.parent_path(), config.job.html);
+  return resolve_job_path(job_file.parent_path(), config.job.html);
 }
 
 std::filesystem::path run_json_path(const std::filesystem::path& html) { return html.parent_path() / kRunJsonName; }
@@ -89,7 +47,7 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
     paths.writes.push_back({"report", item.report});
     paths.work_directories.push_back(item_work_directory(item, config, job_file.parent_path(), items.size()));
   }
-  if (!config.job.log.empty()) paths.writes.push_back({"log", resolve(job_file.parent_path(), config.job.log)});
+  if (!config.job.log.empty()) paths.writes.push_back({"log", resolve_job_path(job_file.parent_path(), config.job.log)});
   if (const std::filesystem::path html = html_report_path(job_file, config, items); !html.empty()) {
     paths.writes.push_back({"HTML report", html});
     paths.writes.push_back({"run JSON", run_json_path(html)});
@@ -145,30 +103,6 @@ void write_run_reports(const std::filesystem::path& html, const std::filesystem:
 }
 
 }  // namespace
-
-std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir) {
-  if (job.inputs.empty()) throw config_error("the job names no inputs (key 'inputs')");
-  if (job.output.empty()) throw config_error("the job names no output (key 'output')");
-  check_placeholders("output", job.output);
-  check_placeholders("report", job.report);
-  std::vector<JobItem> items;
-  for (const auto& pattern : job.inputs)
-    for (const auto& input : expand(resolve(base_dir, pattern))) {
-      JobItem item;
-      item.input = input;
-      const std::string stem = item.input.stem().string();
-      std::string out = job.output;
-      if (out.back() == '/' || std::filesystem::is_directory(resolve(base_dir, out))) out += "/{stem}.ply";
-      item.output = resolve(base_dir, replace_all(out, "{stem}", stem));
-      if (!job.report.empty()) item.report = resolve(base_dir, replace_all(job.report, "{stem}", stem));
-      items.push_back(std::move(item));
-    }
-  for (std::size_t i = 0; i < items.size(); ++i)
-    for (std::size_t j = i + 1; j < items.size(); ++j)
-      if (items[i].output == items[j].output)
-        throw config_error("several inputs write to " + items[i].output.string() + ": put {stem} in 'output'");
-  return items;
-}
 
 std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, const Config& config) {
   try {

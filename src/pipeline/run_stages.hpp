@@ -14,6 +14,7 @@
 #include "crust/io/staged_mesh.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/report.hpp"
+#include "crust/pipeline/resume.hpp"
 #include "crust/util/atomic_file.hpp"
 #include "crust/util/types.hpp"
 
@@ -76,14 +77,20 @@ void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report);
 /// the whole mesh: logged).
 std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, bool translate_back);
 
-/// Stage replay, streamed: into staged_vertices.bin and staged_faces.bin in `workdir`.
+/// Stage replay, streamed: into staged_vertices.bin and staged_faces.bin in `workdir`, a
+/// checkpoint through `resume` after each region (replay_checkpoints.hpp); then, with
+/// `exact_from`, stage input_positions: the vertices put back on their input points (into a
+/// new file renamed over the first, so that the last checkpoint stays valid until then).
 StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
-                                 const Config& config, Report& report);
+                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from);
 
 /// Stage write of a staged mesh: .ply streamed; .drc as a tileset when it would not fit the
 /// budget (or output.tiles), else one file; other formats assembled in memory.
-void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Config& config, Report& report);
+/// A tileset is written into `workdir`/tileset as the resumable step "tiles" (a checkpoint
+/// after each batch of tiles), then moved into the output's temporary.
+void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const std::filesystem::path& workdir,
+                        const Config& config, Report& report, ResumeState& resume);
 
 /// Stage inspect of a staged mesh when it fits the budget in memory; else skipped (logged).
 void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report);

@@ -1,19 +1,28 @@
 // The stages of a run whose mesh is streamed (issue 16): the replay region by region into a
 // staged mesh in the work directory, its exact positions, its output and its inspection,
 // none holding the whole mesh in memory (unless it fits the budget).
+#include <algorithm>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/replay/streamed_replay.hpp"
+#include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
 #include "io/file_buffer.hpp"
+#include "pipeline/replay_checkpoints.hpp"
+#include "pipeline/resumable_step.hpp"
 #include "pipeline/run_stages.hpp"
 
 namespace crust {
 
 namespace {
 
+/// Where a tileset is written before it is moved beside the output (a resumed run finds it).
+constexpr const char* kTilesetDirectory = "tileset";
 /// Bytes Draco's encoder holds per triangle while it encodes one mesh (as write_stage).
 constexpr double kDracoBytesPerFace = 190;
 /// Bytes per vertex crust inspect needs for a mesh in memory (its topology, about 140 per
@@ -44,25 +53,90 @@ std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, b
 
 StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
-                                 const Config& config, Report& report) {
-  StageTimer stage(report, StageId::replay);
-  StreamedReplayParams params;
-  params.region_points = std::max<std::uint64_t>(10000, budget_of(config) / kStreamedRegionBytesPerPoint);
-  ReplayStats stats;
-  StreamedReplayStats streamed;
-  StagedMesh staged = replay_streamed(reduced, decimation, grid, workdir / "staged_vertices.bin",
-                                      workdir / "staged_faces.bin", params, &stats, &streamed, &stray);
-  record(stage, stats);
-  stage.count("regions", static_cast<double>(streamed.regions));
-  stage.count("region_points", static_cast<double>(params.region_points));
-  stage.count("walled_splits", static_cast<double>(streamed.walled_splits));
-  stage.count("peak_vertices_in_memory", static_cast<double>(streamed.peak_vertices_in_memory));
-  spdlog::info("replay: {} regions of at most {} points, at most {} of {} vertices in memory at once", streamed.regions,
-               params.region_points, streamed.peak_vertices_in_memory, staged.vertex_count);
+                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from) {
+  StagedMesh staged;
+  {
+    StageTimer stage(report, StageId::replay);
+    StreamedReplayParams params;
+    params.region_points = std::max<std::uint64_t>(10000, budget_of(config) / kStreamedRegionBytesPerPoint);
+    ReplayStats stats;
+    StreamedReplayStats streamed;
+    staged = replay_streamed(reduced, decimation, grid, workdir / detail::kStagedVerticesFile,
+                             workdir / detail::kStagedFacesFile, params, &stats, &streamed, &stray,
+                             detail::replay_checkpoints(resume, workdir, config));
+    record(stage, stats);
+    stage.count("regions", static_cast<double>(streamed.regions));
+    stage.count("region_points", static_cast<double>(params.region_points));
+    stage.count("walled_splits", static_cast<double>(streamed.walled_splits));
+    stage.count("peak_vertices_in_memory", static_cast<double>(streamed.peak_vertices_in_memory));
+    spdlog::info("replay: {} regions of at most {} points, at most {} of {} vertices in memory at once",
+                 streamed.regions, params.region_points, streamed.peak_vertices_in_memory, staged.vertex_count);
+  }
+  if (exact_from) {
+    StageTimer stage(report, StageId::input_positions);
+    const std::uint64_t window = budget_of(config) / 4;  // of the staged vertices
+    stage.count("vertices", static_cast<double>(restore_staged_positions(staged, *exact_from, workdir, window)));
+  }
+  std::error_code ec;  // the step is complete: its checkpoints are history
+  for (const auto& f : detail::replay_checkpoints(resume, workdir, config).state_files) std::filesystem::remove(f, ec);
   return staged;
 }
 
-void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Config& config, Report& report) {
+namespace {
+
+/// The tileset of `staged` into `workdir`/tileset as the resumable step "tiles": a checkpoint
+/// after each batch of tiles (the test hook run.debug_stop_after = "tiles-batch-N"), its
+/// files the step's result; a resumed run keeps what a killed one wrote.
+TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& workdir, const Config& config,
+                        Report& report, ResumeState& resume) {
+  const std::filesystem::path dir = workdir / kTilesetDirectory;
+  TilesetStats tiles;
+  const auto run = [&] {
+    TilesetCheckpoints c;
+    const std::optional<nlohmann::json> partial = resume.partial();
+    if (partial) c.resume_from = &partial->at("done");
+    std::size_t batches = 0;
+    c.batch_done = [&](const nlohmann::json& done, const std::vector<WrittenFile>& files) {
+      std::vector<KnownFile> known;
+      for (const WrittenFile& f : files) known.push_back({std::string(kTilesetDirectory) + "/" + f.name, f.size, f.checksum});
+      resume.checkpoint({}, {{"done", done}}, {}, known);
+      detail::debug_stop(config, "tiles-batch-" + std::to_string(++batches));
+    };
+    tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c);
+  };
+  const auto save = [&] {
+    detail::StepResult result;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+      if (e.is_regular_file()) result.files.push_back(std::filesystem::relative(e.path(), workdir).string());
+    std::sort(result.files.begin(), result.files.end());
+    result.state = {{"tiles", tiles.tiles}, {"bytes", tiles.bytes}, {"position_step", tiles.position_step},
+                    {"moved_vertices", tiles.moved_vertices}};
+    return result;
+  };
+  const auto load = [&](const nlohmann::json& state) {
+    tiles.tiles = state.at("tiles").get<std::size_t>();
+    tiles.bytes = state.at("bytes").get<std::uint64_t>();
+    tiles.position_step = state.at("position_step").get<double>();
+    tiles.moved_vertices = state.at("moved_vertices").get<std::uint64_t>();
+  };
+  detail::run_resumable({"tiles", {"output."}, run, save, load}, resume, config, report);
+  return tiles;
+}
+
+/// `from` renamed to the empty directory `to`; copied when they are on different file systems.
+void move_directory(const std::filesystem::path& from, const std::filesystem::path& to) {
+  std::error_code ec;
+  std::filesystem::rename(from, to, ec);
+  if (!ec) return;
+  std::filesystem::copy(from, to, std::filesystem::copy_options::recursive, ec);
+  if (ec) throw resource_error(to.string() + ": cannot move the tileset here (" + ec.message() + ")");
+  std::filesystem::remove_all(from, ec);
+}
+
+}  // namespace
+
+void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const std::filesystem::path& workdir,
+                        const Config& config, Report& report, ResumeState& resume) {
   StageTimer stage(report, StageId::write);
   const std::filesystem::path file = output.target();
   const std::string ext = io::lowercase_extension(file);
@@ -73,7 +147,8 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const Co
   } else if (ext == ".drc" && (config.output.tiles || kDracoBytesPerFace * faces > static_cast<double>(budget))) {
     const std::filesystem::path dir = file.parent_path() / file.stem();
     output.become_directory(dir);
-    const TilesetStats tiles = write_staged_tileset(output.temp_path(), staged, config.output, budget / 4);
+    const TilesetStats tiles = tiles_step(staged, workdir, config, report, resume);
+    move_directory(workdir / kTilesetDirectory, output.temp_path());
     spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles ({}): {}/tileset.json, position step {}",
                  file.string(), tiles.tiles,
                  config.output.tiles ? "output.tiles = true"

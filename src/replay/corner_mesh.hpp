@@ -68,6 +68,19 @@ struct CornerMesh {
     return o == kNoCorner ? kNoCorner : next(o);
   }
   Vec3 triangle_normal(std::uint32_t t) const;  // not normalised (twice the area)
+  /// Calls f(t) for each triangle t around vertex u (swinging both ways from a boundary).
+  template <class F>
+  void for_each_triangle_at(std::uint32_t u, F&& f) const {
+    const std::uint32_t start = vertex_corner[u];
+    if (start == kNoCorner) return;
+    std::uint32_t c = start;
+    do {
+      f(c / 3);
+      c = swing(c);
+    } while (c != kNoCorner && c != start);
+    if (c == start) return;
+    for (c = swing_back(start); c != kNoCorner && c != start; c = swing_back(c)) f(c / 3);
+  }
 };
 
 /// Renumbers vertices along a Morton curve of their positions and triangles by their smallest

@@ -63,6 +63,7 @@ class VertexSplitter {
   /// a region of `walls`, only the triangles in it).
   void unfold_all(const Region* walls = nullptr);
   const SplitStats& stats() const { return stats_; }
+  void restore_stats(const SplitStats& s) { stats_ = s; }  // a resumed replay's
 
  private:
   struct Plane2 {  // the tangent plane of a split: origin, axes, normal

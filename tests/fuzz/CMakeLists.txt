@@ -17,7 +17,14 @@ foreach(source IN LISTS CRUST_FUZZ_TARGETS)
   endif()
   target_compile_options(${name} PRIVATE ${CRUST_WARNINGS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-  if(target STREQUAL "config")
+  if(target STREQUAL "config" AND CRUST_FUZZ)
+    # The loader's own sources, not the pipeline: under ASan the pipeline's CGAL units would
+    # take most of an hour to build.
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline/config.cpp
+                   ${PROJECT_SOURCE_DIR}/src/pipeline/config_declarations.cpp ${PROJECT_SOURCE_DIR}/src/pipeline/job_items.cpp)
+    target_include_directories(${name} PRIVATE ${PROJECT_BINARY_DIR}/layer_include/pipeline)
+    target_link_libraries(${name} PRIVATE crust_util tomlplusplus::tomlplusplus)
+  elseif(target STREQUAL "config")
     target_link_libraries(${name} PRIVATE crust_all)
   else()
     target_link_libraries(${name} PRIVATE crust_io)

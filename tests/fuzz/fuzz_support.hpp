@@ -4,8 +4,12 @@
 // libFuzzer's -malloc_limit_mb) is a finding.
 #pragma once
 
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -18,9 +22,22 @@ inline std::string_view bytes(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
+/// The readers' warnings are formatted as in a run (their code is fuzzed too) and dropped:
+/// printed, they were most of a campaign's time and a 500 MB log.
+inline void quiet_log() {
+  static const bool once = [] {
+    auto logger = std::make_shared<spdlog::logger>("fuzz", std::make_shared<spdlog::sinks::null_sink_mt>());
+    logger->set_level(spdlog::level::info);
+    spdlog::set_default_logger(logger);
+    return true;
+  }();
+  (void)once;
+}
+
 /// Runs `read`, swallowing the errors a reader is meant to give.
 template <class F>
 void expect_clean(F&& read) {
+  quiet_log();
   try {
     read();
   } catch (const Error&) {

@@ -25,7 +25,6 @@ using test::run_cli;
 using Args = std::vector<std::string>;
 
 const Args kSteps = {"grid", "outliers", "denoise", "decimate", "reconstruct"};
-constexpr int kKilled = 128 + 9;  // the shell's status of a child killed by SIGKILL
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -79,7 +78,7 @@ TEST(Resume, AKilledRunResumedAfterEachStepWritesTheSameMesh) {
   for (const std::string& step : kSteps) {
     fs::remove(scan.output);
     const auto killed = run_cli(scan.reconstruct({"--set", "run.debug_stop_after=" + step}));
-    EXPECT_EQ(killed.status, kKilled) << step << ": killed by its signal\n" << killed.err;
+    EXPECT_EQ(killed.status, test::kKilledBySigkill) << step << ": killed by its signal\n" << killed.err;
     EXPECT_FALSE(fs::exists(scan.output)) << step;
     const auto resumed = run_cli(scan.reconstruct({"--resume", "--report", (scan.dir / "r.json").string()}));
     ASSERT_EQ(resumed.status, 0) << step << "\n" << resumed.err;
@@ -98,14 +97,14 @@ TEST(Resume, AChangedKeyRunsAgainOnlyTheStepsThatDependOnIt) {
   const auto fresh = run_cli(scan.reconstruct({"--set", "crust.theta_deg=30"}));
   ASSERT_EQ(fresh.status, 0) << fresh.err;
   const std::string expected = read_file(scan.output);
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, test::kKilledBySigkill);
   const auto theta = run_cli(scan.reconstruct({"--resume", "--set", "crust.theta_deg=30"}));
   ASSERT_EQ(theta.status, 0) << theta.err;
   EXPECT_EQ(Scan::reused(theta.err), (Args{"grid", "outliers", "denoise", "decimate"})) << theta.err;
   EXPECT_TRUE(has(theta.err, "step reconstruct runs again: the configuration it depends on changed")) << theta.err;
   EXPECT_EQ(read_file(scan.output), expected);
 
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, test::kKilledBySigkill);
   const auto denoise = run_cli(scan.reconstruct({"--resume", "--set", "denoise.target_residual=0.05"}));
   ASSERT_EQ(denoise.status, 0) << denoise.err;
   EXPECT_EQ(Scan::reused(denoise.err), (Args{"grid", "outliers"})) << "the later steps use the denoised points\n"
@@ -117,7 +116,7 @@ TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
   ASSERT_EQ(run_cli(scan.reconstruct({})).status, 0);
   const std::string expected = read_file(scan.output);
   const fs::path work = scan.dir / "noisy.crust-work";
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=reconstruct"})).status, test::kKilledBySigkill);
   {
     std::fstream mesh(work / "mesh.bin", std::ios::in | std::ios::out | std::ios::binary);
     mesh.seekp(100);
@@ -129,14 +128,14 @@ TEST(Resume, AChangedOrMissingWorkFileAndAChangedInputRunAgain) {
   EXPECT_EQ(Scan::reused(changed.err), (Args{"grid", "outliers", "denoise", "decimate"}));
   EXPECT_EQ(read_file(scan.output), expected);
 
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=decimate"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=decimate"})).status, test::kKilledBySigkill);
   fs::remove(work / "merges.bin");
   const auto missing = run_cli(scan.reconstruct({"--resume"}));
   ASSERT_EQ(missing.status, 0) << missing.err;
   EXPECT_TRUE(has(missing.err, "step decimate runs again: merges.bin is missing")) << missing.err;
   EXPECT_EQ(read_file(scan.output), expected);
 
-  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=denoise"})).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct({"--set", "run.debug_stop_after=denoise"})).status, test::kKilledBySigkill);
   std::ofstream(scan.input, std::ios::app) << "0.25 0.5 0.25\n";  // one point more
   const auto input = run_cli(scan.reconstruct({"--resume"}));
   ASSERT_EQ(input.status, 0) << input.err;
@@ -156,7 +155,7 @@ TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
   Args kill = deep;
   kill.insert(kill.end(), {"--set", "run.debug_stop_after=decimate-level-2"});
   const auto killed = run_cli(scan.reconstruct(kill));
-  ASSERT_EQ(killed.status, kKilled) << killed.err;
+  ASSERT_EQ(killed.status, test::kKilledBySigkill) << killed.err;
   EXPECT_TRUE(has(killed.err, "decimation iteration 2:") && !has(killed.err, "decimation iteration 3:")) << killed.err;
   Args resume = deep;
   resume.push_back("--resume");
@@ -174,7 +173,7 @@ TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
   const fs::path merges = scan.dir / "noisy.crust-work" / "merges.bin";
   for (const bool corrupt : {false, true}) {
     fs::remove(scan.output);
-    ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, kKilled);
+    ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, test::kKilledBySigkill);
     ASSERT_TRUE(fs::exists(merges));
     if (corrupt) {
       std::fstream f(merges, std::ios::in | std::ios::out | std::ios::binary);
@@ -192,7 +191,7 @@ TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
 
   // A checkpoint of another configuration is not continued: the decimation starts over.
   fs::remove(scan.output);
-  ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, kKilled);
+  ASSERT_EQ(run_cli(scan.reconstruct(kill)).status, test::kKilledBySigkill);
   const auto changed = run_cli(scan.reconstruct({"--set", "decimate.target_points=400", "--resume"}));
   ASSERT_EQ(changed.status, 0) << changed.err;
   EXPECT_TRUE(has(changed.err, "its checkpoint cannot be continued (the configuration it depends on changed)"))
@@ -205,7 +204,7 @@ TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
   test::write_text(scan.dir / "job.toml", "inputs = [\"noisy.xyz\"]\noutput = \"{stem}.ply\"\n"
                                           "[decimate]\ntarget_points = 1500\n");
   const std::string job = (scan.dir / "job.toml").string();
-  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=decimate"}).status, kKilled);
+  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=decimate"}).status, test::kKilledBySigkill);
   const auto resumed = run_cli({"run", job});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(Scan::reused(resumed.err), (Args{"grid", "outliers", "denoise", "decimate"})) << resumed.err;
@@ -217,7 +216,7 @@ TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
   EXPECT_EQ(std::find(reused.begin(), reused.end(), "delaunay"), reused.end()) << reused;
 
   fs::remove(scan.output);
-  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=grid"}).status, kKilled);
+  ASSERT_EQ(run_cli({"run", job, "--set", "run.debug_stop_after=grid"}).status, test::kKilledBySigkill);
   const auto restarted = run_cli({"run", job, "--restart"});
   ASSERT_EQ(restarted.status, 0) << restarted.err;
   EXPECT_TRUE(Scan::reused(restarted.err).empty()) << restarted.err;

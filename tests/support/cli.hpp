@@ -31,6 +31,9 @@ int wait_cli(int pid);
 /// Polls until `path` exists (true) or `seconds` have passed (false).
 bool wait_for_path(const std::filesystem::path& path, double seconds);
 
+/// The exit status run_cli reports for a child killed by SIGKILL (as the shell does).
+inline constexpr int kKilledBySigkill = 128 + 9;
+
 /// The whole content of a file (empty when it cannot be read).
 std::string read_text(const std::filesystem::path& path);
 /// Writes `text` to `path`, replacing it. Throws crust::Error (resource).

@@ -41,7 +41,10 @@ struct StagedMesh {
 /// crust::Error (resource) naming the file when a write fails.
 class StagedMeshWriter {
  public:
-  StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces);
+  /// New files; or, with `so_far` (counts, bounds and wide index of a checkpoint), the existing
+  /// files continued after its records, anything after them cut off.
+  StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces,
+                   const StagedMesh* so_far = nullptr);
   ~StagedMeshWriter();
   StagedMeshWriter(const StagedMeshWriter&) = delete;
   StagedMeshWriter& operator=(const StagedMeshWriter&) = delete;
@@ -50,6 +53,10 @@ class StagedMeshWriter {
   std::uint64_t faces() const;
   void vertex(const StagedVertex& v);
   void face(const StagedFace& f);
+  /// Writes what is buffered (a checkpoint).
+  void flush();
+  /// The records so far: counts, bounds, wide index.
+  const StagedMesh& so_far() const;
   /// Flushes and closes both files.
   StagedMesh finish();
 

@@ -12,7 +12,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "crust/io/output_params.hpp"
 #include "crust/io/staged_mesh.hpp"
@@ -32,6 +35,22 @@ struct TilesetStats {
 /// crust::Error (resource) naming the file that could not be written.
 TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params);
 
+/// A file a writer wrote, with the size and checksum (util/checksum.hpp) of its bytes.
+struct WrittenFile {
+  std::string name;  // relative to the tileset's directory
+  std::uint64_t size = 0, checksum = 0;
+};
+
+/// A staged tileset's checkpoints (resume after a crash). After every batch of tiles,
+/// batch_done(done, files): `done` (JSON) holds what tileset.json needs of every tile written
+/// so far and the grid they share (its file is among `files`), `files` every file written so
+/// far. With `resume_from` (such a `done`, its files in the directory as written), those
+/// tiles are kept and the others written: the same bytes as a writer never stopped.
+struct TilesetCheckpoints {
+  std::function<void(const nlohmann::json& done, const std::vector<WrittenFile>& files)> batch_done;
+  const nlohmann::json* resume_from = nullptr;
+};
+
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
 /// in the replay's order), encoded in parallel, on the grid of draco_position_bits over its
@@ -39,7 +58,7 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
 /// that still share one moved to a free neighbouring point (io/staged_grid.hpp; external
 /// sorts within `memory` bytes, their runs in `dir`).
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
-                                  std::size_t memory = std::size_t{256} << 20);
+                                  std::size_t memory = std::size_t{256} << 20, const TilesetCheckpoints& checkpoints = {});
 
 /// Reads a tileset written by write_tileset (the path of its tileset.json or its directory):
 /// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).

@@ -23,6 +23,9 @@ struct JobItem {
 /// written with a trailing '/') receives `{stem}.ply`.
 std::vector<JobItem> job_items(const JobParams& job, const std::filesystem::path& base_dir);
 
+/// A path of a job file: `p` itself when absolute, else relative to `base` (the job file's folder).
+std::filesystem::path resolve_job_path(const std::filesystem::path& base, const std::string& p);
+
 /// job_items() of a job file, checked before any work: no output, report, log or work
 /// directory of the job lands on one of its inputs or on the job file, and no two outputs
 /// are one file (path_checks.hpp). Errors name the job file.

@@ -23,8 +23,12 @@
 
 namespace crust {
 
-/// A checksum of a file's bytes (64-bit, for detecting truncated or changed files).
-std::uint64_t file_checksum(const std::filesystem::path& path);
+/// A file whose size and checksum (util/checksum.hpp) its writer knows from the bytes it
+/// wrote (a checkpoint need not read it back).
+struct KnownFile {
+  std::string name;  // relative to the work directory
+  std::uint64_t size = 0, checksum = 0;
+};
 
 class ResumeState {
  public:
@@ -53,8 +57,9 @@ class ResumeState {
   /// `appended` only grow between checkpoints: each is recorded by a chain of checksums of
   /// what was appended since the last checkpoint, and a resumed run takes the prefix recorded
   /// (a killed run may have appended more).
+  /// Files in `known` are recorded with the size and checksum given.
   void checkpoint(const std::vector<std::string>& files, const nlohmann::json& state,
-                  const std::vector<std::string>& appended = {});
+                  const std::vector<std::string>& appended = {}, const std::vector<KnownFile>& known = {});
   /// The state of the last checkpoint of the step whose key was made last, when its key
   /// matches and its files are there unchanged (reuse() keeps them then, instead of
   /// discarding them with the rest): the step continues from it.

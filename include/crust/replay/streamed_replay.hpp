@@ -20,8 +20,10 @@
 // topology (manifoldness, genus, boundary loops) is the same (tests/decimate/test_streamed_replay.cpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "crust/decimate/decimation.hpp"
@@ -43,12 +45,24 @@ struct StreamedReplayStats {
   std::uint64_t peak_vertices_in_memory = 0, peak_triangles_in_memory = 0;
 };
 
+/// A streamed replay's checkpoints (resume after a crash). After every region, the staged
+/// files flushed, the replay's state goes to state_files[regions % 2] (the other one keeps
+/// the checkpoint before) and region_done(regions, that file) is called. With `resume_from`
+/// (such a state file, the staged files at least as long as it says), the replay continues
+/// after its region and writes the same bytes as a replay never stopped.
+struct StreamedReplayCheckpoints {
+  std::array<std::filesystem::path, 2> state_files;
+  std::function<void(std::uint32_t regions, const std::filesystem::path& state_file)> region_done;
+  std::filesystem::path resume_from;
+};
+
 /// As replay_merges, into the staged mesh `vertices_file`/`faces_file` (positions absolute,
 /// from the merge graph; restore_staged_positions makes them exact). `stats` receives the
 /// replay's figures (as replay_merges gives them; bytes_per_vertex: of the peak in memory).
 StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                            const std::filesystem::path& vertices_file, const std::filesystem::path& faces_file,
                            const StreamedReplayParams& params = {}, ReplayStats* stats = nullptr,
-                           StreamedReplayStats* streamed = nullptr, const std::vector<std::uint64_t>* left_out = nullptr);
+                           StreamedReplayStats* streamed = nullptr, const std::vector<std::uint64_t>* left_out = nullptr,
+                           const StreamedReplayCheckpoints& checkpoints = {});
 
 }  // namespace crust

@@ -1,0 +1,36 @@
+// Internal: the pieces both tileset writers share (tileset.cpp; the staged one,
+// staged_tileset.cpp): the tileset directory, one tile's two files, and tileset.json.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crust/io/tileset.hpp"
+
+namespace crust::io {
+
+/// What tileset.json says of one tile.
+struct TileEntry {
+  std::string glb, drc;
+  Vec3 corner;                   // the tile's lowest grid point
+  std::array<double, 3> high{};  // its extent in grid steps
+  std::size_t vertices = 0, faces = 0;
+};
+
+void create_tileset_directory(const std::filesystem::path& dir);
+
+/// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and
+/// .glb; `bytes` gets their size, `written` (when given) both files with their checksums.
+TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
+                     double step, const OutputParams& params, std::uint64_t& bytes,
+                     std::array<WrittenFile, 2>* written = nullptr);
+
+/// tileset.json over `tiles`, and the figures of the whole tileset.
+TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,
+                            const std::vector<std::uint64_t>& bytes, const Bounds& bounds, double step);
+
+}  // namespace crust::io
