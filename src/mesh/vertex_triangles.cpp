@@ -1,5 +1,7 @@
 #include "crust/mesh/vertex_triangles.hpp"
 
+#include <algorithm>
+
 namespace crust {
 
 VertexTriangles vertex_triangles(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
@@ -13,6 +15,38 @@ VertexTriangles vertex_triangles(const std::vector<Triangle>& triangles, std::si
   for (FaceId t = 0; t < triangles.size(); ++t)
     for (PointId p : triangles[t]) vt.tris[fill[p]++] = t;
   return vt;
+}
+
+void update_vertex_triangles(VertexTriangles& vt, const std::vector<Triangle>& triangles,
+                             const std::vector<std::pair<FaceId, Triangle>>& replaced, std::size_t first_new) {
+  std::vector<FaceId> faces;  // those that changed
+  std::vector<PointId> vertices;  // whose rows may change: the old and new corners of those faces
+  for (const auto& [f, old] : replaced) {
+    faces.push_back(f);
+    vertices.insert(vertices.end(), old.begin(), old.end());
+  }
+  for (std::size_t f = first_new; f < triangles.size(); ++f) faces.push_back(static_cast<FaceId>(f));
+  for (const FaceId f : faces) vertices.insert(vertices.end(), triangles[f].begin(), triangles[f].end());
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  if (vt.changed.empty()) vt.changed.assign(vt.offsets.size() - 1, 0);
+  const auto has = [&](FaceId f, PointId p) { return triangles[f][0] == p || triangles[f][1] == p || triangles[f][2] == p; };
+  for (const PointId p : vertices) {
+    const std::span<const FaceId> current = vt.of(p);
+    std::vector<FaceId> row;
+    for (const FaceId f : current)
+      if (has(f, p)) row.push_back(f);
+    for (const FaceId f : faces)
+      if (has(f, p) && std::find(current.begin(), current.end(), f) == current.end()) row.push_back(f);
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    if (vt.changed[p] == 0) {
+      vt.changed_rows.push_back(std::move(row));
+      vt.changed[p] = static_cast<std::uint32_t>(vt.changed_rows.size());
+    } else {
+      vt.changed_rows[vt.changed[p] - 1] = std::move(row);
+    }
+  }
 }
 
 }  // namespace crust

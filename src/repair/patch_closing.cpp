@@ -14,10 +14,13 @@ namespace crust::detail {
 
 namespace {
 
-/// Replaces the patch's triangles by `r` (as many or more), appending the rest.
-void replace_patch(std::vector<Triangle>& triangles, const std::vector<FaceId>& patch, const std::vector<Triangle>& r) {
+/// Replaces the patch's triangles by `r` (as many or more), appending the rest; the faces
+/// overwritten go into `replaced` with their former corners.
+void replace_patch(std::vector<Triangle>& triangles, const std::vector<FaceId>& patch, const std::vector<Triangle>& r,
+                   std::vector<std::pair<FaceId, Triangle>>& replaced) {
   for (std::size_t i = 0; i < r.size(); ++i) {
     if (i < patch.size()) {
+      replaced.emplace_back(patch[i], triangles[patch[i]]);
       triangles[patch[i]] = r[i];
     } else {
       triangles.push_back(r[i]);
@@ -87,13 +90,14 @@ struct PatchesAround {
 /// The planar re-triangulation of a patch around a hole (replaced in place), the first of
 /// `patches` (growing) that fits; false when none does.
 bool close_in_plane(const std::vector<Vec3>& points, std::vector<Triangle>& triangles, const VertexTriangles& vt,
-                    const std::vector<std::vector<FaceId>>& patches, HoleFillingStats& stats) {
+                    const std::vector<std::vector<FaceId>>& patches, HoleFillingStats& stats,
+                    std::vector<std::pair<FaceId, Triangle>>& replaced) {
   for (const std::vector<FaceId>& patch : patches) {
     Vec3 normal{0, 0, 0};
     for (const FaceId f : patch) normal += triangle_normal(points[triangles[f][0]], points[triangles[f][1]], points[triangles[f][2]]);
     const std::optional<std::vector<Triangle>> r = retriangulate_patch(points, triangles, vt, patch, normal);
     if (!r || r->size() <= patch.size()) continue;
-    replace_patch(triangles, patch, *r);
+    replace_patch(triangles, patch, *r, replaced);
     stats.triangles_added += r->size() - patch.size();
     return true;
   }
@@ -128,12 +132,15 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
                       HoleFillingStats& stats) {
   VertexTriangles vt = vertex_triangles(triangles, points.size());
   HoleLimits limits(triangles, points.size(), rules.max_edges, rules.closed_fraction, rules.gap_fraction);
+  std::vector<std::pair<FaceId, Triangle>> replaced;
   for (const TracedLoop& loop : trace_loops(points, normals, triangles, vt)) {
     if (!still_open(triangles, vt, loop.vertices)) continue;
+    const std::size_t first_new = triangles.size();
+    replaced.clear();
     const bool hole = is_hole(points, triangles, vt, loop.vertices, limits.of(loop.vertices[0]), true);
     if (hole) {
       const PatchesAround around(triangles, vt, loop.vertices);  // the planar attempt leaves the mesh as it is
-      if (!close_in_plane(points, triangles, vt, around.in_order(true), stats) &&
+      if (!close_in_plane(points, triangles, vt, around.in_order(true), stats, replaced) &&
           !close_in_embedding(points, triangles, vt, around.in_order(false), loop.vertices, 0, lookup, stats))
         continue;
       --stats.partly_filled;
@@ -148,7 +155,7 @@ void close_by_patches(const std::vector<Vec3>& points, const std::vector<Vec3>& 
       ++stats.gaps_filled;
     }
     ++stats.filled;
-    vt = vertex_triangles(triangles, points.size());
+    update_vertex_triangles(vt, triangles, replaced, first_new);  // the rows of this hole's vertices only
   }
 }
 

@@ -3,6 +3,7 @@
 #include "replay/split_geometry.hpp"
 
 #include <algorithm>
+#include <unordered_set>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -207,7 +208,7 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
   // (up to 512, across edges) for one that holds pb, else the nearest boundary edge beyond.
   std::vector<std::uint32_t> queue;
   for (const std::uint32_t c : star_) queue.push_back(c / 3);
-  std::vector<std::uint32_t> seen = queue;
+  std::unordered_set<std::uint32_t> seen(queue.begin(), queue.end());  // up to 512 * 3: not a linear search
   double nearest = std::numeric_limits<double>::infinity();
   Location grow{kNoCorner, true};
   for (std::size_t i = 0; i < queue.size() && i < 512; ++i) {
@@ -215,10 +216,7 @@ VertexSplitter::Location VertexSplitter::locate(std::uint32_t v, const Plane2& p
     if (!enter(queue[i])) continue;
     for (std::uint32_t k = tc; k < tc + 3; ++k) {
       const std::uint32_t o = m_.opposite[k];
-      if (o != kNoCorner && std::find(seen.begin(), seen.end(), o / 3) == seen.end()) {
-        seen.push_back(o / 3);
-        queue.push_back(o / 3);
-      }
+      if (o != kNoCorner && seen.insert(o / 3).second) queue.push_back(o / 3);
     }
     if (orient(P(tc), P(tc + 1), P(tc + 2)) <= 0 || dot(m_.triangle_normal(tc / 3), plane.n) <= 0) continue;
     bool in = true;
