@@ -11,6 +11,10 @@
 // is "the smallest rotation from v -> p into the hole", which is what choose_next_edge
 // computes: the tangent plane is the point normal's when it agrees with t's (its sign is
 // taken from t), t's own plane otherwise.
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -36,18 +40,25 @@ struct LoopEdge {
 bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 bool has_vertex(const Triangle& t, PointId v) { return t[0] == v || t[1] == v || t[2] == v; }
 
-/// The boundary edges in loop direction, sorted by their first vertex.
+/// The boundary edges in loop direction, sorted by their first vertex (found in parallel:
+/// every stage of the hole filling traces the loops of the whole mesh again).
 std::vector<LoopEdge> loop_edges(const std::vector<Triangle>& triangles, const VertexTriangles& vt) {
-  std::vector<LoopEdge> edges;
-  for (FaceId t = 0; t < triangles.size(); ++t) {
-    if (is_degenerate(triangles[t])) continue;
-    for (int k = 0; k < 3; ++k) {
-      const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-      const auto shares = [&](FaceId s) { return s != t && !is_degenerate(triangles[s]) && has_vertex(triangles[s], b); };
-      const auto around = vt.of(a);
-      if (std::none_of(around.begin(), around.end(), shares)) edges.push_back({b, a, t});
+  tbb::enumerable_thread_specific<std::vector<LoopEdge>> found;
+  tbb::parallel_for(tbb::blocked_range<FaceId>(0, static_cast<FaceId>(triangles.size()), 16384), [&](const auto& r) {
+    std::vector<LoopEdge>& mine = found.local();
+    for (FaceId t = r.begin(); t != r.end(); ++t) {
+      if (is_degenerate(triangles[t])) continue;
+      for (int k = 0; k < 3; ++k) {
+        const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
+        const auto shares = [&](FaceId s) { return s != t && !is_degenerate(triangles[s]) && has_vertex(triangles[s], b); };
+        const auto around = vt.of(a);
+        if (std::none_of(around.begin(), around.end(), shares)) mine.push_back({b, a, t});
+      }
     }
-  }
+  });
+  std::vector<LoopEdge> edges;
+  for (const std::vector<LoopEdge>& part : found) edges.insert(edges.end(), part.begin(), part.end());
+  // The order the threads found them in does not matter: sorted by all three fields.
   std::sort(edges.begin(), edges.end(), [](const LoopEdge& x, const LoopEdge& y) {
     return x.from != y.from ? x.from < y.from : (x.to != y.to ? x.to < y.to : x.face < y.face);
   });
