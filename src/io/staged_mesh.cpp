@@ -3,6 +3,7 @@
 #include "crust/io/staged_mesh.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -180,11 +181,11 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
     });
     for (const StagedVertex& r : block) bounds.extend({r.x, r.y, r.z});
     exact.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(StagedVertex)));
-    if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed; is the disk full?");
+    if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed (" + std::strerror(errno) + ")");
   }
   file.close();
   exact.close();
-  if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed; is the disk full?");
+  if (!exact) throw resource_error(exact_file.string() + ": writing the staged vertices failed (" + std::strerror(errno) + ")");
   if (set != wanted) {
     for (std::uint64_t i = 0; i < end; ++i)
       if (index[i] != 0)
@@ -246,7 +247,7 @@ void write_staged_ply(const std::filesystem::path& path, const StagedMesh& stage
   }
   out.write(block.data(), static_cast<std::streamsize>(block.size()));
   out.close();
-  if (out.fail()) throw resource_error(path.string() + ": writing the mesh failed; is the disk full?");
+  if (out.fail()) throw resource_error(path.string() + ": writing the mesh failed (" + std::strerror(errno) + ")");
 }
 
 }  // namespace crust

@@ -7,6 +7,8 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -38,7 +40,7 @@ void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();
-  if (out.fail()) throw resource_error(path.string() + ": writing the tile failed; is the disk full?");
+  if (out.fail()) throw resource_error(path.string() + ": writing the tile failed (" + std::strerror(errno) + ")");
 }
 
 /// One glTF 2.0 binary file whose only mesh is the tile's Draco data (KHR_draco_mesh_compression):

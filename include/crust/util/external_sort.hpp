@@ -7,6 +7,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
@@ -99,7 +101,7 @@ class ExternalSorter {
     std::ofstream out(run, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(buffer_.data()), static_cast<std::streamsize>(buffer_.size() * sizeof(T)));
     out.close();
-    if (out.fail()) throw resource_error(run.string() + ": writing the sort run failed; is the disk full?");
+    if (out.fail()) throw resource_error(run.string() + ": writing the sort run failed (" + std::strerror(errno) + ")");
     runs_.push_back(run);
     buffer_.clear();
     sorted_ = false;
