@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mesh/fold_test.hpp"
+
 namespace crust {
 
 VertexTriangles vertex_triangles(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
@@ -30,14 +32,13 @@ void update_vertex_triangles(VertexTriangles& vt, const std::vector<Triangle>& t
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   if (vt.changed.empty()) vt.changed.assign(vt.offsets.size() - 1, 0);
-  const auto has = [&](FaceId f, PointId p) { return triangles[f][0] == p || triangles[f][1] == p || triangles[f][2] == p; };
   for (const PointId p : vertices) {
     const std::span<const FaceId> current = vt.of(p);
     std::vector<FaceId> row;
     for (const FaceId f : current)
-      if (has(f, p)) row.push_back(f);
+      if (detail::has_vertex(triangles[f], p)) row.push_back(f);
     for (const FaceId f : faces)
-      if (has(f, p) && std::find(current.begin(), current.end(), f) == current.end()) row.push_back(f);
+      if (detail::has_vertex(triangles[f], p) && std::find(current.begin(), current.end(), f) == current.end()) row.push_back(f);
     std::sort(row.begin(), row.end());
     row.erase(std::unique(row.begin(), row.end()), row.end());
     if (vt.changed[p] == 0) {

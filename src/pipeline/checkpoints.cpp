@@ -67,7 +67,7 @@ void load_mesh(Mesh& mesh, std::vector<std::uint64_t>& stray_points, const std::
   mesh_fields(r, mesh, stray_points);
 }
 
-StepResult save_replay_result(const StagedMesh* staged, const Mesh& mesh, const std::filesystem::path& workdir) {
+StepResult save_replay_result(const StagedMesh* staged) {
   // In memory, the replay takes seconds and its mesh fits the budget: keeping it would write
   // a file as large as the output on every run. It runs again.
   if (!staged) return {{}, nlohmann::json::object(), false};
@@ -80,7 +80,7 @@ StepResult save_replay_result(const StagedMesh* staged, const Mesh& mesh, const 
 }
 
 void load_replay_result(const nlohmann::json& state, const std::filesystem::path& workdir,
-                        std::optional<StagedMesh>& staged, Mesh& mesh) {
+                        std::optional<StagedMesh>& staged) {
   const nlohmann::json& j = state.at("staged");  // only a streamed replay is kept
   StagedMesh& s = staged.emplace();
   s.vertices = workdir / kStagedVerticesFile;
@@ -91,7 +91,6 @@ void load_replay_result(const nlohmann::json& state, const std::filesystem::path
   const auto at = [&](int i) { return std::bit_cast<double>(j.at("bounds").at(i).get<std::uint64_t>()); };
   s.bounds.min = {at(0), at(1), at(2)};
   s.bounds.max = {at(3), at(4), at(5)};
-  mesh = {};
 }
 
 }  // namespace crust::detail

@@ -31,9 +31,9 @@ void load_mesh(Mesh& mesh, std::vector<std::uint64_t>& stray_points, const std::
 
 /// The replay's result: a streamed replay's staged files, where they are (their counts,
 /// bounds and index width as the state); an in-memory replay's is not kept.
-StepResult save_replay_result(const StagedMesh* staged, const Mesh& mesh, const std::filesystem::path& workdir);
-/// That result back into `staged` (`mesh` emptied).
+StepResult save_replay_result(const StagedMesh* staged);
+/// That result back into `staged`, its files in `workdir`.
 void load_replay_result(const nlohmann::json& state, const std::filesystem::path& workdir,
-                        std::optional<StagedMesh>& staged, Mesh& mesh);
+                        std::optional<StagedMesh>& staged);
 
 }  // namespace crust::detail

@@ -289,8 +289,8 @@ constexpr RunStep kRunSteps[] = {
        }
      },
      {"replay", "decimate.replay decimate.stream_replay",
-      [](RunContext& r) { return detail::save_replay_result(r.staged ? &*r.staged : nullptr, r.mesh, r.workdir); },
-      [](RunContext& r, const nlohmann::json& state) { detail::load_replay_result(state, r.workdir, r.staged, r.mesh); }}},
+      [](RunContext& r) { return detail::save_replay_result(r.staged ? &*r.staged : nullptr); },
+      [](RunContext& r, const nlohmann::json& s) { detail::load_replay_result(s, r.workdir, r.staged); r.mesh = {}; }}},
     {"", [](const RunContext&) { return true; },
      [](RunContext& r) {  // the grids and the merge graph are done with: their memory goes
        r.decimation.reset();

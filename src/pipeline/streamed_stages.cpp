@@ -55,6 +55,7 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
                                  const Config& config, Report& report, ResumeState& resume, PointStream* exact_from) {
   StagedMesh staged;
+  const StreamedReplayCheckpoints checkpoints = detail::replay_checkpoints(resume, workdir, config);
   {
     StageTimer stage(report, StageId::replay);
     StreamedReplayParams params;
@@ -62,8 +63,7 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     ReplayStats stats;
     StreamedReplayStats streamed;
     staged = replay_streamed(reduced, decimation, grid, workdir / detail::kStagedVerticesFile,
-                             workdir / detail::kStagedFacesFile, params, &stats, &streamed, &stray,
-                             detail::replay_checkpoints(resume, workdir, config));
+                             workdir / detail::kStagedFacesFile, params, &stats, &streamed, &stray, checkpoints);
     record(stage, stats);
     stage.count("regions", static_cast<double>(streamed.regions));
     stage.count("region_points", static_cast<double>(params.region_points));
@@ -78,7 +78,7 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     stage.count("vertices", static_cast<double>(restore_staged_positions(staged, *exact_from, workdir, window)));
   }
   std::error_code ec;  // the step is complete: its checkpoints are history
-  for (const auto& f : detail::replay_checkpoints(resume, workdir, config).state_files) std::filesystem::remove(f, ec);
+  for (const auto& f : checkpoints.state_files) std::filesystem::remove(f, ec);
   return staged;
 }
 

@@ -23,6 +23,7 @@
 
 #include "crust/util/error.hpp"
 #include "crust/repair/hole_filling.hpp"
+#include "mesh/fold_test.hpp"
 #include "repair/boundary_loops.hpp"
 
 namespace crust {
@@ -38,7 +39,6 @@ struct LoopEdge {
 };
 
 bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-bool has_vertex(const Triangle& t, PointId v) { return t[0] == v || t[1] == v || t[2] == v; }
 
 /// The boundary edges in loop direction, sorted by their first vertex (found in parallel:
 /// every stage of the hole filling traces the loops of the whole mesh again).
