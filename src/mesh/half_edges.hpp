@@ -20,8 +20,6 @@ struct HalfEdge {
   std::uint32_t corner(bool low) const { return 3 * face + ((forward == low) ? slot : (slot + 1) % 3); }
 };
 
-inline bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-
 inline std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) {
   std::vector<HalfEdge> h;
   h.reserve(3 * mesh.triangles.size());

@@ -26,7 +26,6 @@ namespace crust {
 namespace {
 
 using detail::HalfEdge;
-using detail::is_degenerate;
 using detail::sorted_half_edges;
 
 constexpr std::size_t kLoopsKept = 10;

@@ -1,4 +1,4 @@
-// The mesh queries: boundary edges (in parallel over the vertex-triangle rows) and fold-overs.
+// The mesh queries: boundary edges (in parallel over the vertices) and fold-overs.
 #include "crust/mesh/mesh_queries.hpp"
 
 #include <functional>
@@ -13,18 +13,9 @@ namespace crust {
 std::size_t count_boundary_edges(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
   const VertexTriangles vt = vertex_triangles(triangles, vertex_count);
   return tbb::parallel_reduce(
-      tbb::blocked_range<FaceId>(0, static_cast<FaceId>(triangles.size()), 8192), std::size_t{0},
+      tbb::blocked_range<PointId>(0, static_cast<PointId>(vertex_count), 8192), std::size_t{0},
       [&](const auto& r, std::size_t boundary) {
-        for (FaceId t = r.begin(); t != r.end(); ++t)
-          for (int k = 0; k < 3; ++k) {
-            const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-            bool shared = false;
-            for (const FaceId s : vt.of(a)) {
-              const Triangle& o = triangles[s];
-              shared |= s != t && (o[0] == b || o[1] == b || o[2] == b);
-            }
-            boundary += !shared;
-          }
+        for (PointId a = r.begin(); a != r.end(); ++a) boundary_edges_at(triangles, vt, a, [&](PointId, FaceId) { ++boundary; });
         return boundary;
       },
       std::plus<>());

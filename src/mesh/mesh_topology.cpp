@@ -30,7 +30,6 @@ namespace crust {
 namespace {
 
 using detail::HalfEdge;
-using detail::is_degenerate;
 using detail::sorted_half_edges;
 
 

@@ -38,23 +38,15 @@ struct LoopEdge {
   FaceId face;  // the only triangle on the edge; it traverses to -> from
 };
 
-bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-
 /// The boundary edges in loop direction, sorted by their first vertex (found in parallel:
 /// every stage of the hole filling traces the loops of the whole mesh again).
-std::vector<LoopEdge> loop_edges(const std::vector<Triangle>& triangles, const VertexTriangles& vt) {
+std::vector<LoopEdge> loop_edges(const VertexTriangles& vt, const std::vector<Triangle>& triangles) {
   tbb::enumerable_thread_specific<std::vector<LoopEdge>> found;
-  tbb::parallel_for(tbb::blocked_range<FaceId>(0, static_cast<FaceId>(triangles.size()), 16384), [&](const auto& r) {
+  const auto vertices = static_cast<PointId>(vt.offsets.size() - 1);
+  tbb::parallel_for(tbb::blocked_range<PointId>(0, vertices, 8192), [&](const auto& r) {
     std::vector<LoopEdge>& mine = found.local();
-    for (FaceId t = r.begin(); t != r.end(); ++t) {
-      if (is_degenerate(triangles[t])) continue;
-      for (int k = 0; k < 3; ++k) {
-        const PointId a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-        const auto shares = [&](FaceId s) { return s != t && !is_degenerate(triangles[s]) && has_vertex(triangles[s], b); };
-        const auto around = vt.of(a);
-        if (std::none_of(around.begin(), around.end(), shares)) mine.push_back({b, a, t});
-      }
-    }
+    for (PointId a = r.begin(); a != r.end(); ++a)
+      boundary_edges_at(triangles, vt, a, [&](PointId b, FaceId t) { mine.push_back({b, a, t}); });
   });
   std::vector<LoopEdge> edges;
   for (const std::vector<LoopEdge>& part : found) edges.insert(edges.end(), part.begin(), part.end());
@@ -69,7 +61,7 @@ class LoopTracer {
  public:
   LoopTracer(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, const std::vector<Triangle>& triangles,
              const VertexTriangles& vt)
-      : points_(points), normals_(normals), triangles_(triangles), edges_(loop_edges(triangles, vt)),
+      : points_(points), normals_(normals), triangles_(triangles), edges_(loop_edges(vt, triangles)),
         used_(edges_.size(), 0) {}
 
   std::vector<TracedLoop> run() {

@@ -72,6 +72,9 @@ using NodeId = StrongId<struct NodeTag, std::uint64_t>;
 
 using Triangle = std::array<PointId, 3>;
 
+/// Whether a triangle repeats a vertex (it bounds no surface; the mesh queries skip it).
+inline bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
 struct Bounds {
   Vec3 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
            std::numeric_limits<double>::infinity()};
