@@ -64,6 +64,17 @@ endforeach()
 find_path(CRUST_OPENVDB_MODULE_DIR FindOpenVDB.cmake HINTS ${CRUST_OPENVDB_HINTS} REQUIRED)
 list(APPEND CMAKE_MODULE_PATH "${CRUST_OPENVDB_MODULE_DIR}")
 find_package(OpenVDB REQUIRED)
+# MPI (Debian: libopenmpi-dev, openmpi-bin): one job on many processes (src/dist). Without it
+# crust builds and runs as one process.
+option(CRUST_MPI "Join MPI jobs (mpirun, srun) when MPI is found" ON)
+if(CRUST_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C interface only (the C++ bindings are deprecated)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: crust runs as one process (tools/setup installs libopenmpi-dev)")
+    set(CRUST_MPI OFF)
+  endif()
+endif()
 
 # --- the libraries: one per layer (src/layers.txt) ---------------------------
 # Each layer's sources see only the headers of the layers it may use: its include path is a
@@ -98,6 +109,10 @@ foreach(line IN LISTS CRUST_LAYER_LINES)
     target_link_libraries(crust_${layer} PRIVATE CGAL::TBB_support)
   endif()
 endforeach()
+if(CRUST_MPI)
+  target_link_libraries(crust_dist PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(crust_dist PRIVATE CRUST_HAVE_MPI=1)
+endif()
 # Everything, for the command line, the tests and the peer runners (which also see src/).
 add_library(crust_all INTERFACE)
 target_link_libraries(crust_all INTERFACE crust_pipeline)

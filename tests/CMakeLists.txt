@@ -1,7 +1,8 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# Three test executables, one ctest label each (tools/test --label LABEL runs one):
+# Three test executables, one ctest label each (tools/test --label LABEL runs one), and a
+# fourth, mpi (crust under mpirun, tests/dist), when MPI is found:
 #   unit: the algorithms and readers on synthetic data, in-process (the fast ones);
 #   cli:  tests that run the crust binary (exit codes, files left, signals, batches);
 #   e2e:  whole reconstructions of real scans and the peer runners (skip without the data).
@@ -27,8 +28,9 @@ list(REMOVE_ITEM CRUST_TEST_SUPPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/support/
      ${CMAKE_CURRENT_SOURCE_DIR}/support/test_test_data.cpp)  # the helpers' own tests (unit)
 file(GLOB_RECURSE CRUST_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB CRUST_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)  # tests/fuzz/CMakeLists.txt
+file(GLOB CRUST_MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dist/*.cpp)  # label mpi, below
 list(REMOVE_ITEM CRUST_UNIT_TEST_SOURCES ${CRUST_CLI_TEST_SOURCES} ${CRUST_E2E_TEST_SOURCES}
-     ${CRUST_TEST_SUPPORT_SOURCES} ${CRUST_FUZZ_SOURCES})
+     ${CRUST_TEST_SUPPORT_SOURCES} ${CRUST_FUZZ_SOURCES} ${CRUST_MPI_TEST_SOURCES})
 
 # Shared helpers (synthetic surfaces, test data, running the CLI).
 add_library(crust_test_support STATIC ${CRUST_TEST_SUPPORT_SOURCES})
@@ -58,6 +60,12 @@ crust_test_executable(crust_cli_tests cli ${CRUST_CLI_TEST_SOURCES})
 crust_test_executable(crust_e2e_tests e2e ${CRUST_E2E_TEST_SOURCES})
 if(CRUST_BUILD_COMPARE)
   add_dependencies(crust_e2e_tests compare_afsr compare_scale_space compare_poisson)
+endif()
+
+# mpi: crust under mpirun (tests/dist), when CMake found MPI and its launcher.
+if(CRUST_MPI AND MPIEXEC_EXECUTABLE)
+  crust_test_executable(crust_mpi_tests mpi ${CRUST_MPI_TEST_SOURCES})
+  target_compile_definitions(crust_mpi_tests PRIVATE CRUST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 
 # The size rules of docs/DESIGN.md (no file in src/ over 400 lines, no function over 80).

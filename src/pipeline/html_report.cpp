@@ -100,17 +100,44 @@ Json figure(double v) {
 
 }  // namespace
 
+namespace {
+
+Json item_json(const RunItemRecord& r) {
+  Json report = r.report_json.empty() ? Json() : Json::parse(r.report_json);
+  return {{"input", r.input}, {"output", r.output}, {"status", r.status}, {"error", r.error},
+          {"points", figure(r.points)}, {"triangles", figure(r.triangles)}, {"seconds", r.seconds},
+          {"peak_rss_bytes", figure(r.peak_rss_bytes)}, {"output_bytes", figure(r.output_bytes)},
+          {"stages_reused", r.stages_reused}, {"rank", r.rank}, {"report", std::move(report)}};
+}
+
+}  // namespace
+
+std::string run_item_json(const RunItemRecord& item) { return item_json(item).dump(); }
+
+RunItemRecord run_item_from_json(const std::string& json) {
+  const Json j = parse(json, "a rank's item");
+  RunItemRecord r;
+  r.input = text(j, "input"), r.output = text(j, "output"), r.status = text(j, "status"), r.error = text(j, "error");
+  r.points = number(j, "points"), r.triangles = number(j, "triangles"), r.seconds = number(j, "seconds");
+  r.peak_rss_bytes = number(j, "peak_rss_bytes"), r.output_bytes = number(j, "output_bytes");
+  for (const Json& s : j.value("stages_reused", Json::array())) r.stages_reused.push_back(s.get<std::string>());
+  r.rank = static_cast<int>(number(j, "rank"));
+  if (j.contains("report") && j["report"].is_object()) r.report_json = j["report"].dump();
+  return r;
+}
+
 std::string run_json(const RunRecord& run) {
   Json items = Json::array();
-  for (const RunItemRecord& r : run.items) {
-    Json report = r.report_json.empty() ? Json() : Json::parse(r.report_json);
-    items.push_back({{"input", r.input}, {"output", r.output}, {"status", r.status}, {"error", r.error},
-                     {"points", figure(r.points)}, {"triangles", figure(r.triangles)}, {"seconds", r.seconds},
-                     {"peak_rss_bytes", figure(r.peak_rss_bytes)}, {"output_bytes", figure(r.output_bytes)},
-                     {"stages_reused", r.stages_reused}, {"report", std::move(report)}});
+  for (const RunItemRecord& r : run.items) items.push_back(item_json(r));
+  Json json{{"crust_run", 1}, {"job", run.job}, {"created", now_iso8601()},
+            {"memory_budget_bytes", run.memory_budget_bytes}, {"items", std::move(items)}};
+  if (!run.ranks.empty()) {
+    Json ranks = Json::array();
+    for (const RankRecord& r : run.ranks)
+      ranks.push_back({{"rank", r.rank}, {"host", r.host}, {"items", figure(r.items)}, {"points", figure(r.points)},
+                       {"seconds", r.seconds}, {"peak_rss_bytes", figure(r.peak_rss_bytes)}});
+    json["ranks"] = std::move(ranks);
   }
-  const Json json{{"crust_run", 1}, {"job", run.job}, {"created", now_iso8601()},
-                  {"memory_budget_bytes", run.memory_budget_bytes}, {"items", std::move(items)}};
   return json.dump(1) + "\n";
 }
 

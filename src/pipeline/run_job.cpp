@@ -1,4 +1,5 @@
 // Runs the items of a job file, one after another; a failure is logged and the batch goes on.
+// Under mpirun every rank runs its share of the items (job_ranks.hpp) and rank 0 reports.
 #include "crust/pipeline/job.hpp"
 #include "crust/pipeline/work_directory.hpp"
 
@@ -13,6 +14,8 @@
 #include "crust/util/memory.hpp"
 #include "crust/pipeline/path_checks.hpp"
 #include "crust/pipeline/pipeline.hpp"
+#include "crust/dist/ranks.hpp"
+#include "pipeline/job_ranks.hpp"
 
 namespace crust {
 namespace {
@@ -72,16 +75,25 @@ bool up_to_date(const JobItem& item) {
   return !ec && out >= in;
 }
 
-void log_summary(const std::vector<RunItemRecord>& rows) {
-  spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}  {}", "input", "status", "points", "triangles",
-               "seconds", "peak MiB", "output MiB", "stages reused");
+void log_summary(const std::vector<RunItemRecord>& rows, bool ranks) {
+  spdlog::info("{:<40} {:>8} {:>11} {:>11} {:>9} {:>10} {:>11}{}  {}", "input", "status", "points", "triangles",
+               "seconds", "peak MiB", "output MiB", ranks ? "  rank" : "", "stages reused");
   for (const RunItemRecord& r : rows) {
     std::string reused;
     for (const std::string& s : r.stages_reused) reused += (reused.empty() ? "" : " ") + s;
-    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}  {}",
+    spdlog::info("{:<40} {:>8} {:>11.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>11.2f}{}  {}",
                  std::filesystem::path(r.input).filename().string(), r.status, r.points, r.triangles, r.seconds,
-                 r.peak_rss_bytes / (1 << 20), r.output_bytes / (1 << 20), reused.empty() ? "-" : reused);
+                 r.peak_rss_bytes / (1 << 20), r.output_bytes / (1 << 20), ranks ? fmt::format(" {:>5}", r.rank) : "",
+                 reused.empty() ? "-" : reused);
   }
+}
+
+/// Per rank of an MPI job: its host, inputs, points, seconds and peak memory.
+void log_ranks(const std::vector<RankRecord>& ranks) {
+  spdlog::info("{:>5} {:<20} {:>7} {:>11} {:>9} {:>10}", "rank", "host", "inputs", "points", "seconds", "peak MiB");
+  for (const RankRecord& r : ranks)
+    spdlog::info("{:>5} {:<20} {:>7.0f} {:>11.0f} {:>9.2f} {:>10.0f}", r.rank, r.host, r.items, r.points, r.seconds,
+                 r.peak_rss_bytes / (1 << 20));
 }
 
 /// The item's JSON report from an earlier run, for a skipped item's row of the HTML report.
@@ -93,13 +105,64 @@ std::string earlier_report(const JobItem& item) {
 
 /// crust-run.json and the page beside it.
 void write_run_reports(const std::filesystem::path& html, const std::filesystem::path& job_file, const Config& config,
-                       std::vector<RunItemRecord> rows) {
+                       std::vector<RunItemRecord> rows, std::vector<RankRecord> ranks) {
   RunRecord run{std::filesystem::absolute(job_file).string(), resolve_memory_budget(config.grid.memory_budget),
-                std::move(rows)};
+                std::move(rows), std::move(ranks)};
   const std::string json = run_json(run);
   write_file_atomically(run_json_path(html), json, "run's JSON");
   write_html_report(html, json, run_json_path(html).string());
   spdlog::info("report: {}", html.string());
+}
+
+bool failed(const RunItemRecord& row) { return row.status == "FAILED" || row.status == "busy"; }
+
+/// One input of the job: skipped when up to date, else reconstructed; a failure is its row's.
+RunItemRecord run_item(const JobItem& item, std::size_t items, const std::filesystem::path& job_file,
+                       const Config& config, const std::filesystem::path& html, bool force, Progress* progress) {
+  RunItemRecord row;
+  row.input = std::filesystem::absolute(item.input).string();  // crust report works from anywhere
+  row.output = std::filesystem::absolute(written_output(item)).string();
+  row.status = "ok";
+  if (!force && up_to_date(item)) {
+    spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
+    row.status = "skipped";
+    row.report_json = earlier_report(item);
+    return row;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  set_interrupt_exit_status(-1);  // an interrupt from here on stops an unfinished item
+  try {
+    for (const auto* path : {&item.output, &item.report}) {
+      std::error_code ec;
+      if (!path->empty()) std::filesystem::create_directories(path->parent_path(), ec);
+      if (ec) throw resource_error(path->string() + ": cannot create its directory (" + ec.message() + ")");
+    }
+    Report report;
+    report.progress = progress;
+    Config item_config = config;
+    item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items).string();
+    reconstruct_file(item.input, item.output, item_config, report, !item.report.empty() || !html.empty(), item.report);
+    spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), report.output,
+                 report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
+    row.points = report.count("prepare", "points", 0);
+    row.triangles = report.count("write", "triangles", 0);
+    row.peak_rss_bytes = static_cast<double>(report.peak_rss_bytes);
+    row.output = std::filesystem::absolute(report.output).string();  // the tileset's directory when tiled
+    row.output_bytes = static_cast<double>(output_bytes(row.output));
+    row.report_json = report.to_json();
+    for (const StageRecord& stage : report.stages)
+      if (stage.reused) row.stages_reused.push_back(stage.name);
+  } catch (const Error& e) {
+    row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";
+    row.error = e.what();
+    if (e.kind() == Error::Kind::busy) {
+      spdlog::warn("{}: skipped: {}", item.input.string(), e.what());
+    } else {
+      spdlog::error("{}", e.what());
+    }
+  }
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return row;
 }
 
 }  // namespace
@@ -117,61 +180,34 @@ std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, co
 int run_job(const std::filesystem::path& job_file, const Config& config, bool force, Progress* progress) {
   const std::vector<JobItem> items = checked_job_items(job_file, config);
   const std::filesystem::path html = html_report_path(job_file, config, items);
-  std::vector<RunItemRecord> rows;
-  int failed = 0;
-  for (const auto& item : items) {
-    RunItemRecord row;
-    row.input = std::filesystem::absolute(item.input).string();  // crust report works from anywhere
-    row.output = std::filesystem::absolute(written_output(item)).string();
-    row.status = "ok";
-    if (!force && up_to_date(item)) {
-      spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
-      row.status = "skipped";
-      row.report_json = earlier_report(item);
-      rows.push_back(row);
-      continue;
-    }
-    const auto start = std::chrono::steady_clock::now();
-    set_interrupt_exit_status(-1);  // an interrupt from here on stops an unfinished item
-    try {
-      for (const auto* path : {&item.output, &item.report}) {
-        std::error_code ec;
-        if (!path->empty()) std::filesystem::create_directories(path->parent_path(), ec);
-        if (ec) throw resource_error(path->string() + ": cannot create its directory (" + ec.message() + ")");
-      }
-      Report report;
-      report.progress = progress;
-      Config item_config = config;
-      item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items.size()).string();
-      reconstruct_file(item.input, item.output, item_config, report, !item.report.empty() || !html.empty(),
-                       item.report);
-      spdlog::info("{} -> {} ({} vertices, {} triangles)\n{}", item.input.string(), report.output,
-                   report.count("write", "vertices"), report.count("write", "triangles"), report.stage_table());
-      row.points = report.count("prepare", "points", 0);
-      row.triangles = report.count("write", "triangles", 0);
-      row.peak_rss_bytes = static_cast<double>(report.peak_rss_bytes);
-      row.output = std::filesystem::absolute(report.output).string();  // the tileset's directory when tiled
-      row.output_bytes = static_cast<double>(output_bytes(row.output));
-      row.report_json = report.to_json();
-      for (const StageRecord& stage : report.stages)
-        if (stage.reused) row.stages_reused.push_back(stage.name);
-    } catch (const Error& e) {
-      ++failed;
-      row.status = e.kind() == Error::Kind::busy ? "busy" : "FAILED";
-      row.error = e.what();
-      if (e.kind() == Error::Kind::busy) {
-        spdlog::warn("{}: skipped: {}", item.input.string(), e.what());
-      } else {
-        spdlog::error("{}", e.what());
-      }
-    }
-    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    rows.push_back(row);
+  const dist::Ranks ranks = dist::ranks();
+  const std::vector<int> owners = detail::item_ranks(items, ranks.size);
+  if (ranks.size > 1 && ranks.rank == 0)
+    spdlog::info("{} inputs over {} ranks (each input on one rank, the biggest first)", items.size(), ranks.size);
+  detail::RankPart part;
+  part.figures.rank = ranks.rank;
+  part.figures.host = dist::host_name();
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (owners[i] != ranks.rank) continue;
+    RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress);
+    row.rank = ranks.rank;
+    part.figures.items += 1;
+    part.figures.points += row.points;
+    part.rows.emplace_back(i, std::move(row));
   }
+  part.figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  part.figures.peak_rss_bytes = static_cast<double>(peak_rss_bytes());
+  auto [rows, rank_figures] = detail::gather_parts(part);
+  const auto failed_here = std::count_if(part.rows.begin(), part.rows.end(), [](const auto& r) { return failed(r.second); });
+  const int failed_items = static_cast<int>(dist::sum_over_ranks(failed_here));
+  if (ranks.rank != 0) return failed_items;
+  if (ranks.size == 1) rank_figures.clear();
   const bool any_reused = std::any_of(rows.begin(), rows.end(), [](const RunItemRecord& r) { return !r.stages_reused.empty(); });
-  if (rows.size() > 1 || failed || any_reused) log_summary(rows);
-  if (!html.empty()) write_run_reports(html, job_file, config, std::move(rows));
-  return failed;
+  if (rows.size() > 1 || failed_items || any_reused) log_summary(rows, ranks.size > 1);
+  if (!rank_figures.empty()) log_ranks(rank_figures);
+  if (!html.empty()) write_run_reports(html, job_file, config, std::move(rows), std::move(rank_figures));
+  return failed_items;
 }
 
 }  // namespace crust

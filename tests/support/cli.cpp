@@ -52,7 +52,12 @@ CliResult run_program(const std::filesystem::path& program, const std::vector<st
 
 int start_cli(const std::vector<std::string>& args, const std::filesystem::path& log,
               const std::vector<std::string>& env) {
-  std::vector<std::string> argv_text{CRUST_CLI_PATH};
+  return start_program(CRUST_CLI_PATH, args, log, env);
+}
+
+int start_program(const std::filesystem::path& program, const std::vector<std::string>& args,
+                  const std::filesystem::path& log, const std::vector<std::string>& env) {
+  std::vector<std::string> argv_text{program.string()};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_text) argv.push_back(a.data());
@@ -65,7 +70,7 @@ int start_cli(const std::vector<std::string>& args, const std::filesystem::path&
   ::dup2(in, 0);
   ::dup2(out, 1);
   ::dup2(out, 2);
-  ::execv(CRUST_CLI_PATH, argv.data());
+  ::execv(argv[0], argv.data());
   ::_exit(127);
 }
 

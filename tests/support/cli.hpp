@@ -26,6 +26,9 @@ CliResult run_program(const std::filesystem::path& program, const std::vector<st
 /// added. Returns its process id.
 int start_cli(const std::vector<std::string>& args, const std::filesystem::path& log = {},
               const std::vector<std::string>& env = {});
+/// The same for any program.
+int start_program(const std::filesystem::path& program, const std::vector<std::string>& args,
+                  const std::filesystem::path& log = {}, const std::vector<std::string>& env = {});
 /// Waits for a process of start_cli(): its exit status, or -N when signal N ended it.
 int wait_cli(int pid);
 /// Polls until `path` exists (true) or `seconds` have passed (false).

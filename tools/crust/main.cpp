@@ -10,6 +10,7 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "crust/dist/ranks.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/stages.hpp"
 #include "crust/util/error.hpp"
@@ -115,15 +116,26 @@ void ensure_huge_pages(char** argv) {
   ::unsetenv("GLIBC_TUNABLES");
 }
 
+/// Leaves the MPI job however main returns.
+struct MpiMembership {
+  MpiMembership(int* argc, char*** argv) : ranks(crust::dist::start(argc, argv)) {}
+  ~MpiMembership() { crust::dist::stop(); }
+  crust::dist::Ranks ranks;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   ensure_huge_pages(argv);
-  crust::install_interrupt_handlers();
+  crust::install_interrupt_handlers();  // before MPI starts its threads: they inherit the blocked signals
+  const MpiMembership mpi(&argc, &argv);
+  const bool many_ranks = mpi.ranks.size > 1;
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   auto logger = std::make_shared<spdlog::logger>("crust", crust::cli::make_stderr_sink(terminal));
   spdlog::set_default_logger(logger);
-  spdlog::set_pattern("%H:%M:%S %l %v");
+  const std::string rank_tag = many_ranks ? fmt::format("[rank {}] ", mpi.ranks.rank) : "";
+  spdlog::set_pattern("%H:%M:%S %l " + rank_tag + "%v");
+  if (many_ranks) logger->flush_on(spdlog::level::trace);  // whole lines into a log file the ranks share
 
   CLI::App app{"crust: surface reconstruction from scattered points (CRUST with Varnuska's improvements)"};
   app.require_subcommand(1);
@@ -210,6 +222,13 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
+  // Under mpirun a job's inputs are spread over the ranks; any other command runs on rank 0.
+  if (many_ranks && !*run) {
+    if (mpi.ranks.rank != 0) return 0;
+    if (*reconstruct)
+      spdlog::warn("crust reconstruct on {} ranks: rank 0 reconstructs the input alone (one input is not yet "
+                   "split over ranks; `crust run` spreads a job's inputs over them)", mpi.ranks.size);
+  }
 
   try {
     crust::Config job_config, rec_config;
@@ -232,11 +251,11 @@ int main(int argc, char** argv) {
     }
     if (!log_file.empty()) {
       auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file);
-      file->set_pattern("%Y-%m-%d %H:%M:%S %l %v");
+      file->set_pattern("%Y-%m-%d %H:%M:%S %l " + rank_tag + "%v");
       logger->sinks().push_back(file);
     }
     crust::Progress progress_state;
-    const crust::cli::ProgressDisplay progress(progress_state, terminal, !quiet && (*run || *reconstruct || *grid));
+    const crust::cli::ProgressDisplay progress(progress_state, terminal, !quiet && mpi.ranks.rank == 0 && (*run || *reconstruct || *grid));
     if (*config) {
       if (list_stages) {
         crust::Config c;

@@ -7,7 +7,8 @@
 // crust-run JSON: {"crust_run": 1, "job": PATH, "created": ISO-8601, "memory_budget_bytes": N,
 //   "items": [{"input", "output", "status" (ok, FAILED, skipped, busy), "error", "points",
 //   "triangles", "seconds", "peak_rss_bytes", "output_bytes", "stages_reused": [...],
-//   "report": the item's JSON report (Report::to_json) or null}]}
+//   "rank", "report": the item's JSON report (Report::to_json) or null}], and for a job run on
+//   several MPI ranks "ranks": [{"rank", "host", "items", "points", "seconds", "peak_rss_bytes"}]}
 #pragma once
 
 #include <cstdint>
@@ -22,13 +23,26 @@ struct RunItemRecord {
   double points = 0, triangles = 0, seconds = 0, peak_rss_bytes = 0, output_bytes = 0;
   std::vector<std::string> stages_reused;
   std::string report_json;  // Report::to_json(), empty when the item has none (failed, skipped)
+  int rank = 0;             // the MPI rank that ran it (0 in one process)
+};
+
+/// What one rank of an MPI job did (crust run under mpirun).
+struct RankRecord {
+  int rank = 0;
+  std::string host;
+  double items = 0, points = 0, seconds = 0, peak_rss_bytes = 0;
 };
 
 struct RunRecord {
   std::string job;  // the job file, empty for `crust reconstruct`
   std::uint64_t memory_budget_bytes = 0;
   std::vector<RunItemRecord> items;
+  std::vector<RankRecord> ranks;  // empty in one process
 };
+
+/// One item as crust-run JSON holds it, and back (the ranks of a job send theirs to rank 0).
+std::string run_item_json(const RunItemRecord& item);
+RunItemRecord run_item_from_json(const std::string& json);
 
 /// The run as crust-run JSON (created now).
 std::string run_json(const RunRecord& run);
