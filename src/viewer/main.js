@@ -10,7 +10,7 @@ import { h, isNumber } from './dom.js';
 import { inspectionFigures, overview, preprocessingFigures, stageTable } from './item_tables.js';
 import { itemViewer } from './item_viewer.js';
 import { memoryPlot } from './plots.js';
-import { batchTable, runHeader, statusBadge } from './summary.js';
+import { batchTable, rankTable, runHeader, statusBadge } from './summary.js';
 import { injectStyle } from './style.js';
 
 /** One input's section; returns it with its viewer's promise (or null). */
@@ -53,6 +53,8 @@ function start() {
     throw error;
   }
   page.append(runHeader(run), h('h2', {}, 'inputs'), batchTable(run));
+  const ranks = rankTable(run);
+  if (ranks) page.append(h('h2', {}, 'ranks'), ranks);
   const report = { ready: null, items: run.items.map(() => null) };
   window.crustReport = report;
   const viewers = run.items.map((_, index) => {

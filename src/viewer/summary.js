@@ -39,6 +39,7 @@ export function runHeader(run) {
 export function batchTable(run) {
   const items = run.items ?? [];
   const budget = run.memory_budget_bytes;
+  const ranks = Array.isArray(run.ranks) && run.ranks.length > 0;  // a job on several MPI ranks
   const rows = [];
   for (const i of itemOrder(items)) {
     const item = items[i];
@@ -50,8 +51,19 @@ export function batchTable(run) {
       h('td', { class: 'num' }, formatSeconds(item.seconds)),
       h('td', {}, memoryCell(item, budget)),
       h('td', { class: 'num' }, isNumber(item.output_bytes) && item.output_bytes > 0 ? formatBytes(item.output_bytes) : '–'),
-      h('td', {}, (item.stages_reused ?? []).join(', ') || '–')));
-    if (item.error) rows.push(h('tr', { class: 'error-row' }, h('td', { colspan: 8 }, item.error)));
+      h('td', {}, (item.stages_reused ?? []).join(', ') || '–'),
+      ranks ? h('td', { class: 'num' }, String(item.rank ?? 0)) : null));
+    if (item.error) rows.push(h('tr', { class: 'error-row' }, h('td', { colspan: ranks ? 9 : 8 }, item.error)));
   }
-  return table(['input', 'status', 'points', 'triangles', 'time', 'peak memory', 'output', 'stages reused'], rows, { class: 'batch' });
+  const headers = ['input', 'status', 'points', 'triangles', 'time', 'peak memory', 'output', 'stages reused'];
+  return table(ranks ? [...headers, 'rank'] : headers, rows, { class: 'batch' });
+}
+
+/** A job run on several MPI ranks: one row per rank (host, inputs, points, time, peak memory). */
+export function rankTable(run) {
+  const ranks = Array.isArray(run.ranks) ? run.ranks : [];
+  if (ranks.length === 0) return null;
+  const rows = ranks.map((r) => [String(r.rank), r.host ?? '–', formatNumber(r.items), formatNumber(r.points),
+    formatSeconds(r.seconds), isNumber(r.peak_rss_bytes) && r.peak_rss_bytes > 0 ? formatBytes(r.peak_rss_bytes) : '–']);
+  return table(['rank', 'host', 'inputs', 'points', 'time', 'peak memory'], rows, { class: 'ranks' });
 }
