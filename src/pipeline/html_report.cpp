@@ -135,7 +135,8 @@ std::string run_json(const RunRecord& run) {
     Json ranks = Json::array();
     for (const RankRecord& r : run.ranks)
       ranks.push_back({{"rank", r.rank}, {"host", r.host}, {"items", figure(r.items)}, {"points", figure(r.points)},
-                       {"seconds", r.seconds}, {"peak_rss_bytes", figure(r.peak_rss_bytes)}});
+                       {"seconds", r.seconds}, {"peak_rss_bytes", figure(r.peak_rss_bytes)},
+                       {"bytes_sent", figure(r.bytes_sent)}});
     json["ranks"] = std::move(ranks);
   }
   return json.dump(1) + "\n";

@@ -36,12 +36,15 @@ std::pair<std::vector<RunItemRecord>, std::vector<RankRecord>> gather_parts(cons
             {"points", mine.figures.points}, {"seconds", mine.figures.seconds},
             {"peak_rss_bytes", mine.figures.peak_rss_bytes}, {"rows", Json::array()}};
   for (const auto& [index, row] : mine.rows) part["rows"].push_back({{"index", index}, {"row", run_item_json(row)}});
+  const std::string sent = part.dump();  // rank 0 sends nothing: its part stays in its memory
   std::vector<std::pair<std::size_t, RunItemRecord>> rows;
   std::vector<RankRecord> figures;
-  for (const std::string& text : dist::gather_to_root(part.dump())) {
-    const Json p = Json::parse(text);
+  const std::vector<std::string> parts = dist::gather_to_root(sent);
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    const Json p = Json::parse(parts[r]);
     figures.push_back({p["rank"].get<int>(), p["host"].get<std::string>(), p["items"].get<double>(),
-                       p["points"].get<double>(), p["seconds"].get<double>(), p["peak_rss_bytes"].get<double>()});
+                       p["points"].get<double>(), p["seconds"].get<double>(), p["peak_rss_bytes"].get<double>(),
+                       r == 0 ? 0.0 : static_cast<double>(parts[r].size())});
     for (const Json& r : p["rows"]) rows.emplace_back(r["index"].get<std::size_t>(), run_item_from_json(r["row"].get<std::string>()));
   }
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -88,12 +88,13 @@ void log_summary(const std::vector<RunItemRecord>& rows, bool ranks) {
   }
 }
 
-/// Per rank of an MPI job: its host, inputs, points, seconds and peak memory.
+/// Per rank of an MPI job: its host, inputs, points, seconds, peak memory and bytes sent.
 void log_ranks(const std::vector<RankRecord>& ranks) {
-  spdlog::info("{:>5} {:<20} {:>7} {:>11} {:>9} {:>10}", "rank", "host", "inputs", "points", "seconds", "peak MiB");
+  spdlog::info("{:>5} {:<20} {:>7} {:>11} {:>9} {:>10} {:>10}", "rank", "host", "inputs", "points", "seconds",
+               "peak MiB", "sent KiB");
   for (const RankRecord& r : ranks)
-    spdlog::info("{:>5} {:<20} {:>7.0f} {:>11.0f} {:>9.2f} {:>10.0f}", r.rank, r.host, r.items, r.points, r.seconds,
-                 r.peak_rss_bytes / (1 << 20));
+    spdlog::info("{:>5} {:<20} {:>7.0f} {:>11.0f} {:>9.2f} {:>10.0f} {:>10.1f}", r.rank, r.host, r.items, r.points,
+                 r.seconds, r.peak_rss_bytes / (1 << 20), r.bytes_sent / 1024);
 }
 
 /// The item's JSON report from an earlier run, for a skipped item's row of the HTML report.

@@ -59,11 +59,12 @@ export function batchTable(run) {
   return table(ranks ? [...headers, 'rank'] : headers, rows, { class: 'batch' });
 }
 
-/** A job run on several MPI ranks: one row per rank (host, inputs, points, time, peak memory). */
+/** A job run on several MPI ranks: one row per rank (host, inputs, points, time, peak memory, bytes sent). */
 export function rankTable(run) {
   const ranks = Array.isArray(run.ranks) ? run.ranks : [];
   if (ranks.length === 0) return null;
   const rows = ranks.map((r) => [String(r.rank), r.host ?? '–', formatNumber(r.items), formatNumber(r.points),
-    formatSeconds(r.seconds), isNumber(r.peak_rss_bytes) && r.peak_rss_bytes > 0 ? formatBytes(r.peak_rss_bytes) : '–']);
-  return table(['rank', 'host', 'inputs', 'points', 'time', 'peak memory'], rows, { class: 'ranks' });
+    formatSeconds(r.seconds), isNumber(r.peak_rss_bytes) && r.peak_rss_bytes > 0 ? formatBytes(r.peak_rss_bytes) : '–',
+    isNumber(r.bytes_sent) ? formatBytes(r.bytes_sent) : '–']);
+  return table(['rank', 'host', 'inputs', 'points', 'time', 'peak memory', 'sent'], rows, { class: 'ranks' });
 }

@@ -99,7 +99,12 @@ TEST(Mpi, AJobOnTwoAndThreeRanksWritesTheSameMeshesAsOneProcess) {
     EXPECT_EQ(ranks_used.size(), static_cast<std::size_t>(ranks)) << "every rank got an input";
     ASSERT_EQ(run["ranks"].size(), static_cast<std::size_t>(ranks));
     double rank_points = 0, rank_items = 0;
-    for (const auto& rank : run["ranks"]) rank_points += rank["points"].get<double>(), rank_items += rank["items"].get<double>();
+    for (const auto& rank : run["ranks"]) {
+      rank_points += rank["points"].get<double>(), rank_items += rank["items"].get<double>();
+      // Rank 0 keeps its part; every other rank sent its rows, each with its item's report.
+      if (rank["rank"] == 0) EXPECT_EQ(rank["bytes_sent"], 0);
+      if (rank["rank"] != 0) EXPECT_GT(rank["bytes_sent"].get<double>(), 1000.0 * rank["items"].get<double>());
+    }
     EXPECT_EQ(rank_items, 4);
     EXPECT_EQ(rank_points, points);
     EXPECT_EQ(points, 1500 + 3000 + 1200 + 900);

@@ -8,7 +8,8 @@
 //   "items": [{"input", "output", "status" (ok, FAILED, skipped, busy), "error", "points",
 //   "triangles", "seconds", "peak_rss_bytes", "output_bytes", "stages_reused": [...],
 //   "rank", "report": the item's JSON report (Report::to_json) or null}], and for a job run on
-//   several MPI ranks "ranks": [{"rank", "host", "items", "points", "seconds", "peak_rss_bytes"}]}
+//   several MPI ranks "ranks": [{"rank", "host", "items", "points", "seconds", "peak_rss_bytes",
+//   "bytes_sent": what the rank sent to the others}]}
 #pragma once
 
 #include <cstdint>
@@ -30,7 +31,7 @@ struct RunItemRecord {
 struct RankRecord {
   int rank = 0;
   std::string host;
-  double items = 0, points = 0, seconds = 0, peak_rss_bytes = 0;
+  double items = 0, points = 0, seconds = 0, peak_rss_bytes = 0, bytes_sent = 0;
 };
 
 struct RunRecord {
