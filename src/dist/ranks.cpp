@@ -1,7 +1,9 @@
 // The ranks of an MPI job: the only translation unit that includes mpi.h.
 #include "crust/dist/ranks.hpp"
 
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <unistd.h>
 
 #if CRUST_HAVE_MPI
@@ -55,8 +57,12 @@ std::vector<std::string> gather_to_root(const std::string& mine) {
   std::vector<int> lengths(g_ranks.rank == 0 ? g_ranks.size : 0);
   MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   std::vector<int> offsets(lengths.size());
-  int total = 0;
-  for (std::size_t r = 0; r < lengths.size(); ++r) offsets[r] = total, total += lengths[r];
+  std::int64_t total = 0;
+  for (std::size_t r = 0; r < lengths.size(); ++r) offsets[r] = static_cast<int>(total), total += lengths[r];
+  if (total > std::numeric_limits<int>::max()) {  // MPI counts are ints: beyond 2 GiB the offsets would wrap
+    std::fprintf(stderr, "crust: rank 0 cannot gather %lld bytes from the ranks in one call\n", static_cast<long long>(total));
+    abort_job(1);
+  }
   std::string all(static_cast<std::size_t>(total), '\0');
   MPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
   std::vector<std::string> parts;

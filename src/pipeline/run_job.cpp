@@ -189,19 +189,28 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
   part.figures.rank = ranks.rank;
   part.figures.host = dist::host_name();
   const auto start = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (owners[i] != ranks.rank) continue;
-    RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress);
-    row.rank = ranks.rank;
-    part.figures.items += 1;
-    part.figures.points += row.points;
-    part.rows.emplace_back(i, std::move(row));
+  try {
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (owners[i] != ranks.rank) continue;
+      RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress);
+      row.rank = ranks.rank;
+      part.figures.items += 1;
+      part.figures.points += row.points;
+      part.rows.emplace_back(i, std::move(row));
+    }
+  } catch (const std::exception& e) {
+    // Not an input's failure (those are its row's): this rank cannot meet the others in the
+    // collective calls below, so it stops every rank rather than leave them waiting.
+    if (ranks.size == 1) throw;
+    spdlog::error("{}: stopping every rank of the job", e.what());
+    dist::abort_job(1);
   }
   part.figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   part.figures.peak_rss_bytes = static_cast<double>(peak_rss_bytes());
-  auto [rows, rank_figures] = detail::gather_parts(part);
+  // The collective calls, the sum first: what rank 0 does with the rows may throw.
   const auto failed_here = std::count_if(part.rows.begin(), part.rows.end(), [](const auto& r) { return failed(r.second); });
   const int failed_items = static_cast<int>(dist::sum_over_ranks(failed_here));
+  auto [rows, rank_figures] = detail::gather_parts(part);
   if (ranks.rank != 0) return failed_items;
   if (ranks.size == 1) rank_figures.clear();
   const bool any_reused = std::any_of(rows.begin(), rows.end(), [](const RunItemRecord& r) { return !r.stages_reused.empty(); });
