@@ -54,5 +54,40 @@ TEST(JobRanks, MoreRanksThanInputsLeavesTheRestIdleAndEmptyInputsStillSpread) {
   EXPECT_EQ(detail::item_ranks(items, 2), (std::vector<int>{0, 1}));
 }
 
+TEST(JobRanks, RowsGoToRankZeroWholeAndInItemOrder) {
+  // In one process the gather is local, but each row still goes through the JSON the ranks
+  // send: every field must come back as it was.
+  RunItemRecord a;
+  a.input = "/data/a.ply", a.output = "/out/a.drc", a.status = "ok", a.points = 1234567, a.triangles = 2469000;
+  a.seconds = 12.5, a.peak_rss_bytes = 3.5e9, a.output_bytes = 4096, a.stages_reused = {"grid", "outliers"};
+  a.report_json = R"({"input": "/data/a.ply", "stages": [{"name": "grid", "seconds": 0.25}]})";
+  a.rank = 0;
+  RunItemRecord b;
+  b.input = "/data/b \"odd\" name.xyz", b.status = "FAILED", b.error = "/data/b.xyz: line 2: not a number";
+  detail::RankPart part;
+  part.rows = {{7, a}, {2, b}};
+  part.figures = {0, "node-1", 2, 1234567, 20.0, 4e9, 0};
+  const auto [rows, ranks] = detail::gather_parts(part);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].input, b.input) << "item 2 before item 7";
+  EXPECT_EQ(rows[0].status, "FAILED");
+  EXPECT_EQ(rows[0].error, b.error);
+  EXPECT_TRUE(rows[0].report_json.empty());
+  const RunItemRecord& back = rows[1];
+  EXPECT_EQ(back.input, a.input);
+  EXPECT_EQ(back.output, a.output);
+  EXPECT_EQ(back.points, a.points);
+  EXPECT_EQ(back.triangles, a.triangles);
+  EXPECT_EQ(back.seconds, a.seconds);
+  EXPECT_EQ(back.peak_rss_bytes, a.peak_rss_bytes);
+  EXPECT_EQ(back.output_bytes, a.output_bytes);
+  EXPECT_EQ(back.stages_reused, a.stages_reused);
+  EXPECT_NE(back.report_json.find("\"seconds\":0.25"), std::string::npos) << back.report_json;
+  ASSERT_EQ(ranks.size(), 1u);
+  EXPECT_EQ(ranks[0].host, "node-1");
+  EXPECT_EQ(ranks[0].items, 2);
+  EXPECT_EQ(ranks[0].bytes_sent, 0) << "rank 0 sends nothing";
+}
+
 }  // namespace
 }  // namespace crust
