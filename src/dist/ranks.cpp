@@ -32,8 +32,6 @@ bool launched_by_mpi() {
 
 }  // namespace
 
-bool built_with_mpi() { return true; }
-
 Ranks start(int* argc, char*** argv) {
   if (g_joined || !launched_by_mpi()) return g_ranks;
   int provided = 0;
@@ -85,7 +83,6 @@ void abort_job(int status) {
 
 #else
 
-bool built_with_mpi() { return false; }
 Ranks start(int*, char***) { return g_ranks; }
 void stop() {}
 std::vector<std::string> gather_to_root(const std::string& mine) { return {mine}; }

@@ -14,9 +14,6 @@ struct Ranks {
   int size = 1;  // processes in the job
 };
 
-/// Whether this build of crust can join an MPI job (CMake found MPI: CRUST_MPI).
-bool built_with_mpi();
-
 /// Joins the MPI job when a launcher started this process (the environment carries its rank:
 /// Open MPI's OMPI_COMM_WORLD_SIZE, PMI's PMI_SIZE as srun --mpi=pmi2 and MPICH set it,
 /// PMIx's PMIX_RANK) and the build has MPI; otherwise there is one rank. Call once, first.
