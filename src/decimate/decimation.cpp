@@ -14,6 +14,7 @@
 #include "crust/util/memory.hpp"
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/io/point_stream.hpp"
+#include "decimate/level_steps.hpp"
 #include "grid/level_file.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
@@ -26,25 +27,19 @@ namespace fs = std::filesystem;
 
 using grid::LevelPoint;
 using grid::level_scan;
+using namespace decimation;
 
-/// What one brick contributes to the next level.
+/// What one brick contributes to the next level: its points in record order, each unpaired
+/// record carried over and each pair's parent in the place of its lower record, so that a
+/// level's order does not depend on how the records were cut into bricks (nor on the threads,
+/// nor on the ranks of an MPI job: distributed_decimation.cpp emits the same sequence).
 struct BrickOutput {
-  double nn_distance_sum = 0;  // of the brick's points to their nearest neighbours
-  std::vector<LevelPoint> carried;
+  NeighbourDistanceSum nn_distance_sum;  // of the brick's points to their nearest neighbours
+  std::vector<LevelPoint> points;   // a parent's index is filled in later, in brick order
+  std::vector<std::uint32_t> parent_slot;  // the place in `points` of each merge's parent
   std::vector<Merge> merges;         // parent filled in later, in brick order
   std::vector<GraphNode> parents;    // their nodes (relative to the first grid's origin)
-  std::vector<Vec3> parent_positions;  // absolute
 };
-
-/// The nearest other record of record r (ties by record number), or kNone-like max.
-constexpr std::size_t kNoNeighbour = static_cast<std::size_t>(-1);
-
-std::size_t nearest_other(const DiskGrid& g, std::size_t r) {
-  const std::vector<std::size_t> nn = g.knn(g.position(g.record(r)), 2);
-  for (const std::size_t s : nn)
-    if (s != r) return s;
-  return kNoNeighbour;
-}
 
 /// Mutually nearest pairs among the brick's records: a pair is emitted by its lower record.
 /// `first_level`: the records of the first grid carry file indices; their nodes are the
@@ -57,7 +52,7 @@ BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNod
   for (std::size_t r = b.first; r < b.last; ++r) {
     nn[r - b.first] = nearest_other(g, r);
     if (nn[r - b.first] != kNoNeighbour) {
-      out.nn_distance_sum += norm(g.position(g.record(r)) - g.position(g.record(nn[r - b.first])));
+      out.nn_distance_sum.add(norm(g.position(g.record(r)) - g.position(g.record(nn[r - b.first]))), g.cell_size());
     }
   }
   for (std::size_t r = b.first; r < b.last; ++r) {
@@ -71,18 +66,16 @@ BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNod
     }
     if (!mutual) {
       const Vec3 p = g.position(rec);
-      out.carried.push_back({p.x, p.y, p.z, a});
+      out.points.push_back({p.x, p.y, p.z, a});
       continue;
     }
     if (s < r) continue;  // emitted with s
     const std::uint64_t b_node = node_of(s);
-    const double wa = nodes[a].weight, wb = nodes[b_node].weight;
-    const Vec3 p = (g.position(rec) * wa + g.position(g.record(s)) * wb) / (wa + wb);
-    const Vec3 rel = p - origin0;
+    const PairMerge m = merge_pair(g.position(rec), nodes[a].weight, g.position(g.record(s)), nodes[b_node].weight, origin0);
+    out.parent_slot.push_back(static_cast<std::uint32_t>(out.points.size()));
+    out.points.push_back({m.position.x, m.position.y, m.position.z, 0});
     out.merges.push_back({0, a, b_node});
-    out.parents.push_back({static_cast<float>(rel.x), static_cast<float>(rel.y), static_cast<float>(rel.z),
-                           nodes[a].weight + nodes[b_node].weight});
-    out.parent_positions.push_back(p);
+    out.parents.push_back(m.node);
   }
   return out;
 }
@@ -109,7 +102,7 @@ struct LevelWriter {
   std::uint64_t next_id;
   std::uint64_t written = 0;
   std::uint64_t merged_pairs = 0;
-  double nn_distance_sum = 0;
+  NeighbourDistanceSum nn_distance_sum;
   std::vector<Merge> merges;
   std::vector<GraphNode> parents;
   std::vector<LevelPoint> points;
@@ -119,16 +112,15 @@ struct LevelWriter {
     parents.clear();
     points.clear();
     for (BrickOutput& o : outputs) {
-      nn_distance_sum += o.nn_distance_sum;
+      nn_distance_sum.merge(o.nn_distance_sum);
       for (std::size_t m = 0; m < o.merges.size(); ++m) {
         Merge merge = o.merges[m];
         merge.parent = next_id + merges.size();
         merges.push_back(merge);
         parents.push_back(o.parents[m]);
-        const Vec3& p = o.parent_positions[m];
-        points.push_back({p.x, p.y, p.z, merge.parent});
+        o.points[o.parent_slot[m]].index = merge.parent;
       }
-      points.insert(points.end(), o.carried.begin(), o.carried.end());
+      points.insert(points.end(), o.points.begin(), o.points.end());
     }
     graph.append(merges);
     nodes.write_at(parents.data(), parents.size() * sizeof(GraphNode), next_id * sizeof(GraphNode));
@@ -138,12 +130,6 @@ struct LevelWriter {
     merged_pairs += merges.size();
   }
 };
-
-/// Cells of the levels' grids, in expected spacings of the level's points: 10 gives about 20
-/// points per cell on a surface (measured: 4 gave 3.4 points per cell, 2M cells for 6.9M
-/// points, and the cell directory then took 44 bytes per point: 3 GiB at 100M points), few
-/// enough for the nearest-neighbour queries, while the thesis's rule gives hundreds.
-constexpr double kLevelCellSpacings = 10;
 
 /// Builds the next level's grid from `level_file` in the other of two level directories
 /// (`level_dir` flips), with cells of kLevelCellSpacings times `spacing` (the next level's
@@ -234,16 +220,13 @@ DecimationResult decimate(const DiskGrid& grid, const fs::path& workdir, std::ui
     next_id = writer.next_id;
     release_free_memory();  // the bricks' outputs, freed in many arenas, before the level's grid
     const std::uint64_t written = writer.written, merged_pairs = writer.merged_pairs;
-    const double nn_distance_sum = writer.nn_distance_sum;
     graph.end_iteration();
     next_points.close();
     ++result.iterations;
     spdlog::info("decimation iteration {}: {} -> {} points ({} mutually nearest pairs merged)", result.iterations,
                  current->size(), written, merged_pairs);
     build_next_level(workdir, level_file, grid_params,
-                     nn_distance_sum / static_cast<double>(std::max<std::size_t>(current->size(), 1)) *
-                         std::sqrt(static_cast<double>(current->size()) /
-                                   static_cast<double>(std::max<std::uint64_t>(written, 1))),
+                     next_level_spacing(writer.nn_distance_sum, current->cell_size(), current->size(), written),
                      current != &grid, level, level_dir);
     std::error_code ec;
     fs::remove(level_file, ec);

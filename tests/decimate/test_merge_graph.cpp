@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "crust/decimate/decimation.hpp"
+#include "crust/grid/brick_iteration.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "crust/util/error.hpp"
 #include "crust/decimate/merge_graph.hpp"
@@ -196,6 +197,55 @@ TEST(Decimation, IteratesToTheTargetAndKeepsEveryPointInOneTree) {
   for (const auto& e : fs::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"cells.vdb", "merges.bin", "nodes.bin", "points.bin"}));
+}
+
+
+/// A jittered surface beside an exact lattice (every distance tied): the decimation's cases.
+PointCloud surface_and_lattice(std::size_t n) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  PointCloud cloud;
+  for (std::size_t i = 0; i < n; ++i) cloud.positions.push_back({u(rng), u(rng), 0.05 * u(rng)});
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) cloud.positions.push_back({1.5 + 0.02 * i, -0.6 + 0.02 * j, 0.0});
+  return cloud;
+}
+
+TEST(Decimation, TheSameForestWithAnyBricksAndThreads) {
+  // A level's points come in record order whatever the bricks (decimation.cpp), and the
+  // next level's cell size from an order-free sum: bricks of a few hundred points on one or
+  // two threads give the graph, the nodes and the reduced points of a single brick, byte for
+  // byte (the ranks of an MPI job rely on it: distributed_decimation.cpp).
+  const PointCloud cloud = surface_and_lattice(16000);
+  struct Run {
+    std::uint64_t budget;
+    int threads;
+  };
+  std::vector<std::string> merges, nodes, reduced;
+  std::vector<std::size_t> iterations;
+  for (const Run run : {Run{std::uint64_t{8} << 30, 1}, Run{std::uint64_t{1} << 20, 1}, Run{std::uint64_t{3} << 19, 2}}) {
+    test::TempDir dir("decimation_bricks");
+    GridParams params;
+    params.memory_budget = run.budget;
+    const DiskGrid grid = DiskGrid::build(cloud, dir.path(), params);
+    ASSERT_GT(grid.bricks(plan_bricks(run.budget / 4, 80, run.threads).max_points).size(),
+              run.budget < (std::uint64_t{1} << 30) ? 8u : 0u);
+    const DecimationResult d = decimate(grid, dir.path(), 900, {}, params, run.threads);
+    merges.push_back(test::read_text(d.merges));
+    nodes.push_back(test::read_text(d.nodes));
+    std::string points;
+    for (std::size_t i = 0; i < d.reduced.positions.size(); ++i)
+      points += std::to_string(d.reduced_nodes[i].value) + " " + std::to_string(d.reduced.positions[i].x) + " ";
+    reduced.push_back(points);
+    iterations.push_back(d.iterations);
+  }
+  EXPECT_GT(iterations[0], 3u);
+  for (std::size_t i = 1; i < merges.size(); ++i) {
+    EXPECT_EQ(iterations[i], iterations[0]) << "run " << i;
+    EXPECT_TRUE(merges[i] == merges[0]) << "run " << i << ": merges.bin differs";
+    EXPECT_TRUE(nodes[i] == nodes[0]) << "run " << i << ": nodes.bin differs";
+    EXPECT_TRUE(reduced[i] == reduced[0]) << "run " << i << ": the reduced points differ";
+  }
 }
 
 }  // namespace
