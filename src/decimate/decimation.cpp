@@ -80,19 +80,6 @@ BrickOutput decimate_brick(const DiskGrid& g, const GridBrick& b, const GraphNod
   return out;
 }
 
-void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {
-  std::vector<GraphNode> chunk;
-  for (std::size_t first = 0; first < g.size(); first += PointStream::kBatchSize) {
-    const std::size_t count = std::min(PointStream::kBatchSize, g.size() - first);
-    chunk.clear();
-    for (std::size_t r = first; r < first + count; ++r) {
-      const GridRecord& rec = g.record(r);
-      chunk.push_back({rec.x, rec.y, rec.z, 1});
-    }
-    nodes.write_at(chunk.data(), chunk.size() * sizeof(GraphNode), first * sizeof(GraphNode));
-  }
-}
-
 /// One iteration's outputs, appended in brick order: parents numbered from next_id, merges
 /// and nodes appended to the graph, the next level's points written.
 struct LevelWriter {

@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/grid/disk_grid.hpp"
+#include "crust/io/point_stream.hpp"
 #include "crust/util/types.hpp"
+#include "io/positioned_file.hpp"
 
 namespace crust::decimation {
 
@@ -60,6 +63,20 @@ inline std::size_t nearest_other(const DiskGrid& g, std::size_t r) {
   for (const std::size_t s : g.knn(g.position(g.record(r)), 2))
     if (s != r) return s;
   return kNoNeighbour;
+}
+
+/// The leaves of the merge graph: the first grid's records (node r is record r), weight 1.
+inline void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {
+  std::vector<GraphNode> chunk;
+  for (std::size_t first = 0; first < g.size(); first += PointStream::kBatchSize) {
+    const std::size_t count = std::min(PointStream::kBatchSize, g.size() - first);
+    chunk.clear();
+    for (std::size_t r = first; r < first + count; ++r) {
+      const GridRecord& rec = g.record(r);
+      chunk.push_back({rec.x, rec.y, rec.z, 1});
+    }
+    nodes.write_at(chunk.data(), chunk.size() * sizeof(GraphNode), first * sizeof(GraphNode));
+  }
 }
 
 }  // namespace crust::decimation

@@ -96,11 +96,22 @@ void check_cell_budget(const fs::path& workdir, std::size_t cells, std::uint64_t
 
 DiskGrid DiskGrid::build(const Scan& scan, const fs::path& workdir, const GridParams& params,
                          const std::string& source) {
+  return build_grid(scan, nullptr, workdir, params, source);
+}
+
+DiskGrid DiskGrid::build_within(const Scan& scan, const Bounds& bounds, const fs::path& workdir,
+                                const GridParams& params, const std::string& source) {
+  return build_grid(scan, &bounds, workdir, params, source);
+}
+
+DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::path& workdir,
+                              const GridParams& params, const std::string& source) {
   check_workdir(workdir);
   auto impl = std::make_unique<Impl>();
   const auto t0 = std::chrono::steady_clock::now();
   const auto since = [&t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const SourceSummary summary = summarize(scan);  // pass 1
+  SourceSummary summary = summarize(scan);  // pass 1
+  if (within && summary.count > 0) summary.bounds = *within;
   spdlog::debug("grid: pass 1 (bounds) done at {:.3f} s", since());
   const std::uint64_t n = summary.count;
   impl->origin = summary.bounds.centre();

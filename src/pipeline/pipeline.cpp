@@ -232,9 +232,8 @@ constexpr RunStep kRunSteps[] = {
                       format_byte_size(held_by_grids(r)));
        }
        StageTimer stage(r.report, StageId::decimate);
-       r.decimation.emplace(decimate(r.grid(), r.workdir, target, r.config.decimate, r.config.grid,
-                                     effective_threads(r.config),
-                                     detail::decimation_checkpoints(*r.resume, r.workdir, r.config)));
+       r.decimation.emplace(run_decimation(r.grid(), r.workdir, target, r.config,
+                                           detail::decimation_checkpoints(*r.resume, r.workdir, r.config), stage));
        record(stage, r.decimation->stats);
        r.decimation->reduced.points_in_file = r.stream.points_in_file();
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();

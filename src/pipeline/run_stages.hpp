@@ -52,6 +52,12 @@ void knn_stage(const DiskGrid& grid, std::size_t k, const Config& config, Report
 /// grids' cell directories: 359 MiB at 100M points; deterministic, unlike a measurement).
 std::uint64_t decimation_target(const Config& config, std::uint64_t held_bytes = 0);
 
+/// Stage decimate: decimate(), or decimate_on_ranks() when one input is spread over the
+/// ranks of an MPI job (dist::shared_job; rank 0 calls the other ranks in, whose figures go
+/// into `stage`). shared_decimation.cpp.
+DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
+                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage);
+
 /// Stage translate_back (7.2.2): every vertex back to its raw input point where no fold follows.
 void translate_back(Mesh& mesh, PointStream& stream, Report& report);
 

@@ -13,6 +13,7 @@
 
 #include "crust/io/mesh_io.hpp"
 #include "crust/mesh/mesh_topology.hpp"
+#include "dist/mpi_support.hpp"
 #include "support/cli.hpp"
 #include "support/open_surfaces.hpp"
 #include "support/surfaces.hpp"
@@ -22,28 +23,6 @@ namespace crust {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-/// `mpirun -n RANKS crust ARGS...` (more ranks than cores allowed; as root when the suite is).
-std::vector<std::string> mpi_environment() {
-  return {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "OMPI_MCA_rmaps_base_oversubscribe=1"};
-}
-
-test::CliResult run_mpi(int ranks, std::vector<std::string> args, const fs::path& cwd = {}) {
-  for (const std::string& e : mpi_environment())
-    ::setenv(e.substr(0, e.find('=')).c_str(), e.substr(e.find('=') + 1).c_str(), 1);
-  std::vector<std::string> all{"-n", std::to_string(ranks), CRUST_CLI_PATH};
-  all.insert(all.end(), args.begin(), args.end());
-  return test::run_program(CRUST_MPIEXEC, all, cwd);
-}
-
-/// Starts `mpirun -n RANKS crust ARGS...` in the background (output to `log`): its pid.
-int start_mpi(int ranks, const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all{"-n", std::to_string(ranks), CRUST_CLI_PATH};
-  all.insert(all.end(), args.begin(), args.end());
-  return test::start_program(CRUST_MPIEXEC, all, log, mpi_environment());
-}
 
 /// The pid a work directory's lock names ("pid N on HOST since ...").
 pid_t lock_owner(const fs::path& workdir) {
@@ -161,15 +140,18 @@ TEST(Mpi, ARankKilledStopsTheOthersCleanlyAndTheJobResumes) {
   for (const std::string& name : test::dir_entries(dir / "out")) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
 }
 
-TEST(Mpi, ReconstructOnTwoRanksWritesTheSameMeshAsOneProcessFromRankZero) {
+TEST(Mpi, ReconstructWithNothingToDecimateRunsOnRankZeroAndTheOthersWaitSilently) {
+  // An input within the budget is not decimated: rank 0 reconstructs it alone, the other
+  // ranks are released at the end and exit 0 without a line (tests/dist/test_mpi_decimation.cpp
+  // has the inputs that are decimated over the ranks).
   Job job;
   const auto in = (job.dir / "b_torus.xyz").string();
   ASSERT_EQ(test::run_cli({"reconstruct", in, (job.dir / "one.ply").string(), "-t", "1"}).status, 0);
   const auto r = run_mpi(2, {"reconstruct", in, (job.dir / "two.ply").string(), "-t", "1"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(test::read_text(job.dir / "one.ply"), test::read_text(job.dir / "two.ply"));
-  EXPECT_TRUE(has(r.err, "rank 0 reconstructs the input alone")) << r.err;
   EXPECT_FALSE(has(r.err, "[rank 1] ")) << "the other ranks do nothing: " << r.err;
+  EXPECT_FALSE(has(r.err, "decimation over")) << r.err;
 }
 
 TEST(Mpi, WithoutALauncherCrustRunsAsOneProcess) {

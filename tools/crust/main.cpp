@@ -10,6 +10,7 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/stages.hpp"
@@ -116,10 +117,20 @@ void ensure_huge_pages(char** argv) {
   ::unsetenv("GLIBC_TUNABLES");
 }
 
+/// After a failure: whether the other ranks may be waiting for this one in a collective call
+/// (or, rank 0, about to call them in), so that only stopping the whole job ends them: any
+/// rank of a shared job but rank 0 before it called the others in (it releases them).
+bool stop_whole_job() {
+  return crust::dist::out_of_step() || (crust::dist::shared_job() && crust::dist::ranks().rank != 0);
+}
+
 /// Leaves the MPI job however main returns.
 struct MpiMembership {
   MpiMembership(int* argc, char*** argv) : ranks(crust::dist::start(argc, argv)) {}
-  ~MpiMembership() { crust::dist::stop(); }
+  ~MpiMembership() {
+    crust::dist::release_waiting_ranks();  // rank 0 of a shared job that did not call them in
+    crust::dist::stop();
+  }
   crust::dist::Ranks ranks;
 };
 
@@ -222,12 +233,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
-  // Under mpirun a job's inputs are spread over the ranks; any other command runs on rank 0.
+  // Under mpirun a job's inputs are spread over the ranks; `reconstruct` spreads its
+  // decimation over them (rank 0 runs the rest); any other command runs on rank 0.
   if (many_ranks && !*run) {
-    if (mpi.ranks.rank != 0) return 0;
-    if (*reconstruct)
-      spdlog::warn("crust reconstruct on {} ranks: rank 0 reconstructs the input alone (one input is not yet "
-                   "split over ranks; `crust run` spreads a job's inputs over them)", mpi.ranks.size);
+    if (*reconstruct) crust::dist::set_shared_job(true);
+    else if (mpi.ranks.rank != 0) return 0;
   }
 
   try {
@@ -282,12 +292,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) return crust::run_job(job.config_file, job_config, force, &progress_state) == 0 ? 0 : 1;
+    if (many_ranks && mpi.ranks.rank != 0) return crust::serve_shared_job(rec.output, rec_config);
     return run_reconstruct(rec, rec_config, progress_state);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());
-    return e.kind() == crust::Error::Kind::usage ? 2 : 1;
+    const int status = e.kind() == crust::Error::Kind::usage ? 2 : 1;
+    if (stop_whole_job()) crust::dist::abort_job(status);
+    return status;
   } catch (const std::exception& e) {
     spdlog::error("unexpected failure: {}", e.what());
+    if (stop_whole_job()) crust::dist::abort_job(1);
     return 1;
   }
 }

@@ -28,6 +28,13 @@ struct DecimationStats {
   }
 };
 
+/// One rank's share of a decimation over the ranks of an MPI job (the report's figures).
+struct RankFigures {
+  std::uint64_t points = 0;  // of the first level, owned by the rank
+  double seconds = 0;
+  std::uint64_t peak_private_bytes = 0, bytes_sent = 0;  // over the decimation; sent to other ranks
+};
+
 struct DecimationResult {
   /// The reduced points: absolute positions; input_index is each one's index in reduced_nodes.
   PointCloud reduced;
@@ -36,6 +43,7 @@ struct DecimationResult {
   std::size_t iterations = 0;
   std::filesystem::path merges, nodes;  // merges.bin, nodes.bin in the work directory
   DecimationStats stats;
+  std::vector<RankFigures> ranks;  // decimate_on_ranks: every rank's, on rank 0
 };
 
 /// Where a decimation stands after a complete iteration, enough to continue from there: the
@@ -62,5 +70,14 @@ struct DecimationCheckpoints {
 DecimationResult decimate(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
                           const DecimateParams& params, const GridParams& grid_params, int threads,
                           const DecimationCheckpoints& checkpoints = {});
+
+/// decimate() over the ranks of an MPI job (crust/dist): every rank calls it, rank 0 with the
+/// grid (`grid`; nullptr on the others) and `target`, each with its own (node-local) work
+/// directory. Each rank takes the cells of a Morton range of every level with a halo around
+/// them, so the work and the level files are split over the ranks; the merge graph,
+/// the nodes and the reduced points, on rank 0, are decimate()'s byte for byte. The other
+/// ranks get the stats only. Not resumable within (a killed job decimates again).
+DecimationResult decimate_on_ranks(const DiskGrid* grid, const std::filesystem::path& workdir, std::uint64_t target,
+                                   const DecimateParams& params, const GridParams& grid_params);
 
 }  // namespace crust

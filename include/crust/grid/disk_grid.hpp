@@ -25,6 +25,18 @@ struct GridRecord {
   std::uint64_t index;
 };
 
+/// The cells of a grid exactly as its records use them: records hold positions relative to
+/// `origin` (as float32), cell (0, 0, 0) starts at `lo` (relative), cells are `cell` wide,
+/// `dims` per axis. A rank of an MPI job builds its part of a grid with the same geometry.
+struct GridGeometry {
+  Vec3 origin, lo;
+  double cell = 1;
+  std::array<int, 3> dims{1, 1, 1};
+  /// The Morton code of the cell of an origin-relative position (clamped into the grid).
+  std::uint64_t code(const Vec3& rel) const;
+  std::array<int, 3> cell_of(const Vec3& rel) const;
+};
+
 /// A block of cells [lo, hi) per axis that is one aligned node of the Morton order, so its
 /// records are the contiguous range [first, last) of the point file.
 struct GridBrick {
@@ -53,6 +65,16 @@ class DiskGrid {
   /// the bounding-box centre.
   static DiskGrid build(const Scan& scan, const std::filesystem::path& workdir,
                         const GridParams& params = {}, const std::string& source = "the points");
+  /// As build, with the cells of the points in `bounds` (which hold every point of `scan`)
+  /// instead of the points' own bounding box: a rank's part of a larger set of points gets
+  /// the cells, the origin and the records that the whole set would get.
+  static DiskGrid build_within(const Scan& scan, const Bounds& bounds, const std::filesystem::path& workdir,
+                               const GridParams& params, const std::string& source = "the points");
+  /// Takes `workdir`/points.bin as written, records already in cell order (by the Morton
+  /// code of `geometry`'s cells), and builds its cell directory: a rank's part of a grid
+  /// from the records that grid sent it. Throws crust::Error (input) naming the file when
+  /// its size is not whole records or a record is out of cell order.
+  static DiskGrid from_sorted_records(const GridGeometry& geometry, const std::filesystem::path& workdir);
   /// The stream's path is the `source` of the messages.
   static DiskGrid build(PointStream& stream, const std::filesystem::path& workdir,
                         const GridParams& params = {});
@@ -75,6 +97,8 @@ class DiskGrid {
   Vec3 min_corner() const;               // absolute corner of cell (0, 0, 0)
   std::array<int, 3> dims() const;       // cells per axis
   std::size_t cell_count() const;        // non-empty cells
+  GridGeometry geometry() const;
+  std::uint64_t cell_code(const GridRecord& r) const;  // the Morton code of its cell
   std::span<const GridRecord> cell(int i, int j, int k) const;  // empty for empty cells
   std::span<const GridRecord> records() const;                  // all, in cell order
   const GridRecord& record(std::size_t i) const;
@@ -100,6 +124,8 @@ class DiskGrid {
  private:
   struct Impl;
   explicit DiskGrid(std::unique_ptr<Impl> impl);
+  static DiskGrid build_grid(const Scan& scan, const Bounds* within, const std::filesystem::path& workdir,
+                             const GridParams& params, const std::string& source);
   std::unique_ptr<Impl> impl_;
 };
 

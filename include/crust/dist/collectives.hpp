@@ -1,0 +1,67 @@
+// The collective operations of one job spread over the ranks (distributed_decimation.cpp):
+// every rank calls each of them in the same order. With one rank each is local (a copy or
+// nothing), so the callers need no second path.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace crust::dist {
+
+/// Rank 0's `bytes` on every rank (resized on the others).
+void broadcast(std::string& bytes);
+
+/// Every rank's `mine`, in rank order, on every rank.
+std::vector<std::string> all_gather(const std::string& mine);
+
+/// Element-wise over the ranks, in place, on every rank.
+void sum_over_ranks(std::span<std::uint64_t> values);
+void min_over_ranks(std::span<double> values);
+void max_over_ranks(std::span<double> values);
+std::uint64_t max_over_ranks(std::uint64_t value);
+
+/// The sum of `value` over the ranks before this one (0 on rank 0).
+std::uint64_t sum_before(std::uint64_t value);
+
+/// All-to-all: `outgoing[r]` goes to rank r (outgoing has one entry per rank); returns what
+/// every rank sent this one, in rank order (this rank's own entry included).
+std::vector<std::string> exchange(std::vector<std::string> outgoing);
+
+/// Hands every rank's `mine` to `consume(rank, bytes)` on rank 0, one rank after another in
+/// rank order (rank 0 holds its own and one other rank's bytes at a time).
+void stream_to_root(const std::string& mine, const std::function<void(int rank, std::string_view bytes)>& consume);
+
+/// The bytes this rank has sent to other ranks so far (the per-rank figures).
+std::uint64_t bytes_sent();
+
+/// One input over all ranks (`crust reconstruct` under mpirun): rank 0 runs the pipeline and
+/// calls the other ranks in for the steps they share. The other ranks wait in
+/// await_work() for rank 0's announce_work(what) and get `what`; release_waiting_ranks()
+/// tells them there is no (more) work (an empty `what`): rank 0 calls it when its run ends,
+/// however it ends, before any announcement or after the shared steps.
+void set_shared_job(bool shared);
+bool shared_job();
+void announce_work(const std::string& what);
+std::string await_work();
+void release_waiting_ranks();
+
+/// While a phase of collective calls runs on every rank: a rank that leaves it by an
+/// exception leaves the others waiting in a collective call, so the job can only be stopped
+/// as a whole (abort_job). out_of_step() says whether that happened.
+class CollectivePhase {
+ public:
+  CollectivePhase();
+  ~CollectivePhase();
+  CollectivePhase(const CollectivePhase&) = delete;
+  CollectivePhase& operator=(const CollectivePhase&) = delete;
+
+ private:
+  int exceptions_;
+};
+bool out_of_step();
+
+}  // namespace crust::dist

@@ -1,0 +1,182 @@
+// The collective operations over MPI (the dist layer's .cpp files are the only ones that include mpi.h).
+#include "crust/dist/collectives.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+
+#include "crust/dist/ranks.hpp"
+
+#if CRUST_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace crust::dist {
+namespace {
+
+std::atomic<std::uint64_t> g_sent{0};
+bool g_shared = false, g_announced = false, g_out_of_step = false;
+
+bool joined() { return ranks().size > 1; }
+
+}  // namespace
+
+#if CRUST_HAVE_MPI
+
+namespace {
+
+/// MPI counts are ints: big messages go in pieces of at most 1 GiB.
+constexpr std::size_t kPiece = std::size_t{1} << 30;
+
+void send_bytes(const char* data, std::size_t size, int to, int tag) {
+  g_sent += size;
+  for (std::size_t at = 0; at < size; at += kPiece)
+    MPI_Send(data + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+}
+
+void receive_bytes(char* data, std::size_t size, int from, int tag) {
+  for (std::size_t at = 0; at < size; at += kPiece)
+    MPI_Recv(data + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, from, tag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+}
+
+}  // namespace
+
+void broadcast(std::string& bytes) {
+  if (!joined()) return;
+  std::uint64_t size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  bytes.resize(size);
+  if (ranks().rank == 0) g_sent += size * static_cast<std::uint64_t>(ranks().size - 1);
+  for (std::size_t at = 0; at < size; at += kPiece)
+    MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, 0, MPI_COMM_WORLD);
+}
+
+std::vector<std::string> all_gather(const std::string& mine) {
+  if (!joined()) return {mine};
+  std::vector<std::string> outgoing(static_cast<std::size_t>(ranks().size), mine);
+  return exchange(std::move(outgoing));
+}
+
+void sum_over_ranks(std::span<std::uint64_t> values) {
+  if (joined()) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+void min_over_ranks(std::span<double> values) {
+  if (joined()) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+}
+void max_over_ranks(std::span<double> values) {
+  if (joined()) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+std::uint64_t max_over_ranks(std::uint64_t value) {
+  if (joined()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  return value;
+}
+
+std::uint64_t sum_before(std::uint64_t value) {
+  if (!joined()) return 0;
+  std::uint64_t before = 0;
+  MPI_Exscan(&value, &before, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+  return ranks().rank == 0 ? 0 : before;
+}
+
+std::vector<std::string> exchange(std::vector<std::string> outgoing) {
+  if (!joined()) return outgoing;
+  const int k = ranks().size, me = ranks().rank;
+  std::vector<std::uint64_t> out_size(static_cast<std::size_t>(k)), in_size(static_cast<std::size_t>(k));
+  for (int r = 0; r < k; ++r) out_size[static_cast<std::size_t>(r)] = outgoing[static_cast<std::size_t>(r)].size();
+  MPI_Alltoall(out_size.data(), 1, MPI_UINT64_T, in_size.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
+  std::vector<std::string> incoming(static_cast<std::size_t>(k));
+  incoming[static_cast<std::size_t>(me)] = std::move(outgoing[static_cast<std::size_t>(me)]);
+  // Pairwise, in rounds: in round d this rank sends to me + d and receives from me - d, each
+  // message in pieces of at most kPiece (both sides know its size, so the pieces match).
+  for (int d = 1; d < k; ++d) {
+    const int to = (me + d) % k, from = (me - d + k) % k;
+    std::string& in = incoming[static_cast<std::size_t>(from)];
+    in.resize(in_size[static_cast<std::size_t>(from)]);
+    const std::string& out = outgoing[static_cast<std::size_t>(to)];
+    g_sent += out.size();
+    std::vector<MPI_Request> requests;
+    for (std::size_t at = 0; at < in.size(); at += kPiece) {
+      requests.emplace_back();
+      MPI_Irecv(in.data() + at, static_cast<int>(std::min(kPiece, in.size() - at)), MPI_BYTE, from, 7, MPI_COMM_WORLD,
+                &requests.back());
+    }
+    for (std::size_t at = 0; at < out.size(); at += kPiece) {
+      requests.emplace_back();
+      MPI_Isend(out.data() + at, static_cast<int>(std::min(kPiece, out.size() - at)), MPI_BYTE, to, 7, MPI_COMM_WORLD,
+                &requests.back());
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    outgoing[static_cast<std::size_t>(to)] = {};
+  }
+  return incoming;
+}
+
+void stream_to_root(const std::string& mine, const std::function<void(int, std::string_view)>& consume) {
+  if (!joined()) return consume(0, mine);
+  if (ranks().rank != 0) {
+    const std::uint64_t size = mine.size();
+    MPI_Send(&size, 1, MPI_UINT64_T, 0, 8, MPI_COMM_WORLD);
+    send_bytes(mine.data(), mine.size(), 0, 9);
+    return;
+  }
+  consume(0, mine);
+  std::string theirs;
+  for (int r = 1; r < ranks().size; ++r) {
+    std::uint64_t size = 0;
+    MPI_Recv(&size, 1, MPI_UINT64_T, r, 8, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    theirs.resize(size);
+    receive_bytes(theirs.data(), theirs.size(), r, 9);
+    consume(r, theirs);
+  }
+  theirs = {};
+}
+
+#else
+
+void broadcast(std::string&) {}
+std::vector<std::string> all_gather(const std::string& mine) { return {mine}; }
+void sum_over_ranks(std::span<std::uint64_t>) {}
+void min_over_ranks(std::span<double>) {}
+void max_over_ranks(std::span<double>) {}
+std::uint64_t max_over_ranks(std::uint64_t value) { return value; }
+std::uint64_t sum_before(std::uint64_t) { return 0; }
+std::vector<std::string> exchange(std::vector<std::string> outgoing) { return outgoing; }
+void stream_to_root(const std::string& mine, const std::function<void(int, std::string_view)>& consume) {
+  consume(0, mine);
+}
+
+#endif
+
+std::uint64_t bytes_sent() { return g_sent; }
+
+void set_shared_job(bool shared) { g_shared = shared; }
+bool shared_job() { return g_shared && joined(); }
+
+void announce_work(const std::string& what) {
+  if (!shared_job() || ranks().rank != 0 || g_announced) return;
+  std::string copy = what;
+  broadcast(copy);
+  g_announced = !what.empty();
+}
+
+std::string await_work() {
+  std::string what;
+  broadcast(what);
+  return what;
+}
+
+void release_waiting_ranks() {
+  if (!shared_job() || ranks().rank != 0 || g_out_of_step || g_announced) return;
+  std::string none;
+  broadcast(none);
+  g_announced = true;  // released: nothing is announced after this
+}
+
+CollectivePhase::CollectivePhase() : exceptions_(std::uncaught_exceptions()) {}
+CollectivePhase::~CollectivePhase() {
+  if (std::uncaught_exceptions() > exceptions_ && joined()) g_out_of_step = true;
+}
+bool out_of_step() { return g_out_of_step; }
+
+}  // namespace crust::dist

@@ -1,0 +1,56 @@
+// One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
+// pipeline; the decimation is the step all ranks share (decimate_on_ranks). The other ranks
+// wait for it here, each with its own work directory.
+#include <spdlog/spdlog.h>
+
+#include "crust/dist/collectives.hpp"
+#include "crust/dist/ranks.hpp"
+#include "crust/pipeline/pipeline.hpp"
+#include "crust/pipeline/work_directory.hpp"
+#include "crust/util/memory.hpp"
+#include "pipeline/run_stages.hpp"
+
+namespace crust {
+
+namespace {
+
+constexpr const char* kDecimateWork = "decimate";
+
+}  // namespace
+
+DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
+                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage) {
+  if (!dist::shared_job()) {
+    return decimate(grid, workdir, target, config.decimate, config.grid, effective_threads(config), checkpoints);
+  }
+  spdlog::info("decimation over {} ranks (its level checkpoints are not kept: a killed job decimates again)",
+               dist::ranks().size);
+  dist::announce_work(kDecimateWork);
+  DecimationResult d = decimate_on_ranks(&grid, workdir, target, config.decimate, config.grid);
+  stage.count("ranks", static_cast<double>(d.ranks.size()));
+  for (std::size_t r = 0; r < d.ranks.size(); ++r) {
+    const RankFigures& f = d.ranks[r];
+    const std::string rank = "rank" + std::to_string(r) + "_";
+    stage.count(rank + "points", static_cast<double>(f.points));
+    stage.count(rank + "seconds", f.seconds);
+    stage.count(rank + "peak_private_bytes", static_cast<double>(f.peak_private_bytes));
+    stage.count(rank + "bytes_sent", static_cast<double>(f.bytes_sent));
+    spdlog::info("decimation, rank {}: {} points of the first level, {:.2f} s, peak private {}, sent {}", r, f.points,
+                 f.seconds, format_byte_size(f.peak_private_bytes), format_byte_size(f.bytes_sent));
+  }
+  return d;
+}
+
+int serve_shared_job(const std::filesystem::path& output, const Config& config) {
+  const std::string work = dist::await_work();
+  if (work.empty()) return 0;  // rank 0 ran alone (nothing to decimate) or failed
+  if (work != kDecimateWork) throw std::logic_error("rank 0 asked for unknown work: " + work);
+  const std::filesystem::path dir =
+      work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
+  const WorkDirectory workdir(dir, config.run.keep_workdir);
+  const DecimationResult d = decimate_on_ranks(nullptr, workdir.path(), 0, config.decimate, config.grid);
+  spdlog::info("decimation done: {} iterations", d.stats.iterations);
+  return 0;
+}
+
+}  // namespace crust

@@ -1,0 +1,37 @@
+// Running crust under mpirun in the tests of label mpi (more ranks than cores allowed; as
+// root when the suite is).
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "support/cli.hpp"
+
+namespace crust {
+
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+/// What mpirun needs here: more ranks than cores, and running as root when the suite does.
+inline std::vector<std::string> mpi_environment() {
+  return {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "OMPI_MCA_rmaps_base_oversubscribe=1"};
+}
+
+/// `mpirun -n RANKS crust ARGS...`.
+inline test::CliResult run_mpi(int ranks, std::vector<std::string> args, const std::filesystem::path& cwd = {}) {
+  for (const std::string& e : mpi_environment())
+    ::setenv(e.substr(0, e.find('=')).c_str(), e.substr(e.find('=') + 1).c_str(), 1);
+  std::vector<std::string> all{"-n", std::to_string(ranks), CRUST_CLI_PATH};
+  all.insert(all.end(), args.begin(), args.end());
+  return test::run_program(CRUST_MPIEXEC, all, cwd);
+}
+
+/// Starts `mpirun -n RANKS crust ARGS...` in the background (output to `log`): its pid.
+inline int start_mpi(int ranks, const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> all{"-n", std::to_string(ranks), CRUST_CLI_PATH};
+  all.insert(all.end(), args.begin(), args.end());
+  return test::start_program(CRUST_MPIEXEC, all, log, mpi_environment());
+}
+
+}  // namespace crust

@@ -1,0 +1,137 @@
+// One input decimated over the ranks of an MPI job (decimate_on_ranks): on 1, 2, 3 and 4
+// ranks the mesh is the single process's byte for byte (the same merge forest, the same
+// reduced points, the same replay), right (topology, every point a vertex), and every rank
+// owned a share; a nearest neighbour beyond the halo widens it; a rank that fails stops the
+// job with its error and leaves nothing behind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "crust/io/mesh_io.hpp"
+#include "crust/mesh/mesh_topology.hpp"
+#include "dist/mpi_support.hpp"
+#include "support/cli.hpp"
+#include "support/open_surfaces.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A height field on an exact lattice, flat on one half: every distance there is tied.
+std::vector<Vec3> lattice_height_field(int side) {
+  std::vector<Vec3> points;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      const double x = -1 + 2.0 * i / (side - 1), y = -1 + 2.0 * j / (side - 1);
+      points.push_back({x, y, x < 0 ? 0.0 : 0.3 * std::sin(3 * x) * std::cos(2 * y)});
+    }
+  return points;
+}
+
+struct Surface {
+  std::string stem;
+  std::vector<Vec3> points;
+  int genus;              // -1: open
+  std::size_t boundary_loops;
+};
+
+/// The arguments of one reconstruction, decimated to a quarter (a budget-bound input).
+std::vector<std::string> decimated(const fs::path& in, const fs::path& out, std::size_t points) {
+  return {"reconstruct", in.string(), out.string(), "-t", "1", "--set",
+          "decimate.target_points=" + std::to_string(points / 4), "--report", out.string() + ".json"};
+}
+
+TEST(MpiDecimation, OneInputOnOneToFourRanksIsTheSingleProcessMeshByteForByte) {
+  test::TempDir dir("mpi-decimation");
+  const std::vector<Surface> surfaces = {{"sphere", test::sphere_uniform(24000, 1.0, {}, 21), 0, 0},
+                                         {"torus", test::torus(30000, 1.0, 0.35, 22), 1, 0},
+                                         {"hemisphere", test::hemisphere(20000, 23), -1, 1},
+                                         {"lattice", lattice_height_field(140), -1, 1}};
+  for (const Surface& s : surfaces) {
+    const fs::path in = dir / (s.stem + ".xyz");
+    test::write_xyz(in, s.points);
+    const auto one = test::run_cli(decimated(in, dir / (s.stem + "-one.ply"), s.points.size()));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const std::string expected = test::read_text(dir / (s.stem + "-one.ply"));
+    const Mesh mesh = read_mesh(dir / (s.stem + "-one.ply"));
+    EXPECT_EQ(mesh.vertices.size(), s.points.size()) << s.stem << ": every point is a vertex";
+    const Topology topology = analyze_topology(mesh);
+    if (s.genus >= 0) {
+      EXPECT_EQ(topology.genus(), s.genus) << s.stem;
+    }
+    EXPECT_EQ(topology.boundary_loops, s.boundary_loops) << s.stem;
+    for (const int ranks : {1, 2, 3, 4}) {
+      const fs::path out = dir / (s.stem + "-" + std::to_string(ranks) + ".ply");
+      const auto r = run_mpi(ranks, decimated(in, out, s.points.size()));
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_TRUE(test::read_text(out) == expected) << s.stem << " on " << ranks << " ranks differs";
+      const nlohmann::json report = nlohmann::json::parse(test::read_text(out.string() + ".json"));
+      const nlohmann::json* stage = nullptr;
+      for (const auto& st : report["stages"])
+        if (st["name"] == "decimate") stage = &st;
+      ASSERT_NE(stage, nullptr) << s.stem;
+      const auto& counts = *stage;
+      if (ranks == 1) {
+        EXPECT_FALSE(counts.contains("ranks")) << "one rank is one process";
+        continue;
+      }
+      EXPECT_TRUE(has(r.err, "decimation over " + std::to_string(ranks) + " ranks")) << r.err;
+      ASSERT_EQ(counts["ranks"].get<double>(), ranks);
+      double owned = 0;
+      for (int k = 0; k < ranks; ++k) {
+        const std::string rank = "rank" + std::to_string(k) + "_";
+        owned += counts[rank + "points"].get<double>();
+        EXPECT_GT(counts[rank + "points"].get<double>(), 0.5 * static_cast<double>(s.points.size()) / ranks / 2)
+            << s.stem << ": rank " << k << " got a share of the cells";
+        EXPECT_GT(counts[rank + "bytes_sent"].get<double>(), 0) << s.stem << ": rank " << k;
+      }
+      EXPECT_EQ(owned, static_cast<double>(s.points.size())) << s.stem << ": every point owned once";
+    }
+    // The ranks' work directories are gone with the run.
+    for (const std::string& name : test::dir_entries(dir.path())) EXPECT_EQ(name.find(".rank-"), std::string::npos) << name;
+  }
+}
+
+TEST(MpiDecimation, ANeighbourBeyondTheHaloWidensItAndTheMeshStaysTheSame) {
+  // A lone point far from the sphere: its nearest neighbour lies many cells away, beyond
+  // the one-cell halo, so the level is sent again with a halo that reaches it.
+  test::TempDir dir("mpi-halo");
+  std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 31);
+  points.push_back({2.0, 0.0, 0.0});
+  test::write_xyz(dir / "in.xyz", points);
+  std::vector<std::string> args = decimated(dir / "in.xyz", dir / "one.ply", points.size());
+  args.insert(args.end(), {"--set", "outliers.method=none", "--set", "denoise.method=none"});
+  ASSERT_EQ(test::run_cli(args).status, 0);
+  args[2] = (dir / "two.ply").string();
+  args[8] = (dir / "two.ply.json").string();
+  const auto r = run_mpi(2, args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "beyond the ranks' halo of 1 cells")) << r.err;
+  EXPECT_TRUE(test::read_text(dir / "one.ply") == test::read_text(dir / "two.ply"));
+}
+
+TEST(MpiDecimation, ARankThatFailsStopsTheJobWithItsErrorAndLeavesNothing) {
+  // Rank 1's work directory cannot be made (a file is in its place): the job fails with
+  // the error naming it, no rank waits forever, and neither the output nor a temporary
+  // nor rank 0's work directory is left.
+  test::TempDir dir("mpi-fail");
+  const std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 41);
+  test::write_xyz(dir / "in.xyz", points);
+  std::vector<std::string> args = decimated(dir / "in.xyz", dir / "out.ply", points.size());
+  args.insert(args.end(), {"--workdir", (dir / "work").string()});
+  test::write_text(dir / "work.rank-1", "in the way\n");
+  const auto r = run_mpi(2, args);
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "work.rank-1")) << r.err;
+  EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"in.xyz", "work.rank-1"}));
+}
+
+}  // namespace
+}  // namespace crust

@@ -1,0 +1,81 @@
+"""tools/bench --mpi: one input decimated over 1, 2 and 4 MPI ranks (issue 19).
+
+For every size, N points sampled on the Stanford bunny (seed 7, as tools/bench --decimate),
+one after another:
+
+  one process   build/crust -q reconstruct IN OUT.drc --report R.json --no-inspect
+                --set grid.memory_budget=BUDGET -t 2
+  K ranks       mpirun -n K --oversubscribe build/crust ... the same, -t max(1, 2 / K)
+                (the workers over all ranks never exceed this machine's 2 cores)
+
+Prints one markdown row per run: the wall time of the command, the decimate stage's
+seconds, every rank's seconds in the decimation, peak private memory over it and bytes sent
+to other ranks (the report's rankN_* counts), rank 0's peak private memory over the whole
+run, and whether the .drc is the single process's byte for byte.
+"""
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import crustlib  # noqa: E402
+from crustlib import BUILD, CRUST  # noqa: E402
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+
+
+def digest(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def one_run(path, n, ranks, budget):
+    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}.drc")
+    report = out + ".json"
+    threads = 2 if ranks == 0 else max(1, 2 // ranks)
+    cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
+           "--set", f"grid.memory_budget={budget}", "-t", str(threads)]
+    if ranks > 0:
+        cmd = ["mpirun", "-n", str(ranks)] + cmd
+    start = time.monotonic()
+    subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
+    wall = time.monotonic() - start
+    with open(report) as f:
+        r = json.load(f)
+    stage = next(s for s in r["stages"] if s["name"] == "decimate")
+    return wall, stage, r, digest(out), threads
+
+
+def mib(b):
+    return f"{b / 2**20:,.0f}"
+
+
+def mpi_table(sizes, budget):
+    rows = ["| points | ranks | threads per rank | end to end (s) | decimate (s) | per rank: decimation s | "
+            "per rank: peak private MiB in it | per rank: MiB sent | rank 0 peak private MiB | same .drc |",
+            "|---:|---:|---:|---:|---:|---|---|---|---:|---|"]
+    for n in sizes:
+        path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
+                               os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
+        reference = None
+        for ranks in (0, 1, 2, 4):  # 0: no mpirun
+            wall, stage, report, sha, threads = one_run(path, n, ranks, budget)
+            reference = reference or sha
+            k = int(stage.get("ranks", 1))
+            per = lambda key: " / ".join(  # noqa: E731
+                (f"{stage[f'rank{i}_{key}']:.1f}" if key == "seconds" else mib(stage[f"rank{i}_{key}"]))
+                for i in range(k)) if "ranks" in stage else "-"
+            rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
+                        f"{stage['seconds']:.1f} | {per('seconds')} | {per('peak_private_bytes')} | "
+                        f"{per('bytes_sent')} | {mib(report['peak_private_bytes'])} | "
+                        f"{'yes' if sha == reference else 'NO'} |")
+            print(rows[-1], file=sys.stderr)
+            sys.stderr.flush()
+    return "\n".join(rows)
