@@ -1,12 +1,13 @@
-"""tools/bench --mpi: one input decimated over 1, 2 and 4 MPI ranks (issue 19).
+"""tools/bench --mpi: one input decimated over 2 and 4 MPI ranks, against one process (issue 19).
 
 For every size, N points sampled on the Stanford bunny (seed 7, as tools/bench --decimate),
 one after another:
 
   one process   build/crust -q reconstruct IN OUT.drc --report R.json --no-inspect
                 --set grid.memory_budget=BUDGET -t 2
-  K ranks       mpirun -n K --oversubscribe build/crust ... the same, -t max(1, 2 / K)
-                (the workers over all ranks never exceed this machine's 2 cores)
+  K ranks       mpirun -n K --oversubscribe build/crust ... the same, -t 2 on every rank:
+                rank 0 runs every stage but the decimation alone, the others sleep until
+                it calls them in; in the decimation K x 2 workers share the 2 cores
 
 Prints one markdown row per run: the wall time of the command, the decimate stage's
 seconds, every rank's seconds in the decimation, peak private memory over it and bytes sent
@@ -24,22 +25,28 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import crustlib  # noqa: E402
 from crustlib import BUILD, CRUST  # noqa: E402
 
+RANKS = (0, 2, 4)  # 0: one process without mpirun (under mpirun -n 1 every collective is local: the same run)
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1"}
 
 
 def digest(path):
+    """Of a file, or of every file of a tileset directory (names and bytes, in sorted order)."""
     h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
+    files = [path] if os.path.isfile(path) else sorted(
+        os.path.join(d, f) for d, _, names in os.walk(path) for f in names)
+    for name in files:
+        h.update(os.path.relpath(name, path).encode())
+        with open(name, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
     return h.hexdigest()
 
 
 def one_run(path, n, ranks, budget):
-    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}.drc")
+    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}.drc")  # a tileset beyond the budget
     report = out + ".json"
-    threads = 2 if ranks == 0 else max(1, 2 // ranks)
+    threads = 2
     cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
            "--set", f"grid.memory_budget={budget}", "-t", str(threads)]
     if ranks > 0:
@@ -47,6 +54,8 @@ def one_run(path, n, ranks, budget):
     start = time.monotonic()
     subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
     wall = time.monotonic() - start
+    tileset = os.path.splitext(out)[0]
+    out = tileset if os.path.isdir(tileset) else out
     with open(report) as f:
         r = json.load(f)
     stage = next(s for s in r["stages"] if s["name"] == "decimate")
@@ -65,7 +74,7 @@ def mpi_table(sizes, budget):
         path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
                                os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
         reference = None
-        for ranks in (0, 1, 2, 4):  # 0: no mpirun
+        for ranks in RANKS:
             wall, stage, report, sha, threads = one_run(path, n, ranks, budget)
             reference = reference or sha
             k = int(stage.get("ranks", 1))

@@ -11,10 +11,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -316,7 +318,12 @@ DecimationResult decimate_on_ranks(const DiskGrid* grid, const fs::path& workdir
     const bool final = stopped || level_size <= start.target || static_cast<int>(result.iterations) >= params.max_iterations;
     Nearest nearest;
     const RankLevel level = exact_level(source, level_size, final, level_dir, per_round, nearest);
-    if (source.first) figures.points = level.owned();
+    if (source.first) {
+      figures.points = level.owned();
+      // Test hook (tests/dist/test_mpi_decimation.cpp): hold every rank inside the decimation.
+      if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_IN_DECIMATION_MS"))
+        std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(pause)));
+    }
     if (!source.first) fs::remove(source.file, ec);  // sent: the level file goes
     if (final) {
       reduced_to_root(level, result);

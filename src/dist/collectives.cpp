@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <exception>
 
 #include "crust/dist/ranks.hpp"
@@ -48,6 +50,25 @@ void broadcast(std::string& bytes) {
   MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   bytes.resize(size);
   if (ranks().rank == 0) g_sent += size * static_cast<std::uint64_t>(ranks().size - 1);
+  for (std::size_t at = 0; at < size; at += kPiece)
+    MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, 0, MPI_COMM_WORLD);
+}
+
+/// broadcast() for a call the other ranks may wait in for long: they sleep between tests.
+void broadcast_patiently(std::string& bytes) {
+  if (!joined()) return;
+  // The size by a non-blocking broadcast, tested every few milliseconds: Open MPI's blocking
+  // calls poll at full speed, and a rank waiting through rank 0's whole run would take a
+  // core from it on a shared node.
+  std::uint64_t size = bytes.size();
+  MPI_Request request;
+  MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  bytes.resize(size);
   for (std::size_t at = 0; at < size; at += kPiece)
     MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, 0, MPI_COMM_WORLD);
 }
@@ -135,6 +156,7 @@ void stream_to_root(const std::string& mine, const std::function<void(int, std::
 #else
 
 void broadcast(std::string&) {}
+void broadcast_patiently(std::string&) {}
 std::vector<std::string> all_gather(const std::string& mine) { return {mine}; }
 void sum_over_ranks(std::span<std::uint64_t>) {}
 void min_over_ranks(std::span<double>) {}
@@ -156,20 +178,20 @@ bool shared_job() { return g_shared && joined(); }
 void announce_work(const std::string& what) {
   if (!shared_job() || ranks().rank != 0 || g_announced) return;
   std::string copy = what;
-  broadcast(copy);
+  broadcast_patiently(copy);
   g_announced = !what.empty();
 }
 
 std::string await_work() {
   std::string what;
-  broadcast(what);
+  broadcast_patiently(what);
   return what;
 }
 
 void release_waiting_ranks() {
   if (!shared_job() || ranks().rank != 0 || g_out_of_step || g_announced) return;
   std::string none;
-  broadcast(none);
+  broadcast_patiently(none);
   g_announced = true;  // released: nothing is announced after this
 }
 

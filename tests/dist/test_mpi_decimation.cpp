@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -131,6 +132,39 @@ TEST(MpiDecimation, ARankThatFailsStopsTheJobWithItsErrorAndLeavesNothing) {
   EXPECT_NE(r.status, 0) << r.err;
   EXPECT_TRUE(has(r.err, "work.rank-1")) << r.err;
   EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"in.xyz", "work.rank-1"}));
+}
+
+TEST(MpiDecimation, ARankKilledInTheDecimationStopsTheJobAndARerunGivesTheSameMesh) {
+  // Rank 1 dies (SIGKILL) while every rank is inside the decimation: mpirun stops rank 0,
+  // whose SIGTERM cleanup leaves no output, no temporary and no work directory of its own;
+  // only the killed rank's stale directory stays, and a rerun takes it over and writes the
+  // single process's mesh.
+  test::TempDir dir("mpi-kill-decimation");
+  const std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 51);
+  test::write_xyz(dir / "in.xyz", points);
+  std::vector<std::string> args = decimated(dir / "in.xyz", dir / "one.ply", points.size());
+  ASSERT_EQ(test::run_cli(args).status, 0);
+  args[2] = (dir / "out.ply").string();
+  args[8] = (dir / "out.ply.json").string();
+  args.insert(args.end(), {"--workdir", (dir / "work").string()});
+  std::vector<std::string> env = mpi_environment();
+  env.push_back("CRUST_DEBUG_PAUSE_IN_DECIMATION_MS=30000");
+  std::vector<std::string> all{"-n", "2", CRUST_CLI_PATH};
+  all.insert(all.end(), args.begin(), args.end());
+  const int mpirun = test::start_program(CRUST_MPIEXEC, all, dir / "killed.log", env);
+  ASSERT_TRUE(test::wait_for_path(dir / "work.rank-1/rank-level/points.bin", 60)) << test::read_text(dir / "killed.log");
+  const std::string lock = test::read_text(dir / "work.rank-1/crust.lock");
+  ASSERT_EQ(lock.rfind("pid ", 0), 0u) << lock;
+  ::kill(static_cast<pid_t>(std::stol(lock.substr(4))), SIGKILL);
+  EXPECT_NE(test::wait_cli(mpirun), 0);
+  const std::string log = test::read_text(dir / "killed.log");
+  EXPECT_TRUE(has(log, "stopped by SIGTERM")) << log;
+  EXPECT_EQ(test::dir_entries(dir.path()),
+            (std::vector<std::string>{"in.xyz", "killed.log", "one.ply", "one.ply.json", "work.rank-1"})) << log;
+
+  const auto again = run_mpi(2, args);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(test::read_text(dir / "one.ply") == test::read_text(dir / "out.ply"));
 }
 
 }  // namespace
