@@ -35,6 +35,14 @@ RankCuts CodeHistogram::cuts(int ranks) {
   return c;
 }
 
+namespace {
+
+/// Halos up to this width are found cell by cell ((2w + 1)^3 cells); wider ones, which only an
+/// isolated point far from the others needs, take every rank between the block's corner codes.
+constexpr int kEnumeratedWidth = 2;
+
+}  // namespace
+
 void destinations(const GridGeometry& geometry, const RankCuts& cuts, const std::array<int, 3>& cell, int width,
                   std::vector<int>& out) {
   out.clear();
@@ -50,7 +58,13 @@ void destinations(const GridGeometry& geometry, const RankCuts& cuts, const std:
     hi[a] = std::min(geometry.dims[a] - 1, cell[a] + width);
   }
   // Morton order grows along every axis: the block's codes lie between its corners' codes.
-  if (cuts.owner(code(lo[0], lo[1], lo[2])) == owner && cuts.owner(code(hi[0], hi[1], hi[2])) == owner) return;
+  const int first = cuts.owner(code(lo[0], lo[1], lo[2])), last = cuts.owner(code(hi[0], hi[1], hi[2]));
+  if (first == owner && last == owner) return;
+  if (width > kEnumeratedWidth) {  // a widened halo: every rank owning codes between the corners' (a superset)
+    for (int r = first; r <= last; ++r)
+      if (r != owner) out.push_back(r);
+    return;
+  }
   for (int x = lo[0]; x <= hi[0]; ++x)
     for (int y = lo[1]; y <= hi[1]; ++y)
       for (int z = lo[2]; z <= hi[2]; ++z) {

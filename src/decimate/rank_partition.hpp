@@ -43,7 +43,8 @@ class CodeHistogram {
 };
 
 /// The ranks that get a point of cell `cell`: its owner first, then every other rank owning
-/// a cell within `width` cells (Chebyshev) of it.
+/// a cell within `width` cells (Chebyshev) of it; beyond a width of 2, every rank owning a
+/// code between the block's corner codes (a superset: extra halo records change no answer).
 void destinations(const GridGeometry& geometry, const RankCuts& cuts, const std::array<int, 3>& cell, int width,
                   std::vector<int>& out);
 

@@ -1,7 +1,9 @@
 // The ranks of an MPI job: the only translation unit that includes mpi.h.
 #include "crust/dist/ranks.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <cstdlib>
 #include <limits>
 #include <unistd.h>
@@ -45,6 +47,18 @@ Ranks start(int* argc, char*** argv) {
 
 void stop() {
   if (!g_joined) return;
+  // MPI_Finalize waits for the other ranks polling at full speed: a rank done early (the
+  // decimation over the ranks is over) would take a core from rank 0 through the rest of
+  // its run. A non-blocking barrier, tested every few milliseconds, waits for all first.
+  if (g_ranks.size > 1) {
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (done) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
   MPI_Finalize();
   g_joined = false;
 }

@@ -19,7 +19,8 @@ struct Ranks {
 /// PMIx's PMIX_RANK) and the build has MPI; otherwise there is one rank. Call once, first.
 Ranks start(int* argc, char*** argv);
 
-/// Leaves the MPI job (MPI_Finalize); nothing when start() did not join one.
+/// Leaves the MPI job (MPI_Finalize) once every rank calls it, sleeping while it waits for
+/// them; nothing when start() did not join one.
 void stop();
 
 /// This process's rank and the job's size (one rank before start()).
