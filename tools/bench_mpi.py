@@ -5,7 +5,8 @@ one after another:
 
   one process   build/crust -q reconstruct IN OUT.drc --report R.json --no-inspect
                 --set grid.memory_budget=BUDGET -t 2
-  K ranks       mpirun -n K --oversubscribe build/crust ... the same, -t 2 on every rank:
+  K ranks       mpirun -n K --oversubscribe --bind-to none build/crust ... the same, -t 2 on
+                every rank (without --bind-to none, mpirun binds each of 2 ranks to one core):
                 rank 0 runs every stage but the decimation alone, the others sleep until
                 it calls them in; in the decimation K x 2 workers share the 2 cores
 
@@ -50,7 +51,7 @@ def one_run(path, n, ranks, budget):
     cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
            "--set", f"grid.memory_budget={budget}", "-t", str(threads)]
     if ranks > 0:
-        cmd = ["mpirun", "-n", str(ranks)] + cmd
+        cmd = ["mpirun", "-n", str(ranks), "--bind-to", "none"] + cmd  # threads per rank: no core binding
     start = time.monotonic()
     subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
     wall = time.monotonic() - start

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sched.h>
+#include <thread>
 #include <unistd.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
@@ -117,6 +119,19 @@ void ensure_huge_pages(char** argv) {
   ::unsetenv("GLIBC_TUNABLES");
 }
 
+/// mpirun binds each of 2 ranks or fewer to one core by default: the rank's threads then share
+/// it (measured: rank 0's replay and write 1.6x slower on 2 ranks than on 4). Says so.
+void warn_if_bound(int ranks) {
+  cpu_set_t set;
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return;
+  const int cpus = CPU_COUNT(&set);
+  const auto cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cpus >= cores) return;
+  spdlog::warn("rank 0 of {} may run on {} of this node's {} cores (mpirun binds ranks to cores): its threads share "
+               "them; for threads per rank start mpirun with --bind-to none, or --map-by slot:PE=T for T threads",
+               ranks, cpus, cores);
+}
+
 /// After a failure: whether the other ranks may be waiting for this one in a collective call
 /// (or, rank 0, about to call them in), so that only stopping the whole job ends them: any
 /// rank of a shared job but rank 0 before it called the others in (it releases them).
@@ -147,6 +162,7 @@ int main(int argc, char** argv) {
   const std::string rank_tag = many_ranks ? fmt::format("[rank {}] ", mpi.ranks.rank) : "";
   spdlog::set_pattern("%H:%M:%S %l " + rank_tag + "%v");
   if (many_ranks) logger->flush_on(spdlog::level::trace);  // whole lines into a log file the ranks share
+  if (many_ranks && mpi.ranks.rank == 0) warn_if_bound(mpi.ranks.size);
 
   CLI::App app{"crust: surface reconstruction from scattered points (CRUST with Varnuska's improvements)"};
   app.require_subcommand(1);
