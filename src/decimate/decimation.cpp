@@ -126,15 +126,13 @@ void build_next_level(const fs::path& workdir, const fs::path& level_file, const
                       double spacing, bool had_level, std::optional<DiskGrid>& level, int& level_dir) {
   const fs::path dir = workdir / ("level-" + std::to_string(level_dir));
   level_dir ^= 1;
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir, ec);
-  if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
+  fresh_level_directory(dir);
   GridParams level_params = grid_params;
   level_params.cell_size = kLevelCellSpacings * spacing;
   const io::MappedFile level_points(level_file);
   DiskGrid next = DiskGrid::build(level_scan(level_points), dir, level_params);
   level.reset();  // the previous level's files go with it
+  std::error_code ec;
   if (had_level) fs::remove_all(workdir / ("level-" + std::to_string(level_dir)), ec);
   level.emplace(std::move(next));
 }

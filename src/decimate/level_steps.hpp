@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <system_error>
 #include <vector>
 
 #include "crust/decimate/merge_graph.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "crust/io/point_stream.hpp"
+#include "crust/util/error.hpp"
 #include "crust/util/types.hpp"
 #include "io/positioned_file.hpp"
 
@@ -63,6 +66,14 @@ inline std::size_t nearest_other(const DiskGrid& g, std::size_t r) {
   for (const std::size_t s : g.knn(g.position(g.record(r)), 2))
     if (s != r) return s;
   return kNoNeighbour;
+}
+
+/// Empties (or creates) a level's directory. Throws crust::Error (resource) naming it.
+inline void fresh_level_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
 }
 
 /// The leaves of the merge graph: the first grid's records (node r is record r), weight 1.

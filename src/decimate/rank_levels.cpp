@@ -1,5 +1,7 @@
 #include "decimate/rank_levels.hpp"
 
+#include "decimate/level_steps.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -15,13 +17,6 @@ namespace crust::decimation {
 namespace {
 
 namespace fs = std::filesystem;
-
-void fresh_directory(const fs::path& dir) {
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir, ec);
-  if (ec) throw resource_error(dir.string() + ": cannot create a decimation level directory (" + ec.message() + ")");
-}
 
 /// The owned records: those of the cells in this rank's Morton range (contiguous: records
 /// are in cell order).
@@ -47,7 +42,6 @@ bool same_cells(const GridGeometry& a, const GridGeometry& b) {
 /// its file index, which the decimation does not use.
 void distribute_first(const LevelSource& s, RankLevel& l, const fs::path& dir, std::uint64_t per_round) {
   io::PositionedFile out(dir / "points.bin");
-  std::vector<int> to;
   route_items<GridRecord>(
       s.grid ? s.grid->size() : 0, per_round,
       [&](std::uint64_t i) {
@@ -121,7 +115,7 @@ GridGeometry level_geometry(const Bounds& bounds, double cell) {
 }
 
 RankLevel distribute_level(const LevelSource& s, int width, const fs::path& dir, std::uint64_t per_round) {
-  fresh_directory(dir);
+  fresh_level_directory(dir);
   RankLevel l;
   l.width = width;
   l.geometry = s.geometry;

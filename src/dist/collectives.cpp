@@ -3,14 +3,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
-#include <thread>
 #include <exception>
 
 #include "crust/dist/ranks.hpp"
 
 #if CRUST_HAVE_MPI
 #include <mpi.h>
+
+#include "dist/patient_wait.hpp"
 #endif
 
 namespace crust::dist {
@@ -42,35 +42,32 @@ void receive_bytes(char* data, std::size_t size, int from, int tag) {
              MPI_STATUS_IGNORE);
 }
 
-}  // namespace
-
-void broadcast(std::string& bytes) {
-  if (!joined()) return;
-  std::uint64_t size = bytes.size();
-  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+/// Rank 0's bytes on every rank, once every rank knows their `size`.
+void broadcast_payload(std::string& bytes, std::uint64_t size) {
   bytes.resize(size);
   if (ranks().rank == 0) g_sent += size * static_cast<std::uint64_t>(ranks().size - 1);
   for (std::size_t at = 0; at < size; at += kPiece)
     MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, 0, MPI_COMM_WORLD);
 }
 
-/// broadcast() for a call the other ranks may wait in for long: they sleep between tests.
+}  // namespace
+
+void broadcast(std::string& bytes) {
+  if (!joined()) return;
+  std::uint64_t size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  broadcast_payload(bytes, size);
+}
+
+/// broadcast() for a call the other ranks may wait in for long: the size by a non-blocking
+/// broadcast that they wait for patiently (patient_wait.hpp).
 void broadcast_patiently(std::string& bytes) {
   if (!joined()) return;
-  // The size by a non-blocking broadcast, tested every few milliseconds: Open MPI's blocking
-  // calls poll at full speed, and a rank waiting through rank 0's whole run would take a
-  // core from it on a shared node.
   std::uint64_t size = bytes.size();
   MPI_Request request;
   MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &request);
-  for (int done = 0;;) {
-    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (done) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  bytes.resize(size);
-  for (std::size_t at = 0; at < size; at += kPiece)
-    MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, size - at)), MPI_BYTE, 0, MPI_COMM_WORLD);
+  wait_patiently(request);
+  broadcast_payload(bytes, size);
 }
 
 std::vector<std::string> all_gather(const std::string& mine) {

@@ -1,15 +1,15 @@
 // The ranks of an MPI job: the only translation unit that includes mpi.h.
 #include "crust/dist/ranks.hpp"
 
-#include <chrono>
 #include <cstdio>
-#include <thread>
 #include <cstdlib>
 #include <limits>
 #include <unistd.h>
 
 #if CRUST_HAVE_MPI
 #include <mpi.h>
+
+#include "dist/patient_wait.hpp"
 #endif
 
 namespace crust::dist {
@@ -53,11 +53,7 @@ void stop() {
   if (g_ranks.size > 1) {
     MPI_Request request;
     MPI_Ibarrier(MPI_COMM_WORLD, &request);
-    for (int done = 0;;) {
-      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-      if (done) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    wait_patiently(request);
   }
   MPI_Finalize();
   g_joined = false;
