@@ -89,10 +89,10 @@ struct LevelWriter {
   std::uint64_t next_id;
   std::uint64_t written = 0;
   std::uint64_t merged_pairs = 0;
-  NeighbourDistanceSum nn_distance_sum;
-  std::vector<Merge> merges;
-  std::vector<GraphNode> parents;
-  std::vector<LevelPoint> points;
+  NeighbourDistanceSum nn_distance_sum{};
+  std::vector<Merge> merges{};
+  std::vector<GraphNode> parents{};
+  std::vector<LevelPoint> points{};
 
   void append(std::span<BrickOutput> outputs) {
     merges.clear();

@@ -30,6 +30,7 @@
 #include "crust/util/memory.hpp"
 #include "decimate/level_steps.hpp"
 #include "decimate/rank_levels.hpp"
+#include "decimate/rank_nearest.hpp"
 #include "grid/grid_layout.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
@@ -41,77 +42,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace decimation;
 
-constexpr std::uint64_t kNoNode = static_cast<std::uint64_t>(-1);
-
-/// The nearest other record of each owned record, their distances' sum, and the halo width
-/// that makes every answer exact (beyond the level's: the level must be sent again).
-struct Nearest {
-  std::vector<std::size_t> of;  // by owned record - own_first
-  NeighbourDistanceSum sum;
-  int needed_width = 0;
-};
-
-Nearest nearest_of_owned(const RankLevel& l, std::uint64_t level_size) {
-  Nearest n;
-  n.of.resize(l.owned());
-  const DiskGrid& g = *l.grid;
-  const double cell = l.geometry.cell;
-  // Every point nearer than this to an owned point lies in a cell of this rank's records.
-  const double reach = (l.width - 0.25) * cell;
-  const int whole = *std::max_element(l.geometry.dims.begin(), l.geometry.dims.end());
-  struct Part {
-    NeighbourDistanceSum sum;
-    int width = 0;
-  };
-  const Part total = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(l.own_first, l.own_last, 1024), Part{},
-      [&](const tbb::blocked_range<std::size_t>& range, Part p) {
-        for (std::size_t r = range.begin(); r < range.end(); ++r) {
-          const std::size_t s = nearest_other(g, r);
-          n.of[r - l.own_first] = s;
-          if (s == kNoNeighbour) {
-            if (level_size > 1) p.width = whole;  // the others are all beyond this rank's records
-            continue;
-          }
-          const double d = norm(g.position(g.record(r)) - g.position(g.record(s)));
-          p.sum.add(d, cell);
-          if (!(d < reach)) p.width = std::max(p.width, static_cast<int>(std::min<double>(std::ceil(d / cell) + 1, whole)));
-        }
-        return p;
-      },
-      [](Part a, const Part& b) {
-        a.sum.merge(b.sum);
-        a.width = std::max(a.width, b.width);
-        return a;
-      });
-  n.sum = total.sum;
-  n.needed_width = total.width;
-  return n;
-}
-
-/// The nearest neighbour (by node) of every halo record, from the records' owners.
-std::unordered_map<std::uint64_t, std::uint64_t> halo_nearest(const RankLevel& l, const Nearest& n) {
-  const int me = dist::ranks().rank;
-  std::vector<std::string> out(static_cast<std::size_t>(dist::ranks().size));
-  std::vector<int> to;
-  for (std::size_t r = l.own_first; r < l.own_last; ++r) {
-    const GridRecord& rec = l.grid->record(r);
-    destinations(l.geometry, l.cuts, l.geometry.cell_of({rec.x, rec.y, rec.z}), l.width, to);
-    const std::size_t s = n.of[r - l.own_first];
-    const std::uint64_t pair[2] = {l.node[r], s == kNoNeighbour ? kNoNode : l.node[s]};
-    for (const int t : to)
-      if (t != me) out[static_cast<std::size_t>(t)].append(reinterpret_cast<const char*>(pair), sizeof pair);
-  }
-  std::unordered_map<std::uint64_t, std::uint64_t> nearest;
-  for (const std::string& in : dist::exchange(std::move(out))) {
-    for (std::size_t at = 0; at + 2 * sizeof(std::uint64_t) <= in.size(); at += 2 * sizeof(std::uint64_t)) {
-      std::uint64_t pair[2];
-      std::memcpy(pair, in.data() + at, sizeof pair);
-      nearest.emplace(pair[0], pair[1]);
-    }
-  }
-  return nearest;
-}
+/// Far records are asked of every rank up to this many, or one per kPointsPerFarQuery
+/// points of the level; beyond, the level is sent again with a wider halo.
+constexpr std::uint64_t kFarQueries = 4096;
+constexpr std::uint64_t kPointsPerFarQuery = 256;
 
 /// One iteration's output on this rank: the merges and parents (numbered), the points
 /// written to the next level file, and their bounds.
@@ -132,18 +66,21 @@ RankIteration emit_level(const RankLevel& l, const Nearest& n, const Vec3& origi
   std::vector<std::uint8_t> role(l.owned(), carried);
   std::uint64_t pairs = 0;
   for (std::size_t r = l.own_first; r < l.own_last; ++r) {
-    const std::size_t s = n.of[r - l.own_first];
-    if (s == kNoNeighbour) continue;
+    const Partner s = partner_of(l, n, r);
+    if (s.node == kNoNode) continue;
     std::uint64_t back = kNoNode;  // the node nearest to s
-    if (s >= l.own_first && s < l.own_last) {
-      const std::size_t t = n.of[s - l.own_first];
-      back = t == kNoNeighbour ? kNoNode : l.node[t];
-    } else if (const auto it = halo.find(l.node[s]); it != halo.end()) {
+    if (s.owned) {
+      back = n.nearest_node(l, s.record);
+    } else if (const auto far = n.far_answers.find(s.node); far != n.far_answers.end()) {
+      back = far->second.node;
+    } else if (const auto it = halo.find(s.node); it != halo.end()) {
       back = it->second;
     }
+    // Else s is a far record's partner beyond the halo that is not far itself: its nearest
+    // neighbour is nearer than the halo reaches, so nearer than r (at least that far): not mutual.
     if (back != l.node[r]) continue;
-    role[r - l.own_first] = s < r ? partner : parent;
-    pairs += s > r;
+    role[r - l.own_first] = s.first ? partner : parent;
+    pairs += s.first ? 0 : 1;
   }
   RankIteration out;
   std::uint64_t id = next_id + dist::sum_before(pairs);
@@ -156,9 +93,9 @@ RankIteration emit_level(const RankLevel& l, const Nearest& n, const Vec3& origi
     if (what == carried) {
       chunk.push_back({p.x, p.y, p.z, l.node[r], l.weight[r], 0});
     } else {
-      const std::size_t s = n.of[r - l.own_first];
-      const PairMerge m = merge_pair(p, l.weight[r], g.position(g.record(s)), l.weight[s], origin0);
-      out.merges.push_back({id, l.node[r], l.node[s]});
+      const Partner s = partner_of(l, n, r);
+      const PairMerge m = merge_pair(p, l.weight[r], s.position, s.weight, origin0);
+      out.merges.push_back({id, l.node[r], s.node});
       out.parents.push_back(m.node);
       chunk.push_back({m.position.x, m.position.y, m.position.z, id++, m.node.weight, 0});
     }
@@ -273,10 +210,17 @@ RankLevel exact_level(const LevelSource& source, std::uint64_t level_size, bool 
     RankLevel level = distribute_level(source, width, dir, per_round);
     if (final) return level;
     nearest = nearest_of_owned(level, level_size);
+    const auto far = static_cast<std::uint64_t>(dist::sum_over_ranks(static_cast<std::int64_t>(nearest.far_count)));
+    if (far == 0) return level;
+    if (far <= std::max<std::uint64_t>(kFarQueries, level_size / kPointsPerFarQuery)) {
+      spdlog::info("decimation: {} nearest neighbours lie beyond the ranks' halo of {} cells: asked of every rank", far,
+                   width);
+      answer_far(level, nearest);
+      return level;
+    }
     const int needed = static_cast<int>(dist::max_over_ranks(static_cast<std::uint64_t>(nearest.needed_width)));
-    if (needed <= width) return level;
-    spdlog::info("decimation: a nearest neighbour lies beyond the ranks' halo of {} cells: sending the level again with {}",
-                 width, needed);
+    spdlog::info("decimation: {} nearest neighbours lie beyond the ranks' halo of {} cells: sending the level again "
+                 "with {}", far, width, needed);
     width = needed;
   }
 }

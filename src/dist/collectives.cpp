@@ -169,7 +169,10 @@ void stream_to_root(const std::string& mine, const std::function<void(int, std::
 
 std::uint64_t bytes_sent() { return g_sent; }
 
-void set_shared_job(bool shared) { g_shared = shared; }
+void set_shared_job(bool shared) {
+  g_shared = shared;
+  g_announced = false;  // a new shared input: nothing announced for it yet
+}
 bool shared_job() { return g_shared && joined(); }
 
 void announce_work(const std::string& what) {

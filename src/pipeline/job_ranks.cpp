@@ -7,12 +7,15 @@
 #include <numeric>
 
 #include "crust/dist/ranks.hpp"
+#include "crust/io/point_stream.hpp"
 
 namespace crust::detail {
 
-std::vector<int> item_ranks(const std::vector<JobItem>& items, int ranks) {
+std::vector<int> item_ranks(const std::vector<JobItem>& items, int ranks, std::uint64_t shared_above) {
   std::vector<std::uintmax_t> bytes(items.size(), 0);
+  std::vector<int> owner(items.size(), 0);
   for (std::size_t i = 0; i < items.size(); ++i) {
+    if (ranks > 1 && estimated_point_count(items[i].input) > shared_above) owner[i] = kEveryRank;
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(items[i].input, ec);
     bytes[i] = ec ? 0 : size;  // a missing input fails on whichever rank takes it
@@ -21,8 +24,8 @@ std::vector<int> item_ranks(const std::vector<JobItem>& items, int ranks) {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
   std::vector<std::uintmax_t> load(static_cast<std::size_t>(std::max(ranks, 1)), 0);
-  std::vector<int> owner(items.size(), 0);
   for (const std::size_t i : order) {
+    if (owner[i] == kEveryRank) continue;
     const auto least = std::min_element(load.begin(), load.end());
     owner[i] = static_cast<int>(least - load.begin());
     *least += bytes[i] + 1;  // + 1: empty inputs still spread

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -12,10 +13,15 @@
 
 namespace crust::detail {
 
-/// The rank of each item: the biggest inputs first, each to the rank with the fewest input
-/// bytes so far (ties to the lowest rank), so that every rank gets about the same work and
-/// the choice is the same on every rank.
-std::vector<int> item_ranks(const std::vector<JobItem>& items, int ranks);
+/// An item all ranks share: rank 0 runs it, every rank takes part in its decimation.
+constexpr int kEveryRank = -1;
+
+/// The rank of each item. On more than one rank, an input of about more than `shared_above`
+/// points (estimated_point_count: more than one rank's in-memory stages take, so it will be
+/// decimated) is kEveryRank's. The others go the biggest first, each to the rank with the
+/// fewest input bytes so far (ties to the lowest rank), so that every rank gets about the
+/// same work and the choice is the same on every rank.
+std::vector<int> item_ranks(const std::vector<JobItem>& items, int ranks, std::uint64_t shared_above);
 
 /// What this rank did: its rows with their item numbers, and its own figures.
 struct RankPart {

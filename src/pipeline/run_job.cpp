@@ -16,6 +16,8 @@
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/dist/ranks.hpp"
 #include "pipeline/job_ranks.hpp"
+#include "pipeline/run_stages.hpp"
+#include "crust/dist/collectives.hpp"
 
 namespace crust {
 namespace {
@@ -178,18 +180,59 @@ std::vector<JobItem> checked_job_items(const std::filesystem::path& job_file, co
   }
 }
 
+namespace {
+
+/// An input all ranks share (detail::kEveryRank): rank 0 runs it and calls the others into
+/// its decimation; they wait for the call, each in its own work directory, or for rank 0 to
+/// say the input needs none. A failure of rank 0 in the shared decimation, like any failure
+/// of another rank, leaves ranks in a collective call: the job stops as a whole.
+void run_shared_item(const std::vector<JobItem>& all, std::size_t index, const std::filesystem::path& job_file,
+                     const Config& config, const std::filesystem::path& html, bool force, Progress* progress,
+                     detail::RankPart& part) {
+  const JobItem& item = all[index];
+  const std::size_t items = all.size();
+  dist::set_shared_job(true);
+  if (part.figures.rank == 0) {
+    RunItemRecord row = run_item(item, items, job_file, config, html, force, progress);
+    dist::release_waiting_ranks();  // when it was skipped, failed or not decimated
+    if (dist::out_of_step()) throw std::runtime_error(item.input.string() + ": " + row.error);
+    part.figures.items += 1;
+    part.figures.points += row.points;
+    part.rows.emplace_back(index, std::move(row));
+  } else {
+    Config item_config = config;
+    item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items).string();
+    serve_shared_job(item.output, item_config);
+  }
+  dist::set_shared_job(false);
+}
+
+}  // namespace
+
 int run_job(const std::filesystem::path& job_file, const Config& config, bool force, Progress* progress) {
   const std::vector<JobItem> items = checked_job_items(job_file, config);
   const std::filesystem::path html = html_report_path(job_file, config, items);
   const dist::Ranks ranks = dist::ranks();
-  const std::vector<int> owners = detail::item_ranks(items, ranks.size);
-  if (ranks.size > 1 && ranks.rank == 0)
-    spdlog::info("{} inputs over {} ranks (each input on one rank, the biggest first)", items.size(), ranks.size);
+  const std::uint64_t shared_above = decimation_target(config);
+  const std::vector<int> owners = detail::item_ranks(items, ranks.size, shared_above);
+  const auto shared = static_cast<std::size_t>(std::count(owners.begin(), owners.end(), detail::kEveryRank));
+  if (ranks.size > 1 && ranks.rank == 0) {
+    spdlog::info("{} inputs over {} ranks (each input on one rank, the biggest first)", items.size() - shared,
+                 ranks.size);
+    if (shared > 0)
+      spdlog::info("{} inputs of more than about {} points shared by all ranks first, one after another (rank 0 runs "
+                   "each, all ranks decimate it)",
+                   shared, shared_above);
+  }
   detail::RankPart part;
   part.figures.rank = ranks.rank;
   part.figures.host = dist::host_name();
   const auto start = std::chrono::steady_clock::now();
   try {
+    for (std::size_t i = 0; i < items.size(); ++i) {  // the shared ones first: every rank is free for them
+      if (owners[i] != detail::kEveryRank) continue;
+      run_shared_item(items, i, job_file, config, html, force, progress, part);
+    }
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (owners[i] != ranks.rank) continue;
       RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress);

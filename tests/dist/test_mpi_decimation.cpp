@@ -8,6 +8,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -114,8 +115,42 @@ TEST(MpiDecimation, ANeighbourBeyondTheHaloWidensItAndTheMeshStaysTheSame) {
   args[8] = (dir / "two.ply.json").string();
   const auto r = run_mpi(2, args);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(has(r.err, "beyond the ranks' halo of 1 cells")) << r.err;
+  EXPECT_TRUE(has(r.err, "1 nearest neighbours lie beyond the ranks' halo of 1 cells: asked of every rank")) << r.err;
+  EXPECT_FALSE(has(r.err, "sending the level again")) << "one far point widens no halo: " << r.err;
   EXPECT_TRUE(test::read_text(dir / "one.ply") == test::read_text(dir / "two.ply"));
+}
+
+TEST(MpiDecimation, StrayPointsAreAskedOfEveryRankAndManyWidenTheHaloAndTheMeshStaysTheSame) {
+  // Points scattered in a box around a sphere (no outlier removal): the few whose nearest
+  // neighbour the halo cannot prove are asked of every rank, level after level. With cells
+  // of about one point (grid.points_per_cell = 1) most of the first level's are, more than
+  // the ranks ask (4096), so that level is sent again with a wider halo. Either way the
+  // mesh is the single process's.
+  test::TempDir dir("mpi-strays");
+  std::vector<Vec3> points = test::sphere_uniform(24000, 1.0, {}, 61);
+  std::mt19937 random(62);
+  std::uniform_real_distribution<double> box(-4, 4);
+  for (int i = 0; i < 300; ++i) points.push_back({box(random), box(random), box(random)});
+  test::write_xyz(dir / "in.xyz", points);
+  for (const std::string cells : {"32", "1"}) {
+    const auto args = [&](const std::string& out) {
+      std::vector<std::string> a = decimated(dir / "in.xyz", dir / out, points.size());
+      a.insert(a.end(), {"--set", "outliers.method=none", "--set", "denoise.method=none", "--set",
+                         "grid.points_per_cell=" + cells});
+      return a;
+    };
+    const auto one = test::run_cli(args(cells + "-one.ply"));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const std::string expected = test::read_text(dir / (cells + "-one.ply"));
+    for (const int ranks : {2, 3}) {
+      const std::string out = cells + "-" + std::to_string(ranks) + ".ply";
+      const auto r = run_mpi(ranks, args(out));
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_TRUE(has(r.err, "asked of every rank")) << cells << ": " << r.err;
+      EXPECT_EQ(has(r.err, "sending the level again"), cells == "1") << cells << ": " << r.err;
+      EXPECT_TRUE(test::read_text(dir / out) == expected) << cells << " points per cell on " << ranks << " ranks differs";
+    }
+  }
 }
 
 TEST(MpiDecimation, ARankThatFailsStopsTheJobWithItsErrorAndLeavesNothing) {

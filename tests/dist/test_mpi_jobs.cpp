@@ -140,6 +140,87 @@ TEST(Mpi, ARankKilledStopsTheOthersCleanlyAndTheJobResumes) {
   for (const std::string& name : test::dir_entries(dir / "out")) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
 }
 
+/// The stage `name` of an item's report in crust-run.json (null when it has none).
+nlohmann::json stage_of(const nlohmann::json& item, const std::string& name) {
+  for (const auto& stage : item["report"]["stages"])
+    if (stage["name"] == name) return stage;
+  return nullptr;
+}
+
+TEST(Mpi, AJobsInputsTooBigForOneRankAreSharedByAllRanksAndTheRestSpread) {
+  // Two inputs of more points than decimate.target_points (decimated: every rank takes part),
+  // two within it (one rank each): the same meshes as one process.
+  test::TempDir dir("mpi-shared-job");
+  test::write_xyz(dir / "a_torus.xyz", test::torus(16000, 1.0, 0.35, 31));
+  test::write_xyz(dir / "b_sphere.xyz", test::sphere_uniform(12000, 1.0, {}, 32));
+  test::write_xyz(dir / "c_hemisphere.xyz", test::hemisphere(1500, 33));
+  test::write_xyz(dir / "d_sphere.xyz", test::sphere_uniform(1200, 2.0, {5, 0, 0}, 34));
+  const auto job = [&](const std::string& out) {
+    const fs::path file = dir / (out + ".toml");
+    test::write_text(file, "inputs = \"*.xyz\"\noutput = \"" + out + "/{stem}.ply\"\n[run]\nthreads = 1\n"
+                           "[decimate]\ntarget_points = 4000\n");
+    return file.string();
+  };
+  const auto one = test::run_cli({"run", job("one")});
+  ASSERT_EQ(one.status, 0) << one.err;
+  for (const int ranks : {2, 3}) {
+    const std::string out = "ranks" + std::to_string(ranks);
+    const auto r = run_mpi(ranks, {"run", job(out)});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(has(r.err, "2 inputs over " + std::to_string(ranks) + " ranks")) << r.err;
+    EXPECT_TRUE(has(r.err, "2 inputs of more than about 4000 points shared by all ranks")) << r.err;
+    for (const std::string stem : {"a_torus", "b_sphere", "c_hemisphere", "d_sphere"}) {
+      const std::string expected = test::read_text(dir / "one" / (stem + ".ply"));
+      ASSERT_FALSE(expected.empty()) << stem;
+      EXPECT_TRUE(expected == test::read_text(dir / out / (stem + ".ply"))) << stem << " on " << ranks << " ranks";
+    }
+    const Mesh torus = read_mesh(dir / out / "a_torus.ply");
+    EXPECT_EQ(torus.vertices.size(), 16000u) << "every point of the decimated input is a vertex";
+    EXPECT_EQ(analyze_topology(torus).genus(), 1);
+    const nlohmann::json run = run_json(dir / out);
+    ASSERT_EQ(run["items"].size(), 4u);
+    for (const auto& item : run["items"]) {
+      ASSERT_EQ(item["status"], "ok") << item;
+      const std::string stem = fs::path(item["input"].get<std::string>()).stem().string();
+      const double input_points = stem == "a_torus" ? 16000 : stem == "b_sphere" ? 12000 : 0;
+      const bool big = input_points > 0;
+      const nlohmann::json decimate = stage_of(item, "decimate");
+      if (!big) {
+        EXPECT_TRUE(decimate.is_null()) << item["input"];
+        continue;
+      }
+      EXPECT_EQ(item["rank"], 0) << "rank 0 runs a shared input";
+      ASSERT_FALSE(decimate.is_null()) << item["input"];
+      ASSERT_EQ(decimate["ranks"].get<double>(), ranks) << item["input"];
+      double owned = 0;
+      for (int k = 0; k < ranks; ++k) {
+        const double points = decimate["rank" + std::to_string(k) + "_points"].get<double>();
+        EXPECT_GT(points, 0) << item["input"] << ": rank " << k;
+        owned += points;
+      }
+      EXPECT_EQ(owned, input_points) << item["input"] << ": every point owned once";
+    }
+    for (const std::string& name : test::dir_entries(dir / out)) EXPECT_EQ(name.find(".rank-"), std::string::npos) << name;
+  }
+}
+
+TEST(Mpi, ARankFailingInASharedInputStopsTheJobWithItsErrorAndLeavesNoOutput) {
+  // Rank 1's work directory for the shared input cannot be made (a file is in its place):
+  // rank 0 waits in the shared decimation, so the job stops as a whole, naming the problem.
+  test::TempDir dir("mpi-shared-fail");
+  test::write_xyz(dir / "a.xyz", test::sphere_uniform(12000, 1.0, {}, 35));
+  test::write_text(dir / "job.toml", "inputs = \"a.xyz\"\noutput = \"out/{stem}.ply\"\n[run]\nthreads = 1\n"
+                                     "workdir = \"work\"\n[decimate]\ntarget_points = 3000\n");
+  test::write_text(dir / "work.rank-1", "in the way\n");
+  const auto r = run_mpi(2, {"run", (dir / "job.toml").string()});
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "work.rank-1")) << r.err;
+  EXPECT_TRUE(has(r.err, "stopping every rank")) << r.err;
+  std::error_code ec;
+  for (const std::string& name : test::dir_entries(dir / "out")) ADD_FAILURE() << "left behind: " << name;
+  EXPECT_FALSE(fs::exists(dir / "work", ec)) << "rank 0's work directory is removed";
+}
+
 TEST(Mpi, ReconstructWithNothingToDecimateRunsOnRankZeroAndTheOthersWaitSilently) {
   // An input within the budget is not decimated: rank 0 reconstructs it alone, the other
   // ranks are released at the end and exit 0 without a line (tests/dist/test_mpi_decimation.cpp

@@ -11,6 +11,7 @@
 #include "crust/io/point_io.hpp"
 #include "crust/io/point_stream.hpp"
 #include "io/io_test_support.hpp"
+#include "support/las_file.hpp"
 
 namespace crust {
 namespace {
@@ -154,6 +155,36 @@ TEST(PointStream, OpeningChecksTheExtensionAndTheFile) {
   EXPECT_TRUE(contains(error_message([&] { PointStream s(dir / "missing.ply"); }), "cannot open"));
   write_file(dir / "empty.xyz", "");
   EXPECT_TRUE(contains(error_message([&] { PointStream s(dir / "empty.xyz"); }), "file is empty"));
+}
+
+TEST(PointCountEstimate, HeadersGiveTheirCountsAndTextItsLinesWithoutReadingThePoints) {
+  test::TempDir dir("estimate");
+  const std::size_t n = 5000;
+  write_file(dir / "m.ply", mixed_ply(reference_points(n), false));
+  EXPECT_EQ(estimated_point_count(dir / "m.ply"), n);
+  test::LasSpec las;
+  for (std::int32_t i = 0; i < 777; ++i) las.records.push_back({i, 2 * i, 3 * i});
+  write_file(dir / "m.las", test::las_bytes(las));
+  EXPECT_EQ(estimated_point_count(dir / "m.las"), 777u);
+  // A text file beyond the sampled MiB: lines of varying length, the estimate within 2%.
+  std::string text;
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> coordinate(-1000, 1000);
+  const std::size_t lines = 150000;
+  for (std::size_t i = 0; i < lines; ++i)
+    text += std::to_string(coordinate(random)) + " " + std::to_string(coordinate(random) / 7) + " " +
+            std::to_string(coordinate(random) * 3) + "\n";
+  ASSERT_GT(text.size(), std::size_t{2} << 20);
+  write_file(dir / "m.xyz", text);
+  const auto estimate = static_cast<double>(estimated_point_count(dir / "m.xyz"));
+  EXPECT_NEAR(estimate, static_cast<double>(lines), 0.02 * lines);
+  // A small one is counted exactly, a last line without its newline too.
+  write_file(dir / "s.xyz", "1 2 3\n4 5 6\n7 8 9");
+  EXPECT_EQ(estimated_point_count(dir / "s.xyz"), 3u);
+  // What cannot be read is 0 here (its reader names the problem later).
+  EXPECT_EQ(estimated_point_count(dir / "missing.ply"), 0u);
+  write_file(dir / "bad.ply", "not a ply\n");
+  EXPECT_EQ(estimated_point_count(dir / "bad.ply"), 0u);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 namespace crust {
 namespace {
 
+constexpr std::uint64_t kNoSharing = ~std::uint64_t{0};
+
 std::vector<JobItem> items_of_sizes(const test::TempDir& dir, const std::vector<std::size_t>& sizes) {
   std::vector<JobItem> items;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -29,14 +31,14 @@ std::vector<std::size_t> loads(const std::vector<int>& owners, const std::vector
 
 TEST(JobRanks, OneRankRunsEverything) {
   const test::TempDir dir("job-ranks");
-  const auto owners = detail::item_ranks(items_of_sizes(dir, {5, 1, 9}), 1);
+  const auto owners = detail::item_ranks(items_of_sizes(dir, {5, 1, 9}), 1, kNoSharing);
   EXPECT_EQ(owners, (std::vector<int>{0, 0, 0}));
 }
 
 TEST(JobRanks, TheBiggestInputsGoFirstEachToTheLeastLoadedRank) {
   const test::TempDir dir("job-ranks");
   const std::vector<std::size_t> sizes{100, 900, 300, 800, 200, 700};
-  const auto owners = detail::item_ranks(items_of_sizes(dir, sizes), 2);
+  const auto owners = detail::item_ranks(items_of_sizes(dir, sizes), 2, kNoSharing);
   // 900 -> 0, 800 -> 1, 700 -> 1 (800 < 900), 300 -> 0, 200 -> 0 (1200 < 1500), 100 -> 0 (1400 < 1500).
   EXPECT_EQ(owners, (std::vector<int>{0, 0, 0, 1, 0, 1}));
   const auto load = loads(owners, sizes, 2);
@@ -46,12 +48,28 @@ TEST(JobRanks, TheBiggestInputsGoFirstEachToTheLeastLoadedRank) {
 
 TEST(JobRanks, MoreRanksThanInputsLeavesTheRestIdleAndEmptyInputsStillSpread) {
   const test::TempDir dir("job-ranks");
-  const auto owners = detail::item_ranks(items_of_sizes(dir, {0, 0, 0}), 5);
+  const auto owners = detail::item_ranks(items_of_sizes(dir, {0, 0, 0}), 5, kNoSharing);
   EXPECT_EQ(owners, (std::vector<int>{0, 1, 2}));
   // A missing input counts as empty (it fails on whichever rank takes it).
   std::vector<JobItem> items = items_of_sizes(dir, {10});
   items.push_back({dir / "missing.xyz", dir / "m.ply", {}});
-  EXPECT_EQ(detail::item_ranks(items, 2), (std::vector<int>{0, 1}));
+  EXPECT_EQ(detail::item_ranks(items, 2, kNoSharing), (std::vector<int>{0, 1}));
+}
+
+TEST(JobRanks, InputsOfMorePointsThanOneRankTakesAreSharedByAllRanks) {
+  const test::TempDir dir("job-ranks");
+  // Inputs of 10, 400, 60 and 300 lines: above 100 points two are shared, the others spread.
+  std::vector<JobItem> items;
+  for (const std::size_t lines : {10, 400, 60, 300}) {
+    std::string text;
+    for (std::size_t i = 0; i < lines; ++i) text += "1 2 3\n";
+    const auto path = dir / ("in" + std::to_string(lines) + ".xyz");
+    test::write_text(path, text);
+    items.push_back({path, dir / ("out" + std::to_string(lines) + ".ply"), {}});
+  }
+  EXPECT_EQ(detail::item_ranks(items, 2, 100), (std::vector<int>{1, detail::kEveryRank, 0, detail::kEveryRank}));
+  EXPECT_EQ(detail::item_ranks(items, 2, 1000), (std::vector<int>{1, 0, 1, 1})) << "none shared: 400 | 300 + 60 + 10";
+  EXPECT_EQ(detail::item_ranks(items, 1, 100), (std::vector<int>{0, 0, 0, 0})) << "one process shares nothing";
 }
 
 TEST(JobRanks, RowsGoToRankZeroWholeAndInItemOrder) {

@@ -42,7 +42,8 @@ std::uint64_t bytes_sent();
 /// calls the other ranks in for the steps they share. The other ranks wait in
 /// await_work() for rank 0's announce_work(what) and get `what`; release_waiting_ranks()
 /// tells them there is no (more) work (an empty `what`): rank 0 calls it when its run ends,
-/// however it ends, before any announcement or after the shared steps.
+/// however it ends, before any announcement or after the shared steps. set_shared_job(true)
+/// starts a shared input (`crust run` shares one input after another the same way).
 void set_shared_job(bool shared);
 bool shared_job();
 void announce_work(const std::string& what);

@@ -49,4 +49,10 @@ class PointStream {
   std::unique_ptr<Impl> impl_;
 };
 
+/// About how many points `path` holds, without reading them: the count in a PLY or LAS
+/// header, else the file's size over the mean length of its first lines (text formats; for
+/// OBJ and OFF the face lines count too) or one point per byte (Draco). For planning only (which
+/// inputs of a job the ranks share): an unreadable file gives 0, its error comes when it is read.
+std::uint64_t estimated_point_count(const std::filesystem::path& path);
+
 }  // namespace crust
