@@ -213,9 +213,10 @@ RankLevel exact_level(const LevelSource& source, std::uint64_t level_size, bool 
     const auto far = static_cast<std::uint64_t>(dist::sum_over_ranks(static_cast<std::int64_t>(nearest.far_count)));
     if (far == 0) return level;
     if (far <= std::max<std::uint64_t>(kFarQueries, level_size / kPointsPerFarQuery)) {
-      spdlog::info("decimation: {} nearest neighbours lie beyond the ranks' halo of {} cells: asked of every rank", far,
-                   width);
+      const auto t0 = std::chrono::steady_clock::now();
       answer_far(level, nearest);
+      spdlog::info("decimation: {} nearest neighbours lie beyond the ranks' halo of {} cells: asked of every rank "
+                   "({:.2f} s)", far, width, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       return level;
     }
     const int needed = static_cast<int>(dist::max_over_ranks(static_cast<std::uint64_t>(nearest.needed_width)));

@@ -2,6 +2,7 @@
 #include "decimate/far_neighbours.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -67,7 +68,10 @@ std::vector<Answer> answers_here(const RankLevel& l, const std::vector<FarQuery>
       const Vec3 p{q.x, q.y, q.z};
       // Beyond the bound (with a margin for rounding): every owned record is farther than the owner's own candidate.
       if (box_distance2(owned, p) > q.bound2 * (1 + 1e-9)) return;
-      for (const std::size_t s : g.knn(p, 2)) {
+      // Within the bound only (the cells a ring search would visit on beyond it are not read).
+      const std::vector<std::size_t> near =
+          std::isfinite(q.bound2) ? g.radius_search(p, std::sqrt(q.bound2) * (1 + 1e-9)) : g.knn(p, 2);
+      for (const std::size_t s : near) {
         if (l.node[s] == q.node) continue;  // the far point itself
         if (s < l.own_first || s >= l.own_last) return;  // a halo record is nearer: its owner answers
         const GridRecord& rec = g.record(s);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "crust/io/tileset.hpp"
@@ -65,7 +66,7 @@ WrittenFile file_of(const json& j) {
   return {j.at("name").get<std::string>(), j.at("size").get<std::uint64_t>(), j.at("checksum").get<std::uint64_t>()};
 }
 
-json tile_json(std::size_t i, const io::TileEntry& e, std::uint64_t bytes, const std::array<WrittenFile, 2>& files) {
+json tile_json(std::size_t i, const TileEntry& e, std::uint64_t bytes, const std::array<WrittenFile, 2>& files) {
   return {{"i", i},         {"glb", e.glb},     {"drc", e.drc},     {"corner", {e.corner.x, e.corner.y, e.corner.z}},
           {"high", e.high}, {"vertices", e.vertices}, {"faces", e.faces}, {"bytes", bytes},
           {"files", {file_json(files[0]), file_json(files[1])}}};
@@ -93,10 +94,19 @@ Mesh staged_run(const StagedVertex* vertices, const StagedFace* faces, const Sta
   return mesh;
 }
 
+/// The tiles encoded by this process, in parallel.
+std::vector<EncodedTile> encode_here(std::span<const std::size_t> tiles, const std::function<Mesh(std::size_t)>& mesh_of,
+                                     double step, const OutputParams& params) {
+  std::vector<EncodedTile> out(tiles.size());
+  tbb::parallel_for(std::size_t{0}, tiles.size(),
+                    [&](std::size_t k) { out[k] = encode_tile(tiles[k], mesh_of(tiles[k]), step, params); });
+  return out;
+}
+
 }  // namespace
 
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
-                                  std::size_t memory, const TilesetCheckpoints& checkpoints) {
+                                  std::size_t memory, const TilesetCheckpoints& checkpoints, const TileEncoder& encoder) {
   io::create_tileset_directory(dir);
   const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
   if (vmap.size() < staged.vertex_count * sizeof(StagedVertex) || fmap.size() < staged.face_count * sizeof(StagedFace))
@@ -112,7 +122,7 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
   done["grid"] = file_json(files.empty() ? WrittenFile{} : files.front());
   const std::size_t per_tile = std::max<std::size_t>(1, params.tile_max_faces);
   const std::size_t count = (staged.face_count + per_tile - 1) / per_tile;
-  std::vector<io::TileEntry> tiles(count);
+  std::vector<TileEntry> tiles(count);
   std::vector<std::uint64_t> bytes(count, 0);
   std::vector<char> kept(count, 0);
   for (const json& t : done["tiles"]) {  // a checkpoint's tiles
@@ -133,22 +143,28 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
   // Morton order of the triangle centres): consecutive runs are compact tiles.
   if (resuming) spdlog::info("tiles: continuing with {} of {} tiles written", count - todo.size(), count);
   const std::size_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  const std::size_t batch = checkpoints.batch_done ? 4 * std::max<std::size_t>(1, threads) : std::max<std::size_t>(1, todo.size());
+  // Batches of a few tiles per thread (and process): their encoded bytes are in memory at once.
+  const std::size_t batch = 4 * std::max<std::size_t>(1, threads) * std::max<std::size_t>(1, encoder.workers);
+  const auto mesh_of = [&](std::size_t i) {
+    const std::size_t begin = i * per_tile, end = std::min<std::size_t>(staged.face_count, begin + per_tile);
+    return staged_run(vertices, faces, staged, begin, end, grid);
+  };
   for (std::size_t first = 0; first < todo.size(); first += batch) {
     const std::size_t last = std::min(todo.size(), first + batch);
-    std::vector<std::array<WrittenFile, 2>> written(last - first);
-    tbb::parallel_for(first, last, [&](std::size_t k) {
-      const std::size_t i = todo[k];
-      const std::size_t begin = i * per_tile, end = std::min<std::size_t>(staged.face_count, begin + per_tile);
-      const Mesh mesh = staged_run(vertices, faces, staged, begin, end, grid);
-      std::vector<FaceId> ids(mesh.triangles.size());
-      for (std::size_t f = 0; f < ids.size(); ++f) ids[f] = static_cast<FaceId>(f);
-      tiles[i] = io::write_tile(dir, i, mesh, ids, grid.step, params, bytes[i], &written[k - first]);
+    const std::span<const std::size_t> tiles_now(todo.data() + first, last - first);
+    std::vector<EncodedTile> encoded = encoder.encode ? encoder.encode(tiles_now, mesh_of, grid.step)
+                                                      : encode_here(tiles_now, mesh_of, grid.step, params);
+    if (encoded.size() != tiles_now.size()) throw std::logic_error("the tile encoder lost tiles");
+    std::vector<std::array<WrittenFile, 2>> written(tiles_now.size());
+    tbb::parallel_for(std::size_t{0}, tiles_now.size(), [&](std::size_t k) {
+      const std::size_t i = tiles_now[k];
+      io::write_encoded_tile(dir, encoded[k], bytes[i], &written[k]);
+      tiles[i] = std::move(encoded[k].entry);
     });
     if (!checkpoints.batch_done) continue;
-    for (std::size_t k = first; k < last; ++k) {
-      done["tiles"].push_back(tile_json(todo[k], tiles[todo[k]], bytes[todo[k]], written[k - first]));
-      files.insert(files.end(), written[k - first].begin(), written[k - first].end());
+    for (std::size_t k = 0; k < tiles_now.size(); ++k) {
+      done["tiles"].push_back(tile_json(tiles_now[k], tiles[tiles_now[k]], bytes[tiles_now[k]], written[k]));
+      files.insert(files.end(), written[k].begin(), written[k].end());
     }
     checkpoints.batch_done(done, files);
   }

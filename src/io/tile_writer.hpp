@@ -13,14 +13,6 @@
 
 namespace crust::io {
 
-/// What tileset.json says of one tile.
-struct TileEntry {
-  std::string glb, drc;
-  Vec3 corner;                   // the tile's lowest grid point
-  std::array<double, 3> high{};  // its extent in grid steps
-  std::size_t vertices = 0, faces = 0;
-};
-
 void create_tileset_directory(const std::filesystem::path& dir);
 
 /// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and
@@ -28,6 +20,10 @@ void create_tileset_directory(const std::filesystem::path& dir);
 TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
                      double step, const OutputParams& params, std::uint64_t& bytes,
                      std::array<WrittenFile, 2>* written = nullptr);
+
+/// An encoded tile's two files into the tileset's directory; `bytes` and `written` as write_tile's.
+void write_encoded_tile(const std::filesystem::path& dir, const EncodedTile& tile, std::uint64_t& bytes,
+                        std::array<WrittenFile, 2>* written = nullptr);
 
 /// tileset.json over `tiles`, and the figures of the whole tileset.
 TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,

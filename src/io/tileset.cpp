@@ -34,7 +34,6 @@ namespace crust {
 namespace {
 
 using nlohmann::json;
-using io::TileEntry;
 
 void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -139,25 +138,41 @@ void create_tileset_directory(const std::filesystem::path& dir) {
 }
 
 /// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and .glb.
-TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
-                     double step, const OutputParams& params, std::uint64_t& bytes, std::array<WrittenFile, 2>* written) {
-  const io::GridTile tile = io::make_grid_tile(mesh, faces, step);
+namespace {
+
+EncodedTile encode_grid_tile(std::size_t i, const io::GridTile& tile, const OutputParams& params) {
   std::ostringstream name;
   name << "tiles/" << std::setw(4) << std::setfill('0') << i;
-  TileEntry e;
+  EncodedTile out;
+  TileEntry& e = out.entry;
   e.glb = name.str() + ".glb";
   e.drc = name.str() + ".drc";
   e.corner = tile.corner;
   e.vertices = tile.grid.size();
   e.faces = tile.triangles.size();
   for (int k = 0; k < 3; ++k) e.high[k] = tile.high[k];
-  const std::string drc = io::encode_draco_tile((dir / e.drc).string(), tile, params.draco_compression_level);
-  write_file(dir / e.drc, drc);
-  const std::string glb = tile_glb(drc, tile);
-  write_file(dir / e.glb, glb);
-  bytes = drc.size() + glb.size();
-  if (written) *written = {WrittenFile{e.drc, drc.size(), bytes_checksum(drc)}, WrittenFile{e.glb, glb.size(), bytes_checksum(glb)}};
-  return e;
+  out.drc = io::encode_draco_tile(e.drc, tile, params.draco_compression_level);
+  out.glb = tile_glb(out.drc, tile);
+  return out;
+}
+
+}  // namespace
+
+void write_encoded_tile(const std::filesystem::path& dir, const EncodedTile& tile, std::uint64_t& bytes,
+                        std::array<WrittenFile, 2>* written) {
+  write_file(dir / tile.entry.drc, tile.drc);
+  write_file(dir / tile.entry.glb, tile.glb);
+  bytes = tile.drc.size() + tile.glb.size();
+  if (written)
+    *written = {WrittenFile{tile.entry.drc, tile.drc.size(), bytes_checksum(tile.drc)},
+                WrittenFile{tile.entry.glb, tile.glb.size(), bytes_checksum(tile.glb)}};
+}
+
+TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
+                     double step, const OutputParams& params, std::uint64_t& bytes, std::array<WrittenFile, 2>* written) {
+  const EncodedTile tile = encode_grid_tile(i, io::make_grid_tile(mesh, faces, step), params);
+  write_encoded_tile(dir, tile, bytes, written);
+  return tile.entry;
 }
 
 TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,
@@ -173,6 +188,12 @@ TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<
 }
 
 }  // namespace io
+
+EncodedTile encode_tile(std::size_t i, const Mesh& mesh, double step, const OutputParams& params) {
+  std::vector<FaceId> faces(mesh.triangles.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) faces[f] = static_cast<FaceId>(f);
+  return io::encode_grid_tile(i, io::make_grid_tile(mesh, faces, step), params);
+}
 
 TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
   using namespace io;

@@ -101,7 +101,7 @@ TEST(MpiDecimation, OneInputOnOneToFourRanksIsTheSingleProcessMeshByteForByte) {
   }
 }
 
-TEST(MpiDecimation, ANeighbourBeyondTheHaloWidensItAndTheMeshStaysTheSame) {
+TEST(MpiDecimation, ANeighbourBeyondTheHaloIsAskedOfEveryRankAndTheMeshStaysTheSame) {
   // A lone point far from the sphere: its nearest neighbour lies many cells away, beyond
   // the one-cell halo, so the level is sent again with a halo that reaches it.
   test::TempDir dir("mpi-halo");

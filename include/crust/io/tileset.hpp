@@ -8,10 +8,12 @@
 // same position in every tile.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,34 @@ struct TilesetCheckpoints {
   const nlohmann::json* resume_from = nullptr;
 };
 
+/// What tileset.json says of one tile.
+struct TileEntry {
+  std::string glb, drc;          // the tile's files, relative to the tileset's directory
+  Vec3 corner;                   // the tile's lowest grid point
+  std::array<double, 3> high{};  // its extent in grid steps
+  std::size_t vertices = 0, faces = 0;
+};
+
+/// Tile i encoded: its entry and the bytes of its two files.
+struct EncodedTile {
+  TileEntry entry;
+  std::string drc, glb;
+};
+
+/// Encodes tile i of a tileset: every triangle of `mesh` (absolute positions) on the shared
+/// grid of `step`. Throws crust::Error (resource) when Draco fails.
+EncodedTile encode_tile(std::size_t i, const Mesh& mesh, double step, const OutputParams& params);
+
+/// Who encodes a staged tileset's tiles: `encode(tiles, mesh_of, step)` returns the tiles
+/// (in that order) encoded, mesh_of(i) giving tile i's mesh; `workers` the processes
+/// encoding (batches are that many times bigger). Empty: this process, in parallel.
+struct TileEncoder {
+  std::function<std::vector<EncodedTile>(std::span<const std::size_t> tiles,
+                                         const std::function<Mesh(std::size_t)>& mesh_of, double step)>
+      encode;
+  std::size_t workers = 1;
+};
+
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
 /// in the replay's order), encoded in parallel, on the grid of draco_position_bits over its
@@ -58,7 +88,8 @@ struct TilesetCheckpoints {
 /// that still share one moved to a free neighbouring point (io/staged_grid.hpp; external
 /// sorts within `memory` bytes, their runs in `dir`).
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
-                                  std::size_t memory = std::size_t{256} << 20, const TilesetCheckpoints& checkpoints = {});
+                                  std::size_t memory = std::size_t{256} << 20, const TilesetCheckpoints& checkpoints = {},
+                                  const TileEncoder& encoder = {});
 
 /// Reads a tileset written by write_tileset (the path of its tileset.json or its directory):
 /// the tiles' .drc files joined into one mesh by their shared vertices (equal positions).
