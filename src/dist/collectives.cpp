@@ -17,7 +17,7 @@ namespace crust::dist {
 namespace {
 
 std::atomic<std::uint64_t> g_sent{0};
-bool g_shared = false, g_announced = false, g_out_of_step = false;
+bool g_shared = false, g_released = false, g_out_of_step = false;
 
 bool joined() { return ranks().size > 1; }
 
@@ -150,8 +150,28 @@ void stream_to_root(const std::string& mine, const std::function<void(int, std::
   theirs = {};
 }
 
+void send_to(int to, const std::string& bytes) {
+  if (!joined()) return;
+  const std::uint64_t size = bytes.size();
+  MPI_Send(&size, 1, MPI_UINT64_T, to, 10, MPI_COMM_WORLD);
+  send_bytes(bytes.data(), bytes.size(), to, 11);
+}
+
+std::string receive_from_root() {
+  if (!joined()) return {};
+  std::uint64_t size = 0;
+  MPI_Request request;
+  MPI_Irecv(&size, 1, MPI_UINT64_T, 0, 10, MPI_COMM_WORLD, &request);
+  wait_patiently(request);
+  std::string bytes(size, '\0');
+  receive_bytes(bytes.data(), bytes.size(), 0, 11);
+  return bytes;
+}
+
 #else
 
+void send_to(int, const std::string&) {}
+std::string receive_from_root() { return {}; }
 void broadcast(std::string&) {}
 void broadcast_patiently(std::string&) {}
 std::vector<std::string> all_gather(const std::string& mine) { return {mine}; }
@@ -171,15 +191,15 @@ std::uint64_t bytes_sent() { return g_sent; }
 
 void set_shared_job(bool shared) {
   g_shared = shared;
-  g_announced = false;  // a new shared input: nothing announced for it yet
+  g_released = false;  // a new shared input: the others wait for its steps
 }
 bool shared_job() { return g_shared && joined(); }
 
 void announce_work(const std::string& what) {
-  if (!shared_job() || ranks().rank != 0 || g_announced) return;
+  if (!shared_job() || ranks().rank != 0 || g_released) return;
   std::string copy = what;
   broadcast_patiently(copy);
-  g_announced = !what.empty();
+  g_released = what.empty();
 }
 
 std::string await_work() {
@@ -189,10 +209,10 @@ std::string await_work() {
 }
 
 void release_waiting_ranks() {
-  if (!shared_job() || ranks().rank != 0 || g_out_of_step || g_announced) return;
+  if (!shared_job() || ranks().rank != 0 || g_out_of_step || g_released) return;
   std::string none;
   broadcast_patiently(none);
-  g_announced = true;  // released: nothing is announced after this
+  g_released = true;  // nothing is announced after this
 }
 
 CollectivePhase::CollectivePhase() : exceptions_(std::uncaught_exceptions()) {}

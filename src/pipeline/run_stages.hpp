@@ -12,6 +12,7 @@
 #include "crust/io/mesh_io.hpp"
 #include "crust/io/point_stream.hpp"
 #include "crust/io/staged_mesh.hpp"
+#include "crust/io/tileset.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/report.hpp"
 #include "crust/pipeline/resume.hpp"
@@ -57,6 +58,22 @@ std::uint64_t decimation_target(const Config& config, std::uint64_t held_bytes =
 /// into `stage`). shared_decimation.cpp.
 DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
                                 const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage);
+
+/// The steps rank 0 of a shared job calls the other ranks into (dist::announce_work).
+inline constexpr const char* kSharedDecimation = "decimate";
+inline constexpr const char* kSharedTiles = "tiles";
+
+/// A staged tileset's tiles encoded over the ranks of a shared job (shared_tiles.cpp): rank
+/// 0's encoder (tiles_on_ranks) sends each rank its share of every batch, encodes its own
+/// and writes every tile; end_tiles_on_ranks() ends the step; the others serve it in
+/// serve_tiles. Collective: while the step runs, every rank is in it.
+struct RankTiles {
+  std::vector<std::uint64_t> tiles;  // per rank
+  std::vector<double> seconds;       // encoding (rank 0: its own tiles), per rank
+};
+TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures);
+void end_tiles_on_ranks();
+void serve_tiles(const OutputParams& params);
 
 /// Stage translate_back (7.2.2): every vertex back to its raw input point where no fold follows.
 void translate_back(Mesh& mesh, PointStream& stream, Report& report);

@@ -1,6 +1,6 @@
 // One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
-// pipeline; the decimation is the step all ranks share (decimate_on_ranks). The other ranks
-// wait for it here, each with its own work directory.
+// pipeline; the decimation (decimate_on_ranks) and the tiles (shared_tiles.cpp) are the steps
+// all ranks share. The other ranks wait for them here, each with its own work directory.
 #include <spdlog/spdlog.h>
 
 #include "crust/dist/collectives.hpp"
@@ -12,12 +12,6 @@
 
 namespace crust {
 
-namespace {
-
-constexpr const char* kDecimateWork = "decimate";
-
-}  // namespace
-
 DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
                                 const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage) {
   if (!dist::shared_job()) {
@@ -25,7 +19,7 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
   }
   spdlog::info("decimation over {} ranks (its level checkpoints are not kept: a killed job decimates again)",
                dist::ranks().size);
-  dist::announce_work(kDecimateWork);
+  dist::announce_work(kSharedDecimation);
   DecimationResult d = decimate_on_ranks(&grid, workdir, target, config.decimate, config.grid);
   stage.count("ranks", static_cast<double>(d.ranks.size()));
   for (std::size_t r = 0; r < d.ranks.size(); ++r) {
@@ -42,15 +36,20 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
 }
 
 int serve_shared_job(const std::filesystem::path& output, const Config& config) {
-  const std::string work = dist::await_work();
-  if (work.empty()) return 0;  // rank 0 ran alone (nothing to decimate) or failed
-  if (work != kDecimateWork) throw std::logic_error("rank 0 asked for unknown work: " + work);
-  const std::filesystem::path dir =
-      work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
-  const WorkDirectory workdir(dir, config.run.keep_workdir);
-  const DecimationResult d = decimate_on_ranks(nullptr, workdir.path(), 0, config.decimate, config.grid);
-  spdlog::info("decimation done: {} iterations", d.stats.iterations);
-  return 0;
+  for (;;) {
+    const std::string work = dist::await_work();
+    if (work.empty()) return 0;  // rank 0's run is over (or it needed none of them, or failed)
+    if (work == kSharedTiles) {
+      serve_tiles(config.output);
+      continue;
+    }
+    if (work != kSharedDecimation) throw std::logic_error("rank 0 asked for unknown work: " + work);
+    const std::filesystem::path dir =
+        work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
+    const WorkDirectory workdir(dir, config.run.keep_workdir);
+    const DecimationResult d = decimate_on_ranks(nullptr, workdir.path(), 0, config.decimate, config.grid);
+    spdlog::info("decimation done: {} iterations", d.stats.iterations);
+  }
 }
 
 }  // namespace crust

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "crust/dist/collectives.hpp"
 #include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/replay/streamed_replay.hpp"
@@ -88,7 +89,7 @@ namespace {
 /// after each batch of tiles (the test hook run.debug_stop_after = "tiles-batch-N"), its
 /// files the step's result; a resumed run keeps what a killed one wrote.
 TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& workdir, const Config& config,
-                        Report& report, ResumeState& resume) {
+                        Report& report, ResumeState& resume, RankTiles& ranks) {
   const std::filesystem::path dir = workdir / kTilesetDirectory;
   TilesetStats tiles;
   const auto run = [&] {
@@ -102,7 +103,14 @@ TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& w
       resume.checkpoint({}, {{"done", done}}, {}, known);
       detail::debug_stop(config, "tiles-batch-" + std::to_string(++batches));
     };
-    tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c);
+    if (!dist::shared_job()) {
+      tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c);
+      return;
+    }
+    dist::announce_work(kSharedTiles);  // every rank encodes tiles
+    const dist::CollectivePhase phase;  // a failure here leaves the others waiting for a batch
+    tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c, tiles_on_ranks(config.output, ranks));
+    end_tiles_on_ranks();
   };
   const auto save = [&] {
     detail::StepResult result;
@@ -121,6 +129,18 @@ TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& w
   };
   detail::run_resumable({"tiles", {"output."}, run, save, load}, resume, config, report);
   return tiles;
+}
+
+/// The tiles each rank encoded, into the write stage (a shared job's).
+void record_tile_ranks(StageTimer& stage, const RankTiles& ranks) {
+  if (ranks.tiles.empty()) return;
+  stage.count("ranks", static_cast<double>(ranks.tiles.size()));
+  for (std::size_t r = 0; r < ranks.tiles.size(); ++r) {
+    const std::string rank = "rank" + std::to_string(r) + "_";
+    stage.count(rank + "tiles", static_cast<double>(ranks.tiles[r]));
+    stage.count(rank + "encode_seconds", ranks.seconds[r]);
+    spdlog::info("tiles, rank {}: {} encoded in {:.2f} s", r, ranks.tiles[r], ranks.seconds[r]);
+  }
 }
 
 /// `from` renamed to the empty directory `to`; copied when they are on different file systems.
@@ -147,7 +167,9 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const st
   } else if (ext == ".drc" && (config.output.tiles || kDracoBytesPerFace * faces > static_cast<double>(budget))) {
     const std::filesystem::path dir = file.parent_path() / file.stem();
     output.become_directory(dir);
-    const TilesetStats tiles = tiles_step(staged, workdir, config, report, resume);
+    RankTiles ranks;
+    const TilesetStats tiles = tiles_step(staged, workdir, config, report, resume, ranks);
+    record_tile_ranks(stage, ranks);
     move_directory(workdir / kTilesetDirectory, output.temp_path());
     spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles ({}): {}/tileset.json, position step {}",
                  file.string(), tiles.tiles,

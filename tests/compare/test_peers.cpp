@@ -50,8 +50,12 @@ TEST(ComparePeers, InterpolatingPeersCloseACleanSphereThroughEveryPoint) {
     // Advancing Front gives a closed manifold here; Scale-Space's default mesher (the alpha
     // shape's facets, as in CGAL's example) gives many facets from both sides: it is measured
     // as it is, not mended.
-    if (name == "afsr") test::expect_closed_oriented_manifold(t, 2);
-    if (name == "scale_space") EXPECT_GT(t.duplicate_triangles, 0u);
+    if (name == "afsr") {
+      test::expect_closed_oriented_manifold(t, 2);
+    }
+    if (name == "scale_space") {
+      EXPECT_GT(t.duplicate_triangles, 0u);
+    }
   }
 }
 

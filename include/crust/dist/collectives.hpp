@@ -35,6 +35,12 @@ std::vector<std::string> exchange(std::vector<std::string> outgoing);
 /// rank order (rank 0 holds its own and one other rank's bytes at a time).
 void stream_to_root(const std::string& mine, const std::function<void(int rank, std::string_view bytes)>& consume);
 
+/// Rank 0's `bytes` to rank `to` (blocking until it can reuse them), and what another rank
+/// receives of it: receive_from_root() waits patiently (a rank may wait in it while rank 0
+/// works), as await_work does.
+void send_to(int to, const std::string& bytes);
+std::string receive_from_root();
+
 /// The bytes this rank has sent to other ranks so far (the per-rank figures).
 std::uint64_t bytes_sent();
 
@@ -42,8 +48,9 @@ std::uint64_t bytes_sent();
 /// calls the other ranks in for the steps they share. The other ranks wait in
 /// await_work() for rank 0's announce_work(what) and get `what`; release_waiting_ranks()
 /// tells them there is no (more) work (an empty `what`): rank 0 calls it when its run ends,
-/// however it ends, before any announcement or after the shared steps. set_shared_job(true)
-/// starts a shared input (`crust run` shares one input after another the same way).
+/// however it ends, before any announcement or after the shared steps (rank 0 may announce
+/// several: the decimation, the tiles). set_shared_job(true) starts a shared input (`crust
+/// run` shares one input after another the same way).
 void set_shared_job(bool shared);
 bool shared_job();
 void announce_work(const std::string& what);
