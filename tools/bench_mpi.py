@@ -13,7 +13,9 @@ one after another:
 Prints one markdown row per run: the wall time of the command, the decimate stage's
 seconds, every rank's seconds in the decimation, peak private memory over it and bytes sent
 to other ranks (the report's rankN_* counts), rank 0's peak private memory over the whole
-run, and whether the .drc is the single process's byte for byte.
+run, and whether the .drc is the single process's byte for byte; the write stage's seconds
+and, under mpirun, every rank's tiles encoded and seconds encoding them (rankN_tiles,
+rankN_encode_seconds).
 """
 import hashlib
 import json
@@ -60,7 +62,8 @@ def one_run(path, n, ranks, budget):
     with open(report) as f:
         r = json.load(f)
     stage = next(s for s in r["stages"] if s["name"] == "decimate")
-    return wall, stage, r, digest(out), threads
+    write = next(s for s in r["stages"] if s["name"] == "write")
+    return wall, stage, write, r, digest(out), threads
 
 
 def mib(b):
@@ -69,22 +72,25 @@ def mib(b):
 
 def mpi_table(sizes, budget):
     rows = ["| points | ranks | threads per rank | end to end (s) | decimate (s) | per rank: decimation s | "
-            "per rank: peak private MiB in it | per rank: MiB sent | rank 0 peak private MiB | same .drc |",
-            "|---:|---:|---:|---:|---:|---|---|---|---:|---|"]
+            "per rank: peak private MiB in it | per rank: MiB sent | write (s) | per rank: tiles, encoding s | "
+            "rank 0 peak private MiB | same .drc |",
+            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---:|---|"]
     for n in sizes:
         path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
                                os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
         reference = None
         for ranks in RANKS:
-            wall, stage, report, sha, threads = one_run(path, n, ranks, budget)
+            wall, stage, write, report, sha, threads = one_run(path, n, ranks, budget)
             reference = reference or sha
             k = int(stage.get("ranks", 1))
             per = lambda key: " / ".join(  # noqa: E731
                 (f"{stage[f'rank{i}_{key}']:.1f}" if key == "seconds" else mib(stage[f"rank{i}_{key}"]))
                 for i in range(k)) if "ranks" in stage else "-"
+            tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
+                               for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
                         f"{stage['seconds']:.1f} | {per('seconds')} | {per('peak_private_bytes')} | "
-                        f"{per('bytes_sent')} | {mib(report['peak_private_bytes'])} | "
+                        f"{per('bytes_sent')} | {write['seconds']:.1f} | {tiles} | {mib(report['peak_private_bytes'])} | "
                         f"{'yes' if sha == reference else 'NO'} |")
             print(rows[-1], file=sys.stderr)
             sys.stderr.flush()

@@ -7,7 +7,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "crust/dist/collectives.hpp"
 #include "crust/preprocess/preprocess.hpp"
+#include "pipeline/run_stages.hpp"
 #include "crust/util/error.hpp"
 
 namespace crust {
@@ -28,6 +30,37 @@ std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesyste
   return out;
 }
 
+namespace {
+
+/// In a shared job (rank 0), every denoising iteration over all ranks (pass_on_ranks).
+struct SharedPasses {
+  RankPass figures;
+  PassRunner runner;
+  explicit SharedPasses(const GridParams& grid_params) {
+    if (!dist::shared_job()) return;
+    runner = [this, grid_params](const DiskGrid& from, const std::filesystem::path& dir, const GridPass& pass,
+                                 std::uint64_t& moved) {
+      dist::announce_work(kSharedDenoise);
+      return std::move(*pass_on_ranks(&from, dir, dir.string() + ".rank-part", grid_params, pass, &moved, &figures));
+    };
+  }
+  void record(StageTimer& stage) const {
+    if (!runner) return;
+    stage.count("ranks", static_cast<double>(figures.seconds.size()));
+    for (std::size_t r = 0; r < figures.seconds.size(); ++r) {
+      const std::string rank = "rank" + std::to_string(r) + "_";
+      stage.count(rank + "seconds", figures.seconds[r]);
+      stage.count(rank + "peak_private_bytes", static_cast<double>(figures.peak_private_bytes[r]));
+      stage.count(rank + "bytes_sent", static_cast<double>(figures.bytes_sent[r]));
+    }
+    stage.count("moved_on_rank0", static_cast<double>(figures.unproven));
+    spdlog::info("denoise over {} ranks: {} points moved on rank 0 (their neighbours beyond a rank's halo)",
+                 figures.seconds.size(), figures.unproven);
+  }
+};
+
+}  // namespace
+
 std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
                                      Report& report) {
@@ -47,8 +80,10 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
   if (!noisy) return std::nullopt;
   StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
-  DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats);
+  const SharedPasses shared(grid_params);
+  DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats, shared.runner);
   record(stage, stats);
+  shared.record(stage);
   return out;
 }
 
@@ -59,8 +94,10 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
   if (params.method == DenoiseMethod::automatic) return auto_denoise(grid, dir, params, grid_params, threads, report);
   StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
-  DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats);
+  const SharedPasses shared(grid_params);
+  DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats, shared.runner);
   record(stage, stats);
+  shared.record(stage);
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "crust/io/staged_mesh.hpp"
 #include "crust/io/tileset.hpp"
 #include "crust/pipeline/config.hpp"
+#include "crust/preprocess/preprocess.hpp"
 #include "crust/pipeline/report.hpp"
 #include "crust/pipeline/resume.hpp"
 #include "crust/util/atomic_file.hpp"
@@ -62,14 +64,32 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
 /// The steps rank 0 of a shared job calls the other ranks into (dist::announce_work).
 inline constexpr const char* kSharedDecimation = "decimate";
 inline constexpr const char* kSharedTiles = "tiles";
+inline constexpr const char* kSharedDenoise = "denoise";
+
+/// A denoising iteration over the ranks of a shared job (shared_preprocess.cpp): rank 0
+/// passes its grid `from` (the others nullptr) and gets the next grid in `dir`, the single
+/// process's; every rank's part goes to `rank_dir` meanwhile. `moved` and `figures` (rank 0)
+/// add up the points moved, the ranks' seconds and the points rank 0 moved itself (their
+/// neighbours beyond the halo). Collective.
+struct RankPass {
+  std::vector<double> seconds;                   // per rank, over the passes
+  std::vector<std::uint64_t> peak_private_bytes;  // per rank, the highest over the passes
+  std::vector<std::uint64_t> bytes_sent;          // per rank, over the passes
+  std::uint64_t unproven = 0;
+};
+std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const std::filesystem::path& dir,
+                                      const std::filesystem::path& rank_dir, const GridParams& grid_params,
+                                      const GridPass& pass, std::uint64_t* moved, RankPass* figures);
 
 /// A staged tileset's tiles encoded over the ranks of a shared job (shared_tiles.cpp): rank
 /// 0's encoder (tiles_on_ranks) sends each rank its share of every batch, encodes its own
 /// and writes every tile; end_tiles_on_ranks() ends the step; the others serve it in
 /// serve_tiles. Collective: while the step runs, every rank is in it.
 struct RankTiles {
-  std::vector<std::uint64_t> tiles;  // per rank
-  std::vector<double> seconds;       // encoding (rank 0: its own tiles), per rank
+  std::vector<std::uint64_t> tiles;               // per rank
+  std::vector<double> seconds;                    // encoding (rank 0: its own tiles), per rank
+  std::vector<std::uint64_t> peak_private_bytes;  // per rank, over the step so far
+  std::vector<std::uint64_t> bytes_sent;          // per rank, over the step so far
 };
 TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures);
 void end_tiles_on_ranks();

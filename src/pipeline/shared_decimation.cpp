@@ -1,6 +1,6 @@
 // One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
-// pipeline; the decimation (decimate_on_ranks) and the tiles (shared_tiles.cpp) are the steps
-// all ranks share. The other ranks wait for them here, each with its own work directory.
+// pipeline; the denoising iterations (shared_preprocess.cpp), the decimation
+// (decimate_on_ranks) and the tiles (shared_tiles.cpp) are the steps all ranks share. The other ranks wait for them here, each with its own work directory.
 #include <spdlog/spdlog.h>
 
 #include "crust/dist/collectives.hpp"
@@ -43,10 +43,14 @@ int serve_shared_job(const std::filesystem::path& output, const Config& config) 
       serve_tiles(config.output);
       continue;
     }
-    if (work != kSharedDecimation) throw std::logic_error("rank 0 asked for unknown work: " + work);
     const std::filesystem::path dir =
         work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
     const WorkDirectory workdir(dir, config.run.keep_workdir);
+    if (work == kSharedDenoise) {
+      pass_on_ranks(nullptr, {}, workdir.path() / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
+      continue;
+    }
+    if (work != kSharedDecimation) throw std::logic_error("rank 0 asked for unknown work: " + work);
     const DecimationResult d = decimate_on_ranks(nullptr, workdir.path(), 0, config.decimate, config.grid);
     spdlog::info("decimation done: {} iterations", d.stats.iterations);
   }

@@ -5,6 +5,7 @@
 // that the tileset, its checkpoints and its bytes are the single process's and the other
 // ranks need no path rank 0 can see. An empty message ends the step.
 #include <chrono>
+#include <memory>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
+#include "crust/util/memory.hpp"
 #include "pipeline/run_stages.hpp"
 
 namespace crust {
@@ -99,10 +101,15 @@ TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures) {
   const int ranks = dist::ranks().size;
   figures.tiles.assign(static_cast<std::size_t>(ranks), 0);
   figures.seconds.assign(static_cast<std::size_t>(ranks), 0.0);
+  figures.peak_private_bytes.assign(static_cast<std::size_t>(ranks), 0);
+  figures.bytes_sent.assign(static_cast<std::size_t>(ranks), 0);
   TileEncoder encoder;
   encoder.workers = static_cast<std::size_t>(ranks);
-  encoder.encode = [params, ranks, &figures](std::span<const std::size_t> tiles,
-                                             const std::function<Mesh(std::size_t)>& mesh_of, double step) {
+  const auto memory = std::make_shared<PrivateMemorySampler>(20);  // over the step: as long as the encoder
+  const std::uint64_t sent_before = dist::bytes_sent();
+  encoder.encode = [params, ranks, &figures, memory, sent_before](std::span<const std::size_t> tiles,
+                                                                  const std::function<Mesh(std::size_t)>& mesh_of,
+                                                                  double step) {
     const auto k = static_cast<std::size_t>(ranks);
     for (std::size_t r = 1; r < k; ++r) {  // batch position j goes to rank j % K
       Writer w;
@@ -126,10 +133,15 @@ TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures) {
     });
     figures.tiles[0] += own;
     figures.seconds[0] += seconds_since(t0);
+    figures.peak_private_bytes[0] = memory->peak();
+    figures.bytes_sent[0] = dist::bytes_sent() - sent_before;
     dist::stream_to_root({}, [&](int rank, std::string_view bytes) {
       if (rank == 0) return;
       Reader r{bytes};
-      figures.seconds[static_cast<std::size_t>(rank)] += r.pod<double>();
+      const auto at = static_cast<std::size_t>(rank);
+      figures.seconds[at] += r.pod<double>();
+      figures.peak_private_bytes[at] = r.pod<std::uint64_t>();  // so far in the step
+      figures.bytes_sent[at] = r.pod<std::uint64_t>();
       const auto count = r.pod<std::uint64_t>();
       for (std::uint64_t n = 0; n < count; ++n) {
         const auto j = r.pod<std::uint64_t>();
@@ -148,6 +160,8 @@ void end_tiles_on_ranks() {
 }
 
 void serve_tiles(const OutputParams& params) {
+  const PrivateMemorySampler memory(20);
+  const std::uint64_t sent_before = dist::bytes_sent();
   for (;;) {
     const std::string message = dist::receive_from_root();
     if (message.empty()) return;
@@ -170,6 +184,8 @@ void serve_tiles(const OutputParams& params) {
     });
     Writer w;
     w.pod(seconds_since(t0));
+    w.pod<std::uint64_t>(memory.peak());
+    w.pod<std::uint64_t>(dist::bytes_sent() - sent_before);  // before this message: it is in flight
     w.pod(count);
     for (std::uint64_t n = 0; n < count; ++n) {
       w.pod(slot[n]);

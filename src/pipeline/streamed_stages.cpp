@@ -139,7 +139,10 @@ void record_tile_ranks(StageTimer& stage, const RankTiles& ranks) {
     const std::string rank = "rank" + std::to_string(r) + "_";
     stage.count(rank + "tiles", static_cast<double>(ranks.tiles[r]));
     stage.count(rank + "encode_seconds", ranks.seconds[r]);
-    spdlog::info("tiles, rank {}: {} encoded in {:.2f} s", r, ranks.tiles[r], ranks.seconds[r]);
+    stage.count(rank + "peak_private_bytes", static_cast<double>(ranks.peak_private_bytes[r]));
+    stage.count(rank + "bytes_sent", static_cast<double>(ranks.bytes_sent[r]));
+    spdlog::info("tiles, rank {}: {} encoded in {:.2f} s, peak private {}, sent {}", r, ranks.tiles[r], ranks.seconds[r],
+                 format_byte_size(ranks.peak_private_bytes[r]), format_byte_size(ranks.bytes_sent[r]));
   }
 }
 

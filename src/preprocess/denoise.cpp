@@ -43,25 +43,30 @@ Vec3 normal_denoise(const DiskGrid& g, std::size_t r, std::size_t k) {
   return p + normal * dot(f.centroid, normal);  // p - ((p - centroid) . n) n, with p at 0
 }
 
-Vec3 denoised(const DiskGrid& g, std::size_t r, const DenoiseParams& params) {
-  switch (params.method) {
-    case DenoiseMethod::laplace: return laplace(g, r, params.k);
-    case DenoiseMethod::jet: return neighbourhood::fit_jet(g, r, params.k).projected;
-    default: return normal_denoise(g, r, params.k);
-  }
-}
-
-/// Iterations into workdir/denoise-0 and -1 alternately; `step(from, r)` moves record r.
-template <class Step>
+/// Iterations into workdir/denoise-0 and -1 alternately, each by `runner` (this process when
+/// empty); `moved` adds up the points each moved; `done(grid)` may end them early.
 DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int iterations,
-                 const GridParams& grid_params, int threads, std::size_t k, const Step& step,
-                 const std::function<bool(const DiskGrid&)>& done = {}) {
+                 const GridParams& grid_params, int threads, const GridPass& pass, const PassRunner& runner,
+                 std::uint64_t& moved, const std::function<bool(const DiskGrid&)>& done = {}) {
+  const PassRunner here = [&](const DiskGrid& from, const std::filesystem::path& dir, const GridPass& p,
+                              std::uint64_t& count) {
+    std::atomic<std::uint64_t> changed{0};
+    DiskGrid next = neighbourhood::transform_grid(from, dir, grid_params, threads, (p.k + 1) * 24 + 512,
+                                                  [&](std::size_t r) -> std::optional<Vec3> {
+                                                    const std::optional<Vec3> q = p.step(from, r);
+                                                    if (q && *q != from.position(from.record(r)))
+                                                      changed.fetch_add(1, std::memory_order_relaxed);
+                                                    return q;
+                                                  });
+    count += changed.load();
+    return next;
+  };
+  const PassRunner& run = runner ? runner : here;
   std::optional<DiskGrid> current;
   for (int it = 0; it < iterations; ++it) {
     const DiskGrid& from = current ? *current : grid;
     const std::filesystem::path dir = workdir / ("denoise-" + std::to_string(it % 2));
-    DiskGrid next = neighbourhood::transform_grid(from, dir, grid_params, threads, (k + 1) * 24 + 512,
-                                        [&](std::size_t r) -> std::optional<Vec3> { return step(from, r); });
+    DiskGrid next = run(from, dir, pass, moved);
     current.reset();
     std::error_code ec;
     if (it > 0) std::filesystem::remove_all(workdir / ("denoise-" + std::to_string((it + 1) % 2)), ec);
@@ -73,31 +78,52 @@ DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int
 
 }  // namespace
 
+GridPass denoise_pass(const DenoiseParams& params) {
+  GridPass pass;
+  pass.k = params.k;
+  switch (params.method) {
+    case DenoiseMethod::laplace:
+      pass.step = [k = params.k](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> { return laplace(g, r, k); };
+      break;
+    case DenoiseMethod::jet:
+      pass.step = [k = params.k](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> {
+        return neighbourhood::fit_jet(g, r, k).projected;
+      };
+      break;
+    case DenoiseMethod::automatic:  // jet_denoise's: a point whose own fit is clean stays
+      pass.step = [k = params.k, target = params.target_residual](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> {
+        const neighbourhood::JetFit fit = neighbourhood::fit_jet(g, r, k);
+        if (!fit.valid || fit.residual <= target) return g.position(g.record(r));
+        return fit.projected;
+      };
+      break;
+    default:
+      pass.step = [k = params.k](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> { return normal_denoise(g, r, k); };
+  }
+  return pass;
+}
+
 DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
-                     const GridParams& grid_params, int threads, const NoiseAnalysis& before, DenoiseStats* stats) {
+                     const GridParams& grid_params, int threads, const NoiseAnalysis& before, DenoiseStats* stats,
+                     const PassRunner& runner) {
   const int max_iterations = params.iterations > 0 ? params.iterations : 4;
-  std::atomic<std::size_t> moved{0};
+  std::uint64_t moved = 0;
   int iterations = 0;
   NoiseAnalysis after = before;
-  DiskGrid result = iterate(
-      grid, workdir, max_iterations, grid_params, threads, params.k,
-      [&](const DiskGrid& from, std::size_t r) -> std::optional<Vec3> {
-        const neighbourhood::JetFit fit = neighbourhood::fit_jet(from, r, params.k);
-        if (!fit.valid || fit.residual <= params.target_residual) return from.position(from.record(r));
-        moved.fetch_add(1, std::memory_order_relaxed);
-        return fit.projected;
-      },
-      [&](const DiskGrid& next) {
-        ++iterations;
-        after = analyse_noise(next, params.k);
-        spdlog::info("denoise: iteration {}: median jet residual {:.3f} of the spacing", iterations,
-                     after.median_residual);
-        return after.median_residual <= params.target_residual;
-      });
+  DenoiseParams automatic = params;
+  automatic.method = DenoiseMethod::automatic;
+  DiskGrid result = iterate(grid, workdir, max_iterations, grid_params, threads, denoise_pass(automatic), runner, moved,
+                            [&](const DiskGrid& next) {
+                              ++iterations;
+                              after = analyse_noise(next, params.k);
+                              spdlog::info("denoise: iteration {}: median jet residual {:.3f} of the spacing",
+                                           iterations, after.median_residual);
+                              return after.median_residual <= params.target_residual;
+                            });
   if (stats) {
     *stats = {};
     stats->method_jet = 1, stats->k = params.k, stats->iterations = iterations;
-    stats->moves = static_cast<double>(moved.load());
+    stats->moves = static_cast<double>(moved);
     stats->median_residual_before = before.median_residual, stats->median_residual_after = after.median_residual;
     stats->points = result.size();
   }
@@ -105,7 +131,7 @@ DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
 }
 
 DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
-                 const GridParams& grid_params, int threads, DenoiseStats* stats) {
+                 const GridParams& grid_params, int threads, DenoiseStats* stats, const PassRunner& runner) {
   const bool is_laplace = params.method == DenoiseMethod::laplace;
   const int iterations = params.iterations > 0 ? params.iterations : (is_laplace ? 1 : 2);
   if (is_laplace && iterations > 1) {
@@ -113,10 +139,8 @@ DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, con
                  "into clusters and shrinks the surface",
                  iterations);
   }
-  DiskGrid result = iterate(grid, workdir, iterations, grid_params, threads, params.k,
-                            [&](const DiskGrid& from, std::size_t r) -> std::optional<Vec3> {
-                              return denoised(from, r, params);
-                            });
+  std::uint64_t moved = 0;
+  DiskGrid result = iterate(grid, workdir, iterations, grid_params, threads, denoise_pass(params), runner, moved);
   if (stats) {
     *stats = {};
     stats->method_normal = params.method == DenoiseMethod::normal ? 1 : 0;

@@ -155,6 +155,56 @@ TEST(MpiDecimation, StrayPointsAreAskedOfEveryRankAndManyWidenTheHaloAndTheMeshS
   }
 }
 
+TEST(MpiDenoise, EveryDenoisingIterationRunsOnEveryRankAndTheMeshIsTheSingleProcesss) {
+  // A noisy sphere: the automatic analysis finds it noisy and jet-denoises it, iteration
+  // after iteration over the ranks (and the normal method's fixed iterations too); then it
+  // is decimated over them. The mesh is the single process's byte for byte, and the points
+  // the halo cannot prove are few and moved on rank 0; with cells of about two points
+  // (grid.points_per_cell = 2) most neighbourhoods reach beyond the halo, and rank 0 moves
+  // those itself.
+  test::TempDir dir("mpi-denoise");
+  const std::vector<Vec3> points = test::with_noise(test::sphere_uniform(24000, 1.0, {}, 81), 0.006, 82);
+  test::write_xyz(dir / "in.xyz", points);
+  for (const auto& [method, cells] : {std::pair{"auto", "32"}, std::pair{"normal", "32"}, std::pair{"normal", "2"}}) {
+    const auto args = [&](const std::string& out) {
+      std::vector<std::string> a = decimated(dir / "in.xyz", dir / (out + ".ply"), points.size());
+      a.insert(a.end(), {"--set", std::string("denoise.method=") + method, "--set",
+                         std::string("grid.points_per_cell=") + cells});
+      return a;
+    };
+    const std::string name = std::string(method) + cells;
+    const auto one = test::run_cli(args(name + "-one"));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const std::string expected = test::read_text(dir / (name + "-one.ply"));
+    const Mesh mesh = read_mesh(dir / (name + "-one.ply"));
+    EXPECT_EQ(analyze_topology(mesh).genus(), 0) << name;
+    for (const int ranks : {2, 3}) {
+      const std::string out = name + "-" + std::to_string(ranks);
+      const auto r = run_mpi(ranks, args(out));
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_TRUE(test::read_text(dir / (out + ".ply")) == expected) << name << " on " << ranks << " ranks differs";
+      const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (out + ".ply.json")));
+      const nlohmann::json* denoise = nullptr;
+      for (const auto& st : report["stages"])
+        if (st["name"] == "denoise") denoise = &st;
+      ASSERT_NE(denoise, nullptr) << name;
+      ASSERT_EQ((*denoise)["ranks"].get<double>(), ranks) << *denoise;
+      for (int k = 0; k < ranks; ++k) {
+        const std::string rank = "rank" + std::to_string(k) + "_";
+        EXPECT_GT((*denoise)[rank + "seconds"].get<double>(), 0);
+        EXPECT_GT((*denoise)[rank + "peak_private_bytes"].get<double>(), 0);
+        EXPECT_GT((*denoise)[rank + "bytes_sent"].get<double>(), 0) << "every rank sends its points' moves";
+      }
+      const double on_rank0 = (*denoise)["moved_on_rank0"].get<double>();  // over both iterations
+      if (std::string(cells) == "32") {
+        EXPECT_LT(on_rank0, 0.05 * static_cast<double>(points.size())) << *denoise;
+      } else {
+        EXPECT_GT(on_rank0, 0.5 * static_cast<double>(points.size())) << *denoise;
+      }
+    }
+  }
+}
+
 /// Every file under `dir` (relative path -> bytes).
 std::map<std::string, std::string> files_under(const fs::path& dir) {
   std::map<std::string, std::string> files;
@@ -202,8 +252,11 @@ TEST(MpiTiles, ATilesetsTilesAreEncodedOnEveryRankAndAreTheSingleProcessFilesByt
     ASSERT_EQ((*write)["ranks"].get<double>(), ranks) << *write;
     double tiles = 0;
     for (int k = 0; k < ranks; ++k) {
-      const double mine = (*write)["rank" + std::to_string(k) + "_tiles"].get<double>();
+      const std::string rank = "rank" + std::to_string(k) + "_";
+      const double mine = (*write)[rank + "tiles"].get<double>();
       EXPECT_GT(mine, 0) << "rank " << k << " encoded tiles";
+      EXPECT_GT((*write)[rank + "bytes_sent"].get<double>(), 0) << "rank " << k << " sent meshes or tiles";
+      EXPECT_GT((*write)[rank + "peak_private_bytes"].get<double>(), 0) << "rank " << k;
       tiles += mine;
     }
     EXPECT_EQ(tiles, (*write)["tiles"].get<double>()) << "every tile encoded once";

@@ -4,8 +4,10 @@
 // their file index, so the final stage can translate the mesh back onto the raw scan.
 #pragma once
 
-#include <filesystem>
+#include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "crust/preprocess/preprocess_params.hpp"
@@ -68,12 +70,30 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
                                               const OutlierParams& params, const GridParams& grid_params, int threads,
                                               OutlierStats* stats = nullptr);
 
+/// One iteration of a denoising: `step(g, r)` is record r of grid g's new position (it reads
+/// r's k + 1 nearest records of g and nothing else, so any grid holding those answers the
+/// same; nullopt would drop the point).
+struct GridPass {
+  std::size_t k = 0;
+  std::function<std::optional<Vec3>(const DiskGrid& g, std::size_t r)> step;
+};
+
+/// The iteration of denoise.method: Laplace, normal, jet, or automatic's jet step (a point
+/// whose own fit is clean, residual at most target_residual, stays: jet_denoise's).
+GridPass denoise_pass(const DenoiseParams& params);
+
+/// Who runs a pass over `from` into a new grid in `dir` with the cells of `from`, counting
+/// in `moved` the points whose position changed. Empty: this process, brick by brick.
+using PassRunner =
+    std::function<DiskGrid(const DiskGrid& from, const std::filesystem::path& dir, const GridPass& pass, std::uint64_t& moved)>;
+
 /// Laplace (7.2.1, eq. 16: each point to the centroid of itself and its k nearest
 /// neighbours) or normal denoising (7.2.2: onto the tangent plane through the centroid of the
 /// k nearest neighbours, along the smallest-eigenvalue direction of their covariance, eq.
 /// 17); neighbours found afresh in every iteration. Returns the new grid.
 DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
-                 const GridParams& grid_params, int threads, DenoiseStats* stats = nullptr);
+                 const GridParams& grid_params, int threads, DenoiseStats* stats = nullptr,
+                 const PassRunner& runner = {});
 
 /// Whether the automatic denoising finds `analysis` noisy (median residual above
 /// params.noisy_residual).
@@ -84,9 +104,9 @@ inline bool is_noisy(const NoiseAnalysis& analysis, const DenoiseParams& params)
 /// The automatic denoising's jet step, for a grid `before` found noisy: each point onto the
 /// quadric of its k nearest neighbours (points whose own fit is clean staying), iteration
 /// after iteration until the median residual is below target_residual (at most
-/// `iterations`, 0 = 4). Every decision is logged.
+/// `iterations`, 0 = 4). Every decision is logged. `moves`: the points whose position changed.
 DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
                      const GridParams& grid_params, int threads, const NoiseAnalysis& before,
-                     DenoiseStats* stats = nullptr);
+                     DenoiseStats* stats = nullptr, const PassRunner& runner = {});
 
 }  // namespace crust
