@@ -3,10 +3,12 @@
 #include "crust/io/tileset.hpp"
 
 #include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -195,7 +197,30 @@ EncodedTile encode_tile(std::size_t i, const Mesh& mesh, double step, const Outp
   return io::encode_grid_tile(i, io::make_grid_tile(mesh, faces, step), params);
 }
 
-TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params) {
+namespace {
+
+/// Tile `faces` of `mesh` as a mesh of its own: the vertices its triangles use, in their
+/// order in `mesh`, absolute (make_grid_tile then gives the tile the same grid points).
+Mesh tile_mesh(const Mesh& mesh, const std::vector<FaceId>& faces) {
+  std::vector<PointId> used;
+  for (const FaceId f : faces) used.insert(used.end(), mesh.triangles[f].begin(), mesh.triangles[f].end());
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  Mesh tile;
+  for (const PointId v : used) tile.vertices.push_back(mesh.origin + mesh.vertices[v]);
+  for (const FaceId f : faces) {
+    Triangle t{};
+    for (int k = 0; k < 3; ++k)
+      t[k] = static_cast<PointId>(std::lower_bound(used.begin(), used.end(), mesh.triangles[f][k]) - used.begin());
+    tile.triangles.push_back(t);
+  }
+  return tile;
+}
+
+}  // namespace
+
+TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params,
+                           const TileEncoder& encoder) {
   using namespace io;
   create_tileset_directory(dir);
   const double step =
@@ -203,8 +228,25 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
   std::vector<TileEntry> tiles(parts.size());
   std::vector<std::uint64_t> bytes(parts.size(), 0);
-  tbb::parallel_for(std::size_t{0}, parts.size(),
-                    [&](std::size_t i) { tiles[i] = write_tile(dir, i, mesh, parts[i], step, params, bytes[i]); });
+  if (!encoder.encode) {
+    tbb::parallel_for(std::size_t{0}, parts.size(),
+                      [&](std::size_t i) { tiles[i] = write_tile(dir, i, mesh, parts[i], step, params, bytes[i]); });
+  } else {
+    const std::size_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    const std::size_t batch = 4 * std::max<std::size_t>(1, threads) * std::max<std::size_t>(1, encoder.workers);
+    std::vector<std::size_t> all(parts.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    for (std::size_t first = 0; first < all.size(); first += batch) {
+      const std::span<const std::size_t> now(all.data() + first, std::min(batch, all.size() - first));
+      std::vector<EncodedTile> encoded =
+          encoder.encode(now, [&](std::size_t i) { return tile_mesh(mesh, parts[i]); }, step);
+      if (encoded.size() != now.size()) throw std::logic_error("the tile encoder lost tiles");
+      tbb::parallel_for(std::size_t{0}, now.size(), [&](std::size_t k) {
+        write_encoded_tile(dir, encoded[k], bytes[now[k]]);
+        tiles[now[k]] = std::move(encoded[k].entry);
+      });
+    }
+  }
   Bounds b;
   for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
   return finish_tileset(dir, tiles, bytes, b, step);

@@ -213,7 +213,11 @@ void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config&
   if (const std::string why = tiles_reason(output.target(), mesh, config); !why.empty()) {
     const std::filesystem::path file = output.target(), dir = file.parent_path() / file.stem();
     output.become_directory(dir);
-    const TilesetStats tiles = write_tileset(output.temp_path(), mesh, config.output);
+    RankTiles ranks;
+    const TilesetStats tiles = write_tiles_on_ranks(config.output, ranks, [&](const TileEncoder& encoder) {
+      return write_tileset(output.temp_path(), mesh, config.output, encoder);
+    });
+    record_tile_ranks(stage, ranks);
     spdlog::info("{}: written as a 3D Tiles 1.1 tileset of {} tiles instead ({}): {}/tileset.json, position step {}",
                  file.string(), tiles.tiles, why, dir.string(), tiles.position_step);
     stage.count("tiles", static_cast<double>(tiles.tiles));

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,6 +95,12 @@ struct RankTiles {
 TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures);
 void end_tiles_on_ranks();
 void serve_tiles(const OutputParams& params);
+/// `write(encoder)`: in a shared job (rank 0) with the tiles encoded on every rank (the
+/// others called in and, after, sent back to wait), else with this process's encoder.
+TilesetStats write_tiles_on_ranks(const OutputParams& params, RankTiles& figures,
+                                  const std::function<TilesetStats(const TileEncoder&)>& write);
+/// The tiles each rank encoded, into the write stage (a shared job's; none otherwise).
+void record_tile_ranks(StageTimer& stage, const RankTiles& ranks);
 
 /// Stage translate_back (7.2.2): every vertex back to its raw input point where no fold follows.
 void translate_back(Mesh& mesh, PointStream& stream, Report& report);

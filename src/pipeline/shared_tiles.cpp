@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
 #include "crust/dist/collectives.hpp"
@@ -193,6 +194,30 @@ void serve_tiles(const OutputParams& params) {
     }
     encoded.clear();
     dist::stream_to_root(w.out, [](int, std::string_view) {});
+  }
+}
+
+TilesetStats write_tiles_on_ranks(const OutputParams& params, RankTiles& figures,
+                                  const std::function<TilesetStats(const TileEncoder&)>& write) {
+  if (!dist::shared_job()) return write({});
+  dist::announce_work(kSharedTiles);  // every rank encodes tiles
+  const dist::CollectivePhase phase;  // a failure here leaves the others waiting for a batch
+  TilesetStats stats = write(tiles_on_ranks(params, figures));
+  end_tiles_on_ranks();
+  return stats;
+}
+
+void record_tile_ranks(StageTimer& stage, const RankTiles& ranks) {
+  if (ranks.tiles.empty()) return;
+  stage.count("ranks", static_cast<double>(ranks.tiles.size()));
+  for (std::size_t r = 0; r < ranks.tiles.size(); ++r) {
+    const std::string rank = "rank" + std::to_string(r) + "_";
+    stage.count(rank + "tiles", static_cast<double>(ranks.tiles[r]));
+    stage.count(rank + "encode_seconds", ranks.seconds[r]);
+    stage.count(rank + "peak_private_bytes", static_cast<double>(ranks.peak_private_bytes[r]));
+    stage.count(rank + "bytes_sent", static_cast<double>(ranks.bytes_sent[r]));
+    spdlog::info("tiles, rank {}: {} encoded in {:.2f} s, peak private {}, sent {}", r, ranks.tiles[r], ranks.seconds[r],
+                 format_byte_size(ranks.peak_private_bytes[r]), format_byte_size(ranks.bytes_sent[r]));
   }
 }
 

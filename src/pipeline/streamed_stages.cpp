@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "crust/dist/collectives.hpp"
 #include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/replay/streamed_replay.hpp"
@@ -103,14 +102,9 @@ TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& w
       resume.checkpoint({}, {{"done", done}}, {}, known);
       detail::debug_stop(config, "tiles-batch-" + std::to_string(++batches));
     };
-    if (!dist::shared_job()) {
-      tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c);
-      return;
-    }
-    dist::announce_work(kSharedTiles);  // every rank encodes tiles
-    const dist::CollectivePhase phase;  // a failure here leaves the others waiting for a batch
-    tiles = write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c, tiles_on_ranks(config.output, ranks));
-    end_tiles_on_ranks();
+    tiles = write_tiles_on_ranks(config.output, ranks, [&](const TileEncoder& encoder) {
+      return write_staged_tileset(dir, staged, config.output, budget_of(config) / 4, c, encoder);
+    });
   };
   const auto save = [&] {
     detail::StepResult result;
@@ -129,21 +123,6 @@ TilesetStats tiles_step(const StagedMesh& staged, const std::filesystem::path& w
   };
   detail::run_resumable({"tiles", {"output."}, run, save, load}, resume, config, report);
   return tiles;
-}
-
-/// The tiles each rank encoded, into the write stage (a shared job's).
-void record_tile_ranks(StageTimer& stage, const RankTiles& ranks) {
-  if (ranks.tiles.empty()) return;
-  stage.count("ranks", static_cast<double>(ranks.tiles.size()));
-  for (std::size_t r = 0; r < ranks.tiles.size(); ++r) {
-    const std::string rank = "rank" + std::to_string(r) + "_";
-    stage.count(rank + "tiles", static_cast<double>(ranks.tiles[r]));
-    stage.count(rank + "encode_seconds", ranks.seconds[r]);
-    stage.count(rank + "peak_private_bytes", static_cast<double>(ranks.peak_private_bytes[r]));
-    stage.count(rank + "bytes_sent", static_cast<double>(ranks.bytes_sent[r]));
-    spdlog::info("tiles, rank {}: {} encoded in {:.2f} s, peak private {}, sent {}", r, ranks.tiles[r], ranks.seconds[r],
-                 format_byte_size(ranks.peak_private_bytes[r]), format_byte_size(ranks.bytes_sent[r]));
-  }
 }
 
 /// `from` renamed to the empty directory `to`; copied when they are on different file systems.

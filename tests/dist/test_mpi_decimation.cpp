@@ -214,52 +214,55 @@ std::map<std::string, std::string> files_under(const fs::path& dir) {
 }
 
 TEST(MpiTiles, ATilesetsTilesAreEncodedOnEveryRankAndAreTheSingleProcessFilesByteForByte) {
-  // A decimated input replayed as a stream into a tileset of small tiles: under mpirun every
-  // rank encodes a share of every batch of tiles and rank 0 writes them; the tileset is the
-  // single process's file for file, byte for byte, and the surface is whole.
+  // A decimated input replayed into a tileset of small tiles, as a stream (the staged
+  // tileset) and in memory: under mpirun every rank encodes a share of every batch of tiles
+  // and rank 0 writes them; the tileset is the single process's file for file, byte for
+  // byte, and the surface is whole.
   test::TempDir dir("mpi-tiles");
   const std::vector<Vec3> points = test::torus(24000, 1.0, 0.35, 71);
   test::write_xyz(dir / "in.xyz", points);
-  const auto args = [&](const std::string& out) {
-    std::vector<std::string> a = decimated(dir / "in.xyz", dir / (out + ".drc"), points.size());
-    a.insert(a.end(), {"--set", "output.tiles=true", "--set", "output.tile_max_faces=2000", "--set",
-                       "decimate.stream_replay=on"});
-    return a;
-  };
-  const auto one = test::run_cli(args("one"));
-  ASSERT_EQ(one.status, 0) << one.err;
-  const auto expected = files_under(dir / "one");
-  ASSERT_GT(expected.size(), 20u) << "tiles of 2000 faces";
-  const Mesh mesh = read_tileset(dir / "one");
-  EXPECT_EQ(mesh.vertices.size(), points.size()) << "every point is a vertex";
-  EXPECT_EQ(analyze_topology(mesh).genus(), 1);
-  for (const int ranks : {2, 3}) {
-    const std::string out = "ranks" + std::to_string(ranks);
-    const auto r = run_mpi(ranks, args(out));
-    ASSERT_EQ(r.status, 0) << r.err;
-    const auto files = files_under(dir / out);
-    EXPECT_EQ(files.size(), expected.size()) << ranks << " ranks";
-    for (const auto& [name, bytes] : expected) {
-      const auto it = files.find(name);
-      ASSERT_NE(it, files.end()) << name << " on " << ranks << " ranks";
-      EXPECT_TRUE(it->second == bytes) << name << " differs on " << ranks << " ranks";
+  for (const std::string stream : {"on", "off"}) {
+    const auto args = [&](const std::string& out) {
+      std::vector<std::string> a = decimated(dir / "in.xyz", dir / (out + ".drc"), points.size());
+      a.insert(a.end(), {"--set", "output.tiles=true", "--set", "output.tile_max_faces=2000", "--set",
+                         "decimate.stream_replay=" + stream});
+      return a;
+    };
+    const auto one = test::run_cli(args("one" + stream));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const auto expected = files_under(dir / ("one" + stream));
+    ASSERT_GT(expected.size(), 20u) << "tiles of 2000 faces";
+    const Mesh mesh = read_tileset(dir / ("one" + stream));
+    EXPECT_EQ(mesh.vertices.size(), points.size()) << "every point is a vertex";
+    EXPECT_EQ(analyze_topology(mesh).genus(), 1);
+    for (const int ranks : {2, 3}) {
+      const std::string out = "ranks" + std::to_string(ranks) + stream;
+      const auto r = run_mpi(ranks, args(out));
+      ASSERT_EQ(r.status, 0) << r.err;
+      const auto files = files_under(dir / out);
+      EXPECT_EQ(files.size(), expected.size()) << ranks << " ranks";
+      for (const auto& [name, bytes] : expected) {
+        const auto it = files.find(name);
+        ASSERT_NE(it, files.end()) << name << " on " << ranks << " ranks";
+        EXPECT_TRUE(it->second == bytes) << name << " differs on " << ranks << " ranks, streamed replay " << stream;
+      }
+      const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (out + ".drc.json")));
+      const nlohmann::json* write = nullptr;
+      for (const auto& st : report["stages"])
+        if (st["name"] == "write") write = &st;
+      ASSERT_NE(write, nullptr);
+      ASSERT_EQ((*write)["ranks"].get<double>(), ranks) << *write;
+      double tiles = 0;
+      for (int k = 0; k < ranks; ++k) {
+        const std::string rank = "rank" + std::to_string(k) + "_";
+        const double mine = (*write)[rank + "tiles"].get<double>();
+        EXPECT_GT(mine, 0) << "rank " << k << " encoded tiles";
+        EXPECT_GT((*write)[rank + "bytes_sent"].get<double>(), 0) << "rank " << k << " sent meshes or tiles";
+        EXPECT_GT((*write)[rank + "peak_private_bytes"].get<double>(), 0) << "rank " << k;
+        tiles += mine;
+      }
+      EXPECT_EQ(tiles, (*write)["tiles"].get<double>()) << "every tile encoded once";
     }
-    const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (out + ".drc.json")));
-    const nlohmann::json* write = nullptr;
-    for (const auto& st : report["stages"])
-      if (st["name"] == "write") write = &st;
-    ASSERT_NE(write, nullptr);
-    ASSERT_EQ((*write)["ranks"].get<double>(), ranks) << *write;
-    double tiles = 0;
-    for (int k = 0; k < ranks; ++k) {
-      const std::string rank = "rank" + std::to_string(k) + "_";
-      const double mine = (*write)[rank + "tiles"].get<double>();
-      EXPECT_GT(mine, 0) << "rank " << k << " encoded tiles";
-      EXPECT_GT((*write)[rank + "bytes_sent"].get<double>(), 0) << "rank " << k << " sent meshes or tiles";
-      EXPECT_GT((*write)[rank + "peak_private_bytes"].get<double>(), 0) << "rank " << k;
-      tiles += mine;
-    }
-    EXPECT_EQ(tiles, (*write)["tiles"].get<double>()) << "every tile encoded once";
   }
 }
 

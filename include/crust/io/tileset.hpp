@@ -32,10 +32,6 @@ struct TilesetStats {
   std::uint64_t moved_vertices = 0;  // moved to a free neighbouring grid point (staged tilesets)
 };
 
-/// Writes the tileset of `mesh` into the directory `dir` (created if missing; its
-/// tileset.json and tiles/ are what it writes): tiles encoded in parallel. Throws
-/// crust::Error (resource) naming the file that could not be written.
-TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params);
 
 /// A file a writer wrote, with the size and checksum (util/checksum.hpp) of its bytes.
 struct WrittenFile {
@@ -80,6 +76,13 @@ struct TileEncoder {
       encode;
   std::size_t workers = 1;
 };
+
+/// Writes the tileset of `mesh` into the directory `dir` (created if missing; its
+/// tileset.json and tiles/ are what it writes): tiles encoded in parallel, or by `encoder`
+/// (tile i's mesh: its triangles' vertices in their order in `mesh`, absolute). Throws
+/// crust::Error (resource) naming the file that could not be written.
+TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, const OutputParams& params,
+                           const TileEncoder& encoder = {});
 
 /// The tileset of a staged mesh (the streamed replay's output), never in memory as a whole:
 /// tiles are consecutive runs of at most tile_max_faces of its triangles (spatially compact
