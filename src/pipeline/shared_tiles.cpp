@@ -113,15 +113,18 @@ TileEncoder tiles_on_ranks(const OutputParams& params, RankTiles& figures) {
                                                                   double step) {
     const auto k = static_cast<std::size_t>(ranks);
     for (std::size_t r = 1; r < k; ++r) {  // batch position j goes to rank j % K
+      const std::size_t count = tiles.size() > r ? (tiles.size() - r + k - 1) / k : 0;
+      std::vector<Mesh> meshes(count);  // built in parallel: rank 0 builds every rank's
+      tbb::parallel_for(std::size_t{0}, count, [&](std::size_t m) { meshes[m] = mesh_of(tiles[r + m * k]); });
       Writer w;
       w.pod(step);
-      w.pod<std::uint64_t>(tiles.size() > r ? (tiles.size() - r + k - 1) / k : 0);
-      for (std::size_t j = r; j < tiles.size(); j += k) {
-        const Mesh mesh = mesh_of(tiles[j]);
-        w.pod<std::uint64_t>(j);
-        w.pod<std::uint64_t>(tiles[j]);
-        w.items(mesh.vertices);
-        w.items(mesh.triangles);
+      w.pod<std::uint64_t>(count);
+      for (std::size_t m = 0; m < count; ++m) {
+        w.pod<std::uint64_t>(r + m * k);
+        w.pod<std::uint64_t>(tiles[r + m * k]);
+        w.items(meshes[m].vertices);
+        w.items(meshes[m].triangles);
+        meshes[m] = {};
       }
       dist::send_to(static_cast<int>(r), w.out);
     }
