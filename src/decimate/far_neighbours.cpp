@@ -39,9 +39,10 @@ std::string bytes_of(const std::vector<T>& items) {
 
 template <typename T>
 void append_items(const std::string& bytes, std::vector<T>& items) {
-  const std::size_t at = items.size();
-  items.resize(at + bytes.size() / sizeof(T));
-  std::memcpy(items.data() + at, bytes.data(), bytes.size() / sizeof(T) * sizeof(T));
+  const std::size_t at = items.size(), n = bytes.size() / sizeof(T);
+  if (n == 0) return;  // memcpy wants real pointers even for no bytes
+  items.resize(at + n);
+  std::memcpy(items.data() + at, bytes.data(), n * sizeof(T));
 }
 
 /// Squared distance from p to the box (0 inside).

@@ -89,7 +89,7 @@ std::uint64_t write_moved(const DiskGrid& from, const GridPass& pass, const std:
     const std::vector<Moved>* part = &mine;
     if (rank != 0) {
       theirs.resize(bytes.size() / sizeof(Moved));
-      std::memcpy(theirs.data(), bytes.data(), theirs.size() * sizeof(Moved));
+      if (!theirs.empty()) std::memcpy(theirs.data(), bytes.data(), theirs.size() * sizeof(Moved));
       part = &theirs;
     }
     const std::size_t first = next;

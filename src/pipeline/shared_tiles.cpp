@@ -46,6 +46,7 @@ struct Reader {
   std::size_t at = 0;
   void take(void* to, std::size_t n) {
     if (in.size() - at < n) throw std::runtime_error("a tile message from another rank is truncated");
+    if (n == 0) return;  // `to` may be an empty vector's null data
     std::memcpy(to, in.data() + at, n);
     at += n;
   }
