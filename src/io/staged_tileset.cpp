@@ -1,11 +1,8 @@
 // The tileset of a staged mesh (tileset.hpp), tiles in batches with a checkpoint after each.
 #include <spdlog/spdlog.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <unordered_map>
 
 #include "crust/io/tileset.hpp"
@@ -94,15 +91,6 @@ Mesh staged_run(const StagedVertex* vertices, const StagedFace* faces, const Sta
   return mesh;
 }
 
-/// The tiles encoded by this process, in parallel.
-std::vector<EncodedTile> encode_here(std::span<const std::size_t> tiles, const std::function<Mesh(std::size_t)>& mesh_of,
-                                     double step, const OutputParams& params) {
-  std::vector<EncodedTile> out(tiles.size());
-  tbb::parallel_for(std::size_t{0}, tiles.size(),
-                    [&](std::size_t k) { out[k] = encode_tile(tiles[k], mesh_of(tiles[k]), step, params); });
-  return out;
-}
-
 }  // namespace
 
 TilesetStats write_staged_tileset(const std::filesystem::path& dir, const StagedMesh& staged, const OutputParams& params,
@@ -142,32 +130,21 @@ TilesetStats write_staged_tileset(const std::filesystem::path& dir, const Staged
   // The faces come in the streamed replay's order (regions along a Morton curve, each in
   // Morton order of the triangle centres): consecutive runs are compact tiles.
   if (resuming) spdlog::info("tiles: continuing with {} of {} tiles written", count - todo.size(), count);
-  const std::size_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  // Batches of a few tiles per thread (and process): their encoded bytes are in memory at once.
-  const std::size_t batch = 4 * std::max<std::size_t>(1, threads) * std::max<std::size_t>(1, encoder.workers);
   const auto mesh_of = [&](std::size_t i) {
     const std::size_t begin = i * per_tile, end = std::min<std::size_t>(staged.face_count, begin + per_tile);
     return staged_run(vertices, faces, staged, begin, end, grid);
   };
-  for (std::size_t first = 0; first < todo.size(); first += batch) {
-    const std::size_t last = std::min(todo.size(), first + batch);
-    const std::span<const std::size_t> tiles_now(todo.data() + first, last - first);
-    std::vector<EncodedTile> encoded = encoder.encode ? encoder.encode(tiles_now, mesh_of, grid.step)
-                                                      : encode_here(tiles_now, mesh_of, grid.step, params);
-    if (encoded.size() != tiles_now.size()) throw std::logic_error("the tile encoder lost tiles");
-    std::vector<std::array<WrittenFile, 2>> written(tiles_now.size());
-    tbb::parallel_for(std::size_t{0}, tiles_now.size(), [&](std::size_t k) {
-      const std::size_t i = tiles_now[k];
-      io::write_encoded_tile(dir, encoded[k], bytes[i], &written[k]);
-      tiles[i] = std::move(encoded[k].entry);
-    });
-    if (!checkpoints.batch_done) continue;
-    for (std::size_t k = 0; k < tiles_now.size(); ++k) {
-      done["tiles"].push_back(tile_json(tiles_now[k], tiles[tiles_now[k]], bytes[tiles_now[k]], written[k]));
-      files.insert(files.end(), written[k].begin(), written[k].end());
-    }
-    checkpoints.batch_done(done, files);
+  io::TileBatchDone batch_done;
+  if (checkpoints.batch_done) {
+    batch_done = [&](std::span<const std::size_t> now, const std::vector<std::array<WrittenFile, 2>>& written) {
+      for (std::size_t k = 0; k < now.size(); ++k) {
+        done["tiles"].push_back(tile_json(now[k], tiles[now[k]], bytes[now[k]], written[k]));
+        files.insert(files.end(), written[k].begin(), written[k].end());
+      }
+      checkpoints.batch_done(done, files);
+    };
   }
+  io::write_tiles(dir, todo, mesh_of, grid.step, params, encoder, tiles, bytes, batch_done);
   std::error_code ec;
   std::filesystem::remove(dir / kGridFile, ec);
   TilesetStats stats = io::finish_tileset(dir, tiles, bytes, staged.bounds, grid.step);

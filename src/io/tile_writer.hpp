@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,15 +17,15 @@ namespace crust::io {
 
 void create_tileset_directory(const std::filesystem::path& dir);
 
-/// Tile i of the tileset: `faces` of `mesh` on the grid of `step`, as tiles/NNNN.drc and
-/// .glb; `bytes` gets their size, `written` (when given) both files with their checksums.
-TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
-                     double step, const OutputParams& params, std::uint64_t& bytes,
-                     std::array<WrittenFile, 2>* written = nullptr);
-
-/// An encoded tile's two files into the tileset's directory; `bytes` and `written` as write_tile's.
-void write_encoded_tile(const std::filesystem::path& dir, const EncodedTile& tile, std::uint64_t& bytes,
-                        std::array<WrittenFile, 2>* written = nullptr);
+/// Tiles `todo` encoded (by `encoder`, else here in parallel; mesh_of(i) is tile i's mesh)
+/// and written into `dir`, in batches of a few tiles per thread and process (their encoded
+/// bytes are in memory at once): tiles[i] and bytes[i] set, and after each batch
+/// batch_done(its tiles, their two files each with checksums) when given.
+using TileBatchDone = std::function<void(std::span<const std::size_t> tiles, const std::vector<std::array<WrittenFile, 2>>& written)>;
+void write_tiles(const std::filesystem::path& dir, std::span<const std::size_t> todo,
+                 const std::function<Mesh(std::size_t)>& mesh_of, double step, const OutputParams& params,
+                 const TileEncoder& encoder, std::vector<TileEntry>& tiles, std::vector<std::uint64_t>& bytes,
+                 const TileBatchDone& batch_done = {});
 
 /// tileset.json over `tiles`, and the figures of the whole tileset.
 TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,

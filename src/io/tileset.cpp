@@ -160,21 +160,42 @@ EncodedTile encode_grid_tile(std::size_t i, const io::GridTile& tile, const Outp
 
 }  // namespace
 
+namespace {
+
 void write_encoded_tile(const std::filesystem::path& dir, const EncodedTile& tile, std::uint64_t& bytes,
-                        std::array<WrittenFile, 2>* written) {
+                        std::array<WrittenFile, 2>& written) {
   write_file(dir / tile.entry.drc, tile.drc);
   write_file(dir / tile.entry.glb, tile.glb);
   bytes = tile.drc.size() + tile.glb.size();
-  if (written)
-    *written = {WrittenFile{tile.entry.drc, tile.drc.size(), bytes_checksum(tile.drc)},
-                WrittenFile{tile.entry.glb, tile.glb.size(), bytes_checksum(tile.glb)}};
+  written = {WrittenFile{tile.entry.drc, tile.drc.size(), bytes_checksum(tile.drc)},
+             WrittenFile{tile.entry.glb, tile.glb.size(), bytes_checksum(tile.glb)}};
 }
 
-TileEntry write_tile(const std::filesystem::path& dir, std::size_t i, const Mesh& mesh, const std::vector<FaceId>& faces,
-                     double step, const OutputParams& params, std::uint64_t& bytes, std::array<WrittenFile, 2>* written) {
-  const EncodedTile tile = encode_grid_tile(i, io::make_grid_tile(mesh, faces, step), params);
-  write_encoded_tile(dir, tile, bytes, written);
-  return tile.entry;
+}  // namespace
+
+void write_tiles(const std::filesystem::path& dir, std::span<const std::size_t> todo,
+                 const std::function<Mesh(std::size_t)>& mesh_of, double step, const OutputParams& params,
+                 const TileEncoder& encoder, std::vector<TileEntry>& tiles, std::vector<std::uint64_t>& bytes,
+                 const TileBatchDone& batch_done) {
+  const std::size_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const std::size_t batch = 4 * std::max<std::size_t>(1, threads) * std::max<std::size_t>(1, encoder.workers);
+  for (std::size_t first = 0; first < todo.size(); first += batch) {
+    const std::span<const std::size_t> now = todo.subspan(first, std::min(batch, todo.size() - first));
+    std::vector<EncodedTile> encoded(now.size());
+    if (encoder.encode) {
+      encoded = encoder.encode(now, mesh_of, step);
+      if (encoded.size() != now.size()) throw std::logic_error("the tile encoder lost tiles");
+    } else {
+      tbb::parallel_for(std::size_t{0}, now.size(),
+                        [&](std::size_t k) { encoded[k] = encode_tile(now[k], mesh_of(now[k]), step, params); });
+    }
+    std::vector<std::array<WrittenFile, 2>> written(now.size());
+    tbb::parallel_for(std::size_t{0}, now.size(), [&](std::size_t k) {
+      write_encoded_tile(dir, encoded[k], bytes[now[k]], written[k]);
+      tiles[now[k]] = std::move(encoded[k].entry);
+    });
+    if (batch_done) batch_done(now, written);
+  }
 }
 
 TilesetStats finish_tileset(const std::filesystem::path& dir, const std::vector<TileEntry>& tiles,
@@ -228,25 +249,9 @@ TilesetStats write_tileset(const std::filesystem::path& dir, const Mesh& mesh, c
   const std::vector<std::vector<FaceId>> parts = io::split_into_tiles(mesh, params.tile_max_faces);
   std::vector<TileEntry> tiles(parts.size());
   std::vector<std::uint64_t> bytes(parts.size(), 0);
-  if (!encoder.encode) {
-    tbb::parallel_for(std::size_t{0}, parts.size(),
-                      [&](std::size_t i) { tiles[i] = write_tile(dir, i, mesh, parts[i], step, params, bytes[i]); });
-  } else {
-    const std::size_t threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    const std::size_t batch = 4 * std::max<std::size_t>(1, threads) * std::max<std::size_t>(1, encoder.workers);
-    std::vector<std::size_t> all(parts.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    for (std::size_t first = 0; first < all.size(); first += batch) {
-      const std::span<const std::size_t> now(all.data() + first, std::min(batch, all.size() - first));
-      std::vector<EncodedTile> encoded =
-          encoder.encode(now, [&](std::size_t i) { return tile_mesh(mesh, parts[i]); }, step);
-      if (encoded.size() != now.size()) throw std::logic_error("the tile encoder lost tiles");
-      tbb::parallel_for(std::size_t{0}, now.size(), [&](std::size_t k) {
-        write_encoded_tile(dir, encoded[k], bytes[now[k]]);
-        tiles[now[k]] = std::move(encoded[k].entry);
-      });
-    }
-  }
+  std::vector<std::size_t> all(parts.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  write_tiles(dir, all, [&](std::size_t i) { return tile_mesh(mesh, parts[i]); }, step, params, encoder, tiles, bytes);
   Bounds b;
   for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
   return finish_tileset(dir, tiles, bytes, b, step);
