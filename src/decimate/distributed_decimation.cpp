@@ -170,9 +170,7 @@ struct Start {
 Start broadcast_start(const DiskGrid* grid, std::uint64_t target) {
   Start s;
   if (grid) s = {grid->size(), target, grid->origin(), grid->geometry()};
-  std::string bytes(reinterpret_cast<const char*>(&s), sizeof s);
-  dist::broadcast(bytes);
-  std::memcpy(&s, bytes.data(), sizeof s);
+  dist::broadcast_value(s);
   return s;
 }
 
@@ -297,12 +295,7 @@ DecimationResult decimate_on_ranks(const DiskGrid* grid, const fs::path& workdir
   figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   figures.peak_private_bytes = memory.peak();
   figures.bytes_sent = dist::bytes_sent() - sent_before;
-  for (const std::string& part :
-       dist::gather_to_root(std::string(reinterpret_cast<const char*>(&figures), sizeof figures))) {
-    RankFigures f;
-    std::memcpy(&f, part.data(), sizeof f);
-    result.ranks.push_back(f);
-  }
+  result.ranks = dist::gather_values_to_root(figures);
   return result;
 }
 

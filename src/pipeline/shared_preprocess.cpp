@@ -52,9 +52,7 @@ struct Start {
 Start broadcast_start(const DiskGrid* grid) {
   Start s;
   if (grid) s = {grid->size(), grid->geometry()};
-  std::string bytes(reinterpret_cast<const char*>(&s), sizeof s);
-  dist::broadcast(bytes);
-  std::memcpy(&s, bytes.data(), sizeof s);
+  dist::broadcast_value(s);
   return s;
 }
 
@@ -155,7 +153,7 @@ std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const fs::path& dir,
     mine = {};
     dist::stream_to_root(bytes, [](int, std::string_view) {});
     mine_figures.peak = memory.peak(), mine_figures.sent = dist::bytes_sent() - sent_before;
-    dist::gather_to_root(std::string(reinterpret_cast<const char*>(&mine_figures), sizeof mine_figures));
+    dist::gather_values_to_root(mine_figures);
     return std::nullopt;
   }
   fs::remove_all(dir, ec);
@@ -166,16 +164,14 @@ std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const fs::path& dir,
   const std::uint64_t unproven = write_moved(*from, pass, mine, level_file, changed);
   mine = {};
   mine_figures.peak = memory.peak(), mine_figures.sent = dist::bytes_sent() - sent_before;
-  const std::vector<std::string> parts =
-      dist::gather_to_root(std::string(reinterpret_cast<const char*>(&mine_figures), sizeof mine_figures));
+  const std::vector<Figures> parts = dist::gather_values_to_root(mine_figures);
   if (moved) *moved += changed;
   if (figures) {
     figures->seconds.resize(parts.size(), 0.0);
     figures->peak_private_bytes.resize(parts.size(), 0);
     figures->bytes_sent.resize(parts.size(), 0);
     for (std::size_t r = 0; r < parts.size(); ++r) {
-      Figures f;
-      std::memcpy(&f, parts[r].data(), sizeof f);
+      const Figures& f = parts[r];
       figures->seconds[r] += f.seconds;
       figures->peak_private_bytes[r] = std::max(figures->peak_private_bytes[r], f.peak);
       figures->bytes_sent[r] += f.sent;

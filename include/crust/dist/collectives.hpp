@@ -4,11 +4,15 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
+
+#include "crust/dist/ranks.hpp"
 
 namespace crust::dist {
 
@@ -17,6 +21,26 @@ void broadcast(std::string& bytes);
 
 /// Every rank's `mine`, in rank order, on every rank.
 std::vector<std::string> all_gather(const std::string& mine);
+
+/// broadcast() and gather_to_root() of a plain struct: rank 0's `value` on every rank; every
+/// rank's `mine` on rank 0 in rank order (nothing on the others).
+template <class T>
+void broadcast_value(T& value) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  std::string bytes(reinterpret_cast<const char*>(&value), sizeof value);
+  broadcast(bytes);
+  std::memcpy(&value, bytes.data(), sizeof value);
+}
+template <class T>
+std::vector<T> gather_values_to_root(const T& mine) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  std::vector<T> all;
+  for (const std::string& part : gather_to_root(std::string(reinterpret_cast<const char*>(&mine), sizeof mine))) {
+    all.emplace_back();
+    std::memcpy(&all.back(), part.data(), sizeof(T));
+  }
+  return all;
+}
 
 /// Element-wise over the ranks, in place, on every rank.
 void sum_over_ranks(std::span<std::uint64_t> values);
