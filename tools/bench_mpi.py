@@ -10,12 +10,15 @@ one after another:
                 rank 0 runs every stage but the decimation alone, the others sleep until
                 it calls them in; in the decimation K x 2 workers share the 2 cores
 
-Prints one markdown row per run: the wall time of the command, the decimate stage's
-seconds, every rank's seconds in the decimation, peak private memory over it and bytes sent
-to other ranks (the report's rankN_* counts), rank 0's peak private memory over the whole
-run, and whether the .drc is the single process's byte for byte; the write stage's seconds
-and, under mpirun, every rank's tiles encoded and seconds encoding them (rankN_tiles,
-rankN_encode_seconds).
+Prints one markdown row per run: the wall time of the command, the decimate and replay
+stages' seconds, every rank's seconds in each, peak private memory over it and bytes sent to
+other ranks (the report's rankN_* counts), the splits the replay's parts left to the borders
+(decimate.replay_on_ranks: the replay streams in one part per rank), the write stage's
+seconds and, under mpirun, every rank's tiles encoded and seconds encoding them
+(rankN_tiles, rankN_encode_seconds), rank 0's peak private memory over the whole run, the
+output's vertices (every input point one) and whether the output is the single process's
+byte for byte (not with the replay over the ranks: its triangles differ near the parts'
+borders).
 """
 import hashlib
 import json
@@ -72,26 +75,33 @@ def mib(b):
 
 def mpi_table(sizes, budget):
     rows = ["| points | ranks | threads per rank | end to end (s) | decimate (s) | per rank: decimation s | "
-            "per rank: peak private MiB in it | per rank: MiB sent | write (s) | per rank: tiles, encoding s | "
-            "rank 0 peak private MiB | same .drc |",
-            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---:|---|"]
+            "per rank: peak private MiB in it | per rank: MiB sent | replay (s) | per rank: replay s | "
+            "per rank: peak private MiB in it | per rank: MiB sent | splits left to the borders | write (s) | "
+            "per rank: tiles, encoding s | rank 0 peak private MiB | vertices | same bytes as one process |",
+            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---|---|---:|---:|---|---:|---:|---|"]
     for n in sizes:
         path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
                                os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
         reference = None
         for ranks in RANKS:
             wall, stage, write, report, sha, threads = one_run(path, n, ranks, budget)
+            replay = next(s for s in report["stages"] if s["name"] == "replay")
             reference = reference or sha
-            k = int(stage.get("ranks", 1))
-            per = lambda key: " / ".join(  # noqa: E731
-                (f"{stage[f'rank{i}_{key}']:.1f}" if key == "seconds" else mib(stage[f"rank{i}_{key}"]))
-                for i in range(k)) if "ranks" in stage else "-"
+
+            def per(st, key):
+                if "ranks" not in st:
+                    return "-"
+                return " / ".join((f"{st[f'rank{i}_{key}']:.1f}" if key == "seconds" else mib(st[f"rank{i}_{key}"]))
+                                  for i in range(int(st["ranks"])))
             tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
                                for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
-                        f"{stage['seconds']:.1f} | {per('seconds')} | {per('peak_private_bytes')} | "
-                        f"{per('bytes_sent')} | {write['seconds']:.1f} | {tiles} | {mib(report['peak_private_bytes'])} | "
-                        f"{'yes' if sha == reference else 'NO'} |")
+                        f"{stage['seconds']:.1f} | {per(stage, 'seconds')} | {per(stage, 'peak_private_bytes')} | "
+                        f"{per(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per(replay, 'seconds')} | "
+                        f"{per(replay, 'peak_private_bytes')} | {per(replay, 'bytes_sent')} | "
+                        f"{replay.get('deferred_splits', 0):,.0f} | {write['seconds']:.1f} | {tiles} | "
+                        f"{mib(report['peak_private_bytes'])} | {write['vertices']:,.0f} | "
+                        f"{'yes' if sha == reference else 'no'} |")
             print(rows[-1], file=sys.stderr)
             sys.stderr.flush()
     return "\n".join(rows)

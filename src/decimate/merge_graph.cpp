@@ -218,4 +218,51 @@ MergeGraphCheck check_merge_graph(const std::filesystem::path& merges, const std
   return c;
 }
 
+struct SparseMergeGraph::Impl {
+  std::filesystem::path path;
+  io::MappedFile map;
+  std::uint64_t leaves = 0;
+  std::vector<std::uint64_t> merges_before, offset;  // per iteration: merges before it, byte offset of its merges
+};
+
+SparseMergeGraph::SparseMergeGraph(const std::filesystem::path& path, std::uint64_t leaves,
+                                   const std::vector<std::uint64_t>& counts)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->leaves = leaves;
+  std::uint64_t size = kHeader, before = 0;
+  for (const std::uint64_t count : counts) {
+    impl_->merges_before.push_back(before);
+    impl_->offset.push_back(size + kIterHeader);
+    size += kIterHeader + count * sizeof(Merge);
+    before += count;
+  }
+  impl_->merges_before.push_back(before);
+  impl_->map = io::MappedFile::writable(path, size);
+  char* d = static_cast<char*>(impl_->map.data());
+  std::memcpy(d, kMagic, 8);
+  const std::uint32_t version = kMergeGraphVersion;
+  std::memcpy(d + 8, &version, 4);
+  std::memcpy(d + 16, &leaves, 8);
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    char* h = d + impl_->offset[i] - kIterHeader;
+    const auto iteration = static_cast<std::uint32_t>(i);
+    std::memcpy(h, kIter, 4);
+    std::memcpy(h + 4, &iteration, 4);
+    std::memcpy(h + 8, &counts[i], 8);
+  }
+}
+
+SparseMergeGraph::~SparseMergeGraph() = default;
+
+void SparseMergeGraph::set(const Merge& m) {
+  const Impl& g = *impl_;
+  const std::uint64_t k = m.parent - g.leaves;
+  if (m.parent < g.leaves || k >= g.merges_before.back())
+    throw input_error(g.path.string(), "merge of node " + std::to_string(m.parent) + " beyond the graph");
+  const auto i = static_cast<std::size_t>(std::upper_bound(g.merges_before.begin(), g.merges_before.end(), k) -
+                                          g.merges_before.begin()) - 1;
+  std::memcpy(static_cast<char*>(g.map.data()) + g.offset[i] + (k - g.merges_before[i]) * sizeof(Merge), &m, sizeof m);
+}
+
 }  // namespace crust

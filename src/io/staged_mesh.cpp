@@ -102,6 +102,24 @@ StagedMesh StagedMeshWriter::finish() {
   return impl_->staged;
 }
 
+void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part) {
+  const std::uint64_t offset = out.vertices();
+  if (offset + part.vertex_count >= 0xffffffffu) throw resource_error("a staged mesh of too many vertices for 32-bit numbers");
+  if (part.vertex_count > 0) {
+    const io::MappedFile vmap(part.vertices);
+    for (const StagedVertex& v : records<StagedVertex>(vmap, part.vertex_count, part.vertices)) out.vertex(v);
+  }
+  if (part.face_count > 0) {
+    const io::MappedFile fmap(part.faces);
+    for (const StagedFace& f : records<StagedFace>(fmap, part.face_count, part.faces)) {
+      for (const std::uint32_t i : f.v)
+        if (i >= part.vertex_count) throw input_error(part.faces.string(), "a staged triangle names a missing vertex");
+      out.face({{static_cast<std::uint32_t>(f.v[0] + offset), static_cast<std::uint32_t>(f.v[1] + offset),
+                 static_cast<std::uint32_t>(f.v[2] + offset)}});
+    }
+  }
+}
+
 Mesh read_staged_mesh(const StagedMesh& staged) {
   Mesh mesh;
   const io::MappedFile vmap(staged.vertices), fmap(staged.faces);

@@ -38,6 +38,9 @@ std::vector<KeyDecl> job_keys() {
                  "decimate, reconstruct, replay, tiles) is complete, or at a checkpoint: decimate-level-N (the "
                  "decimation's iteration N), replay-region-N (the streamed replay's region N), tiles-batch-N "
                  "(a tileset's batch N of tiles); empty for none"),
+      int_key("run.debug_replay_parts", [](Config& c) -> int& { return c.run.debug_replay_parts; }, 0, 4096,
+              "test hook: one process replays streamed in this many parts one after another, as under mpirun as "
+              "many ranks do at once (decimate.replay_on_ranks), so that the two can be compared; 0 or 1: not"),
   };
 }
 
@@ -122,6 +125,10 @@ std::vector<KeyDecl> decimate_keys() {
           "replay region by region, streaming the finished mesh to disk so that it never is in memory as a whole "
           "(.ply and .drc outputs, the latter as a tileset): auto = when the whole mesh would not fit "
           "grid.memory_budget; on; off (in memory, in parallel)"),
+      bool_key("decimate.replay_on_ranks", [](Config& c) -> bool& { return c.decimate.replay_on_ranks; },
+               "under mpirun with several ranks: replay in parts, one per rank at once, streamed, the parts' "
+               "borders finished on rank 0 (the same vertices and topology as one process, triangles differing near "
+               "the borders); false: rank 0 replays alone, as one process (decimate.stream_replay = off wins)"),
       int_key("decimate.max_iterations", [](Config& c) -> int& { return c.decimate.max_iterations; }, 1, 1000,
               "decimation iterations at most"),
   };

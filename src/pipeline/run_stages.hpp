@@ -66,6 +66,12 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
 inline constexpr const char* kSharedDecimation = "decimate";
 inline constexpr const char* kSharedTiles = "tiles";
 inline constexpr const char* kSharedDenoise = "denoise";
+inline constexpr const char* kSharedReplay = "replay";
+
+/// Every rank's figures of a step over the ranks into `stage` (ranks, rankN_<points>,
+/// rankN_seconds, rankN_peak_private_bytes, rankN_bytes_sent) and the log.
+void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& ranks, const std::string& step,
+                         const std::string& points);
 
 /// A denoising iteration over the ranks of a shared job (shared_preprocess.cpp): rank 0
 /// passes its grid `from` (the others nullptr) and gets the next grid in `dir`, the single

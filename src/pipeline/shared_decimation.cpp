@@ -1,11 +1,13 @@
 // One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
 // pipeline; the denoising iterations (shared_preprocess.cpp), the decimation
-// (decimate_on_ranks) and the tiles (shared_tiles.cpp) are the steps all ranks share. The other ranks wait for them here, each with its own work directory.
+// (decimate_on_ranks), the replay (replay_on_ranks) and the tiles (shared_tiles.cpp) are the
+// steps all ranks share. The other ranks wait for them here, each with its own work directory.
 #include <spdlog/spdlog.h>
 
 #include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
 #include "crust/pipeline/pipeline.hpp"
+#include "crust/replay/streamed_replay.hpp"
 #include "crust/pipeline/work_directory.hpp"
 #include "crust/util/memory.hpp"
 #include "pipeline/run_stages.hpp"
@@ -21,18 +23,23 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
                dist::ranks().size);
   dist::announce_work(kSharedDecimation);
   DecimationResult d = decimate_on_ranks(&grid, workdir, target, config.decimate, config.grid);
-  stage.count("ranks", static_cast<double>(d.ranks.size()));
-  for (std::size_t r = 0; r < d.ranks.size(); ++r) {
-    const RankFigures& f = d.ranks[r];
+  record_rank_figures(stage, d.ranks, "decimation", "points");
+  return d;
+}
+
+void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& ranks, const std::string& step,
+                         const std::string& points) {
+  stage.count("ranks", static_cast<double>(ranks.size()));
+  for (std::size_t r = 0; r < ranks.size(); ++r) {
+    const RankFigures& f = ranks[r];
     const std::string rank = "rank" + std::to_string(r) + "_";
-    stage.count(rank + "points", static_cast<double>(f.points));
+    stage.count(rank + points, static_cast<double>(f.points));
     stage.count(rank + "seconds", f.seconds);
     stage.count(rank + "peak_private_bytes", static_cast<double>(f.peak_private_bytes));
     stage.count(rank + "bytes_sent", static_cast<double>(f.bytes_sent));
-    spdlog::info("decimation, rank {}: {} points of the first level, {:.2f} s, peak private {}, sent {}", r, f.points,
+    spdlog::info("{}, rank {}: {} {}, {:.2f} s, peak private {}, sent {}", step, r, f.points, points,
                  f.seconds, format_byte_size(f.peak_private_bytes), format_byte_size(f.bytes_sent));
   }
-  return d;
 }
 
 int serve_shared_job(const std::filesystem::path& output, const Config& config) {
@@ -48,6 +55,10 @@ int serve_shared_job(const std::filesystem::path& output, const Config& config) 
     const WorkDirectory workdir(dir, config.run.keep_workdir);
     if (work == kSharedDenoise) {
       pass_on_ranks(nullptr, {}, workdir.path() / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
+      continue;
+    }
+    if (work == kSharedReplay) {
+      replay_on_ranks(nullptr, nullptr, nullptr, workdir.path(), {}, {}, {});
       continue;
     }
     if (work != kSharedDecimation) throw std::logic_error("rank 0 asked for unknown work: " + work);

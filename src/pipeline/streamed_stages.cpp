@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "crust/dist/collectives.hpp"
+#include "crust/dist/ranks.hpp"
 #include "crust/io/tileset.hpp"
 #include "crust/mesh/inspect.hpp"
 #include "crust/replay/streamed_replay.hpp"
@@ -31,12 +33,28 @@ constexpr double kInspectBytesPerVertex = 300;
 
 std::uint64_t budget_of(const Config& config) { return resolve_memory_budget(config.grid.memory_budget); }
 
+/// Whether the replay runs in parts over the ranks of a shared job.
+bool replay_over_ranks(const Config& config) {
+  return dist::shared_job() && dist::ranks().size > 1 && config.decimate.replay_on_ranks;
+}
+
+/// The parts of a replay in parts: the ranks, or the test hook's parts in one process; 0: none.
+std::uint32_t replay_parts(const Config& config) {
+  if (replay_over_ranks(config)) return static_cast<std::uint32_t>(dist::ranks().size);
+  return config.run.debug_replay_parts > 1 ? static_cast<std::uint32_t>(config.run.debug_replay_parts) : 0;
+}
+
 }  // namespace
 
 std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, bool translate_back) {
   using Streaming = DecimateParams::Streaming;
   const Streaming mode = config.decimate.stream_replay;
   if (mode == Streaming::never) return "";
+  if (replay_parts(config) > 0 && !translate_back) {
+    return replay_over_ranks(config) ? "in parts over the " + std::to_string(dist::ranks().size) +
+                                           " ranks, decimate.replay_on_ranks"
+                                     : "in " + std::to_string(replay_parts(config)) + " parts, run.debug_replay_parts";
+  }
   const double needed = kInMemoryReplayBytesPerPoint * static_cast<double>(leaves);
   const std::uint64_t budget = budget_of(config);
   if (mode == Streaming::automatic && needed <= static_cast<double>(budget)) return "";
@@ -62,8 +80,25 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     params.region_points = std::max<std::uint64_t>(10000, budget_of(config) / kStreamedRegionBytesPerPoint);
     ReplayStats stats;
     StreamedReplayStats streamed;
-    staged = replay_streamed(reduced, decimation, grid, workdir / detail::kStagedVerticesFile,
-                             workdir / detail::kStagedFacesFile, params, &stats, &streamed, &stray, checkpoints);
+    const std::filesystem::path vertices = workdir / detail::kStagedVerticesFile, faces = workdir / detail::kStagedFacesFile;
+    const std::uint64_t k = replay_parts(config);
+    if (k > 0)  // at least two regions per part
+      params.region_points = std::min(params.region_points, std::max<std::uint64_t>(1000, decimation.leaves / (2 * k)));
+    if (k > 0 && !replay_over_ranks(config)) {
+      staged = replay_streamed_in_parts(reduced, decimation, grid, vertices, faces, static_cast<std::uint32_t>(k), params,
+                                        &stats, &streamed, &stray);
+      stage.count("deferred_splits", static_cast<double>(streamed.deferred_splits));
+    } else if (k > 0) {
+      spdlog::info("replay in parts over {} ranks (not resumable inside: a killed job replays again)", k);
+      dist::announce_work(kSharedReplay);
+      std::vector<RankFigures> ranks;
+      staged = replay_on_ranks(&reduced, &decimation, &grid, workdir, vertices, faces, params, &stats, &streamed, &stray,
+                               &ranks);
+      record_rank_figures(stage, ranks, "replay", "vertices");
+      stage.count("deferred_splits", static_cast<double>(streamed.deferred_splits));
+    } else {
+      staged = replay_streamed(reduced, decimation, grid, vertices, faces, params, &stats, &streamed, &stray, checkpoints);
+    }
     record(stage, stats);
     stage.count("regions", static_cast<double>(streamed.regions));
     stage.count("region_points", static_cast<double>(params.region_points));

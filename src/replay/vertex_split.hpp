@@ -29,9 +29,13 @@ struct Region {
   const std::vector<std::uint32_t>* frontier = nullptr;
   const std::vector<std::uint32_t>* cell_of = nullptr;  // with `frontier`: only the vertices of `cell`
   std::uint32_t cell = 0;
+  const std::vector<std::uint32_t>* owner = nullptr;  // with `frontier`: only the vertices owned in [owned_lo, owned_hi)
+  std::uint32_t owned_lo = 0, owned_hi = 0;
   bool walls = false;
   bool holds(std::uint32_t v) const {
-    if (frontier) return v < frontier->size() && (*frontier)[v] == 0 && (!cell_of || (*cell_of)[v] == cell);
+    if (frontier)
+      return v < frontier->size() && (*frontier)[v] == 0 && (!cell_of || (*cell_of)[v] == cell) &&
+             (!owner || (*owner)[v] - owned_lo < owned_hi - owned_lo);
     return v - lo < hi - lo || v - new_lo < new_hi - new_lo;
   }
 };

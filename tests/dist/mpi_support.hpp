@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,14 @@ inline int start_mpi(int ranks, const std::vector<std::string>& args, const std:
   std::vector<std::string> all{"-n", std::to_string(ranks), CRUST_CLI_PATH};
   all.insert(all.end(), args.begin(), args.end());
   return test::start_program(CRUST_MPIEXEC, all, log, mpi_environment());
+}
+
+/// Every file under `dir` (relative path -> bytes).
+inline std::map<std::string, std::string> files_under(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[std::filesystem::relative(e.path(), dir).string()] = test::read_text(e.path());
+  return files;
 }
 
 }  // namespace crust

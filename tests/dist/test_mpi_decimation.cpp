@@ -46,10 +46,14 @@ struct Surface {
   std::size_t boundary_loops;
 };
 
-/// The arguments of one reconstruction, decimated to a quarter (a budget-bound input).
+/// The arguments of one reconstruction, decimated to a quarter (a budget-bound input). Rank 0
+/// replays alone (decimate.replay_on_ranks = false), so that the mesh is the single process's
+/// byte for byte when the steps over the ranks are; test_mpi_replay.cpp tests the replay in
+/// parts over the ranks.
 std::vector<std::string> decimated(const fs::path& in, const fs::path& out, std::size_t points) {
   return {"reconstruct", in.string(), out.string(), "-t", "1", "--set",
-          "decimate.target_points=" + std::to_string(points / 4), "--report", out.string() + ".json"};
+          "decimate.target_points=" + std::to_string(points / 4), "--report", out.string() + ".json",
+          "--set", "decimate.replay_on_ranks=false"};
 }
 
 TEST(MpiDecimation, OneInputOnOneToFourRanksIsTheSingleProcessMeshByteForByte) {
@@ -203,14 +207,6 @@ TEST(MpiDenoise, EveryDenoisingIterationRunsOnEveryRankAndTheMeshIsTheSingleProc
       }
     }
   }
-}
-
-/// Every file under `dir` (relative path -> bytes).
-std::map<std::string, std::string> files_under(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::read_text(e.path());
-  return files;
 }
 
 TEST(MpiTiles, ATilesetsTilesAreEncodedOnEveryRankAndAreTheSingleProcessFilesByteForByte) {

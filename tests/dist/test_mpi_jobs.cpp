@@ -158,7 +158,7 @@ TEST(Mpi, AJobsInputsTooBigForOneRankAreSharedByAllRanksAndTheRestSpread) {
   const auto job = [&](const std::string& out) {
     const fs::path file = dir / (out + ".toml");
     test::write_text(file, "inputs = \"*.xyz\"\noutput = \"" + out + "/{stem}.ply\"\n[run]\nthreads = 1\n"
-                           "[decimate]\ntarget_points = 4000\n");
+                           "[decimate]\ntarget_points = 4000\nreplay_on_ranks = false\n");
     return file.string();
   };
   const auto one = test::run_cli({"run", job("one")});

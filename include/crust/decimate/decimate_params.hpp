@@ -18,6 +18,10 @@ struct DecimateParams {
   /// when the whole mesh would not fit the budget.
   enum class Streaming { automatic, always, never };
   Streaming stream_replay = Streaming::automatic;
+  /// In a job over several MPI ranks: the replay streamed in parts, one per rank at once, the
+  /// parts' borders finished on rank 0 (the vertices and topology of one process's replay,
+  /// triangles differing near the borders); false: rank 0 replays as one process does.
+  bool replay_on_ranks = true;
   /// Iterations at most (each merges every mutually nearest pair once).
   int max_iterations = 64;
 };

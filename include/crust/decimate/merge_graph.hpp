@@ -80,6 +80,25 @@ class MergeGraphReader {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A copy of a merge graph that holds only some of its merges (a rank's share of a replay
+/// spread over ranks): the layout and size of the whole graph's merges.bin, a sparse file
+/// with every iteration's header, each merge set in its place; MergeGraphReader reads it
+/// (the merges never set read as zeros). Throws crust::Error (resource) naming the file.
+class SparseMergeGraph {
+ public:
+  SparseMergeGraph(const std::filesystem::path& path, std::uint64_t leaves, const std::vector<std::uint64_t>& counts);
+  ~SparseMergeGraph();
+  SparseMergeGraph(const SparseMergeGraph&) = delete;
+  SparseMergeGraph& operator=(const SparseMergeGraph&) = delete;
+  /// Merge m in its place (m.parent: leaves + the merges before it). Throws crust::Error
+  /// (input) for a parent beyond the graph.
+  void set(const Merge& m);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 struct MergeGraphCheck {
   bool ok = false;
   std::string problem;  // the first violated invariant, empty when ok

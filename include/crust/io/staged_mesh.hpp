@@ -65,6 +65,11 @@ class StagedMeshWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Appends `part`'s vertices and triangles to `out`, the triangles renumbered after the
+/// vertices `out` had (a replay in parts, border_replay.hpp). Throws crust::Error (input)
+/// naming a part file that is shorter than its counts.
+void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part);
+
 /// The staged mesh as one mesh in memory (origin 0).
 Mesh read_staged_mesh(const StagedMesh& staged);
 

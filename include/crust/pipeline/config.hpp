@@ -24,6 +24,7 @@ struct RunParams {
   // resumes by default (--restart: not), `crust reconstruct` with --resume.
   bool resume = false;
   std::string debug_stop_after;  // test hook: SIGKILL this process once this step is complete
+  int debug_replay_parts = 0;    // test hook: one process replays streamed in this many parts, as as many ranks do
 };
 
 /// What a job file (`crust run JOB.toml`) processes. Relative paths are relative to the

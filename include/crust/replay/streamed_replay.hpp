@@ -43,6 +43,7 @@ struct StreamedReplayParams {
 struct StreamedReplayStats {
   std::uint64_t regions = 0, walled_splits = 0;  // splits that found their star beyond memory (not done)
   std::uint64_t peak_vertices_in_memory = 0, peak_triangles_in_memory = 0;
+  std::uint64_t parts = 1, deferred_splits = 0;  // in parts: the splits a part left to the border replay
 };
 
 /// A streamed replay's checkpoints (resume after a crash). After every region, the staged
@@ -64,5 +65,34 @@ StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimati
                            const StreamedReplayParams& params = {}, ReplayStats* stats = nullptr,
                            StreamedReplayStats* streamed = nullptr, const std::vector<std::uint64_t>* left_out = nullptr,
                            const StreamedReplayCheckpoints& checkpoints = {});
+
+/// The same replay in `parts` runs of regions of about equal weight, one after another (what
+/// `parts` MPI ranks do at once): each part changes only triangles of its own regions'
+/// vertices, and a split that would change another part's is deferred; then the border
+/// replay assembles what every part left near the others and splits the deferred vertices.
+/// The staged files hold part 0's vertices and triangles, part 1's, ..., then the border's.
+/// The vertex set is replay_streamed's (every original point under a vertex of the reduced
+/// mesh) and so is the topology; triangles differ near the parts' borders. One part is
+/// replay_streamed. Not resumable.
+StagedMesh replay_streamed_in_parts(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                                    const std::filesystem::path& vertices_file,
+                                    const std::filesystem::path& faces_file, std::uint32_t parts,
+                                    const StreamedReplayParams& params = {}, ReplayStats* stats = nullptr,
+                                    StreamedReplayStats* streamed = nullptr,
+                                    const std::vector<std::uint64_t>* left_out = nullptr);
+
+/// replay_streamed_in_parts with one part per rank of an MPI job, the parts at once (issue
+/// 19); every rank calls it. Rank 0 passes the reduced mesh, the decimation, the grid and
+/// the staged files to write (the same bytes as replay_streamed_in_parts with ranks().size
+/// parts); it sends every other rank the reduced mesh and the merge graph's subtrees of that
+/// rank's regions, which the rank keeps in `workdir` (its own work directory; the others
+/// pass null pointers and get an empty result). `ranks` (rank 0): every rank's figures
+/// over its part (points: the vertices it wrote).
+StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
+                           const std::filesystem::path& workdir, const std::filesystem::path& vertices_file,
+                           const std::filesystem::path& faces_file, const StreamedReplayParams& params,
+                           ReplayStats* stats = nullptr, StreamedReplayStats* streamed = nullptr,
+                           const std::vector<std::uint64_t>* left_out = nullptr,
+                           std::vector<RankFigures>* ranks = nullptr);
 
 }  // namespace crust

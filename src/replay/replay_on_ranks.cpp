@@ -1,0 +1,302 @@
+// The streamed replay in parts over the ranks of an MPI job (issue 19): one part per rank, at
+// once, then the border replay on rank 0 (border_replay.hpp). Rank 0 sends every other rank
+// the reduced mesh's table and its share of the merge graph (the subtrees of its regions'
+// vertices, with their leaves' input indices), which the rank keeps as sparse copies of
+// nodes.bin and merges.bin in its own work directory; each rank writes its part's staged
+// mesh there; rank 0 takes the parts' staged meshes and remainders back in rank order and
+// writes the whole staged mesh as replay_streamed_in_parts does in one process.
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "crust/dist/collectives.hpp"
+#include "crust/replay/streamed_replay.hpp"
+#include "crust/util/error.hpp"
+#include "crust/util/memory.hpp"
+#include "io/mapped_file.hpp"
+#include "replay/border_replay.hpp"
+
+namespace crust {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// What every rank learns first.
+struct Header {
+  std::uint64_t leaves = 0, node_count = 0;
+  double origin[3] = {0, 0, 0};
+  StreamedReplayParams params;
+};
+
+/// A node of a rank's share: its merge (a = kNone for a leaf), position and weight, and for
+/// a leaf its input index.
+struct NodeRecord {
+  std::uint64_t node, a, b, input_index;
+  GraphNode g;
+};
+
+constexpr std::uint64_t kNone = ~std::uint64_t{0};
+constexpr std::size_t kRecordsPerMessage = std::size_t{1} << 20;
+constexpr std::size_t kBytesPerPiece = std::size_t{64} << 20;
+
+template <class T>
+std::string bytes_of(const T* data, std::size_t n) {
+  return std::string(reinterpret_cast<const char*>(data), n * sizeof(T));
+}
+/// Rank 0's `v` on every rank.
+template <class T>
+void broadcast_array(std::vector<T>& v) {
+  std::string bytes = dist::ranks().rank == 0 ? bytes_of(v.data(), v.size()) : std::string();
+  dist::broadcast(bytes);
+  v.resize(bytes.size() / sizeof(T));
+  if (!v.empty()) std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));
+}
+
+/// Rank 0: the subtrees of the vertices of rank `to`'s regions, to it in messages.
+void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uint32_t>& starts,
+                const std::vector<std::uint32_t>& cuts, const MergeGraphReader& graph, const DiskGrid& grid,
+                const fs::path& merges_path) {
+  std::vector<NodeRecord> message;
+  std::vector<std::uint64_t> stack;
+  const std::uint64_t leaves = graph.leaves();
+  for (std::uint32_t u = starts[cuts[to]]; u < starts[cuts[to + 1]]; ++u) {
+    if (m0.node[u] == replay::kNoNode) continue;
+    stack.push_back(m0.node[u].value);
+    while (!stack.empty()) {
+      const std::uint64_t n = stack.back();
+      stack.pop_back();
+      NodeRecord r{n, kNone, kNone, kNone, m0.nodes[n]};
+      if (n >= leaves) {
+        const std::optional<Merge> m = graph.merge_of(n);
+        if (!m) throw input_error(merges_path.string(), "node " + std::to_string(n) + " has no merge");
+        r.a = m->a, r.b = m->b;
+        stack.push_back(m->a);
+        stack.push_back(m->b);
+      } else {
+        r.input_index = grid.record(n).index;
+      }
+      message.push_back(r);
+      if (message.size() == kRecordsPerMessage) {
+        dist::send_to(to, bytes_of(message.data(), message.size()));
+        message.clear();
+      }
+    }
+  }
+  if (!message.empty()) dist::send_to(to, bytes_of(message.data(), message.size()));
+  dist::send_to(to, std::string());  // the end
+}
+
+/// Another rank: its share into sparse copies of nodes.bin, merges.bin and the leaves'
+/// input indices in `dir`.
+struct Share {
+  io::MappedFile nodes, input_index;
+  fs::path merges;
+};
+Share receive_share(const fs::path& dir, const Header& h, const replay::CornerMesh& m0,
+                    const std::vector<GraphNode>& reduced_nodes, const std::vector<std::uint64_t>& counts) {
+  Share s{io::MappedFile::writable(dir / "nodes.bin", h.node_count * sizeof(GraphNode)),
+          io::MappedFile::writable(dir / "input_index.bin", h.leaves * sizeof(std::uint64_t)), dir / "merges.bin"};
+  auto* nodes = static_cast<GraphNode*>(s.nodes.data());
+  auto* index = static_cast<std::uint64_t*>(s.input_index.data());
+  for (std::size_t u = 0; u < m0.vertices(); ++u)
+    if (m0.node[u] != replay::kNoNode) nodes[m0.node[u].value] = reduced_nodes[u];
+  SparseMergeGraph merges(s.merges, h.leaves, counts);
+  for (;;) {
+    const std::string bytes = dist::receive_from_root();
+    if (bytes.empty()) break;
+    std::vector<NodeRecord> records(bytes.size() / sizeof(NodeRecord));
+    std::memcpy(records.data(), bytes.data(), records.size() * sizeof(NodeRecord));
+    for (const NodeRecord& r : records) {
+      if (r.node >= h.node_count) throw input_error(s.merges.string(), "a node beyond the merge graph");
+      nodes[r.node] = r.g;
+      if (r.a != kNone) merges.set({r.node, r.a, r.b});
+      else if (r.node < h.leaves) index[r.node] = r.input_index;
+    }
+  }
+  return s;
+}
+
+/// Every rank's file `mine` (`bytes` long) onto rank 0 in pieces: rank r's into `into[r]`
+/// (r > 0; rank 0's stays where it is).
+void gather_file(const fs::path& mine, std::uint64_t bytes, const std::vector<fs::path>& into) {
+  const std::uint64_t pieces = dist::max_over_ranks((bytes + kBytesPerPiece - 1) / kBytesPerPiece);
+  const bool root = dist::ranks().rank == 0;
+  io::MappedFile map;
+  if (bytes > 0 && !root) map = io::MappedFile(mine);
+  std::vector<std::ofstream> out(into.size());
+  for (std::size_t r = 1; r < into.size(); ++r) out[r].open(into[r], std::ios::binary | std::ios::trunc);
+  for (std::uint64_t k = 0; k < pieces; ++k) {
+    std::string piece;
+    if (!root && k * kBytesPerPiece < bytes)
+      piece.assign(static_cast<const char*>(map.data()) + k * kBytesPerPiece,
+                   std::min<std::uint64_t>(kBytesPerPiece, bytes - k * kBytesPerPiece));
+    dist::stream_to_root(piece, [&](int rank, std::string_view b) {
+      if (rank > 0) out[rank].write(b.data(), static_cast<std::streamsize>(b.size()));
+    });
+  }
+  for (std::size_t r = 1; r < into.size(); ++r)
+    if (!out[r].flush()) throw resource_error(into[r].string() + ": cannot write a rank's part of the replay");
+}
+
+/// What every rank holds of the replay: the reduced mesh's table (rank 0's setup, a copy on
+/// the others), the iteration counts and the regions' cuts into parts.
+struct Common {
+  std::optional<replay::StreamedSetup> setup;  // rank 0
+  replay::CornerMesh copy;                     // the other ranks' table
+  Header h;
+  std::vector<std::uint64_t> counts;  // merges per iteration
+  std::vector<GraphNode> reduced_nodes;
+  std::vector<std::uint32_t> starts, cuts;
+  replay::CornerMesh& m0() { return setup ? setup->table.m : copy; }
+};
+
+/// Rank 0's table, counts and cuts on every rank.
+void share_table(Common& c, const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
+                 const StreamedReplayParams& params, const std::vector<std::uint64_t>* left_out) {
+  if (dist::ranks().rank == 0) {
+    c.setup.emplace(*reduced, *decimation, left_out);
+    c.h.leaves = decimation->leaves;
+    c.h.node_count = c.setup->node_map.size() / sizeof(GraphNode);
+    const Vec3 o = grid->origin();
+    c.h.origin[0] = o.x, c.h.origin[1] = o.y, c.h.origin[2] = o.z;
+    c.h.params = params;
+    for (std::size_t it = 0; it < c.setup->graph.iterations(); ++it) c.counts.push_back(c.setup->graph.merges(it));
+    const replay::CornerMesh& m = c.setup->table.m;
+    for (std::size_t u = 0; u < m.vertices(); ++u)
+      c.reduced_nodes.push_back(m.node[u] == replay::kNoNode ? GraphNode{} : m.nodes[m.node[u].value]);
+    std::vector<std::uint32_t> region_of;
+    c.starts = replay::region_starts(m, params.region_points, region_of);
+    c.cuts = replay::part_cuts(m, c.starts, static_cast<std::uint32_t>(dist::ranks().size));
+  }
+  dist::broadcast_value(c.h);
+  replay::CornerMesh& m0 = c.m0();
+  broadcast_array(m0.node);
+  broadcast_array(m0.vertex_corner);
+  broadcast_array(m0.vertex);
+  broadcast_array(m0.opposite);
+  broadcast_array(c.counts);
+  broadcast_array(c.reduced_nodes);
+  broadcast_array(c.starts);
+  broadcast_array(c.cuts);
+}
+
+/// The parts on rank 0: the other ranks' staged files (in `workdir`) and remainders.
+struct Parts {
+  struct Counts {
+    std::uint64_t vertices, faces;
+  };
+  std::vector<Counts> sizes;
+  std::vector<fs::path> vertex_files, face_files;
+  std::vector<replay::Remainder> remainders;
+  std::vector<replay::RunTotals> totals;
+};
+Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
+  const bool root = dist::ranks().rank == 0;
+  const int size = root ? dist::ranks().size : 0;
+  Parts g;
+  g.sizes = dist::gather_values_to_root(Parts::Counts{part.staged.vertex_count, part.staged.face_count});
+  g.vertex_files.resize(size);
+  g.face_files.resize(size);
+  for (int r = 1; r < size; ++r) {
+    g.vertex_files[r] = workdir / ("rank" + std::to_string(r) + "_vertices.bin");
+    g.face_files[r] = workdir / ("rank" + std::to_string(r) + "_faces.bin");
+  }
+  gather_file(part.staged.vertices, part.staged.vertex_count * sizeof(StagedVertex), g.vertex_files);
+  gather_file(part.staged.faces, part.staged.face_count * sizeof(StagedFace), g.face_files);
+  g.remainders.resize(size);
+  const fs::path mine = workdir / "remainder.bin";
+  std::string bytes;
+  if (!root) {
+    replay::save_remainder(mine, part.remainder);
+    const io::MappedFile map(mine);
+    bytes = bytes_of(static_cast<const char*>(map.data()), map.size());
+  }
+  dist::stream_to_root(bytes, [&](int r, std::string_view b) {
+    if (r == 0) return;
+    const fs::path file = workdir / ("rank" + std::to_string(r) + "_remainder.bin");
+    std::ofstream(file, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    g.remainders[r] = replay::load_remainder(file);
+    fs::remove(file);
+  });
+  g.totals = dist::gather_values_to_root(part.totals);
+  return g;
+}
+
+}  // namespace
+
+StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
+                           const fs::path& workdir, const fs::path& vertices_file, const fs::path& faces_file,
+                           const StreamedReplayParams& params, ReplayStats* stats_out, StreamedReplayStats* streamed,
+                           const std::vector<std::uint64_t>* left_out, std::vector<RankFigures>* ranks) {
+  const dist::CollectivePhase phase;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PrivateMemorySampler memory(20);
+  const std::uint64_t sent_before = dist::bytes_sent();
+  const int rank = dist::ranks().rank, size = dist::ranks().size;
+  Common c;
+  share_table(c, reduced, decimation, grid, params, left_out);
+  replay::CornerMesh& m0 = c.m0();
+  // Every other rank's share of the merge graph.
+  Share share;
+  std::optional<MergeGraphReader> graph_copy;
+  if (rank == 0) {
+    for (int to = 1; to < size; ++to) send_share(to, m0, c.starts, c.cuts, c.setup->graph, *grid, decimation->merges);
+  } else {
+    share = receive_share(workdir, c.h, m0, c.reduced_nodes, c.counts);
+    m0.nodes = static_cast<const GraphNode*>(share.nodes.data());
+    graph_copy.emplace(share.merges);
+  }
+  const auto* copied_index = static_cast<const std::uint64_t*>(share.input_index.data());
+  const replay::PartsInput in{m0, rank == 0 ? c.setup->graph : *graph_copy, rank == 0 ? decimation->merges : share.merges,
+                              c.h.leaves, Vec3{c.h.origin[0], c.h.origin[1], c.h.origin[2]},
+                              [grid, copied_index](std::uint64_t leaf) {
+                                return grid ? grid->record(leaf).index : copied_index[leaf];
+                              },
+                              c.h.params};
+  const auto p = static_cast<std::uint32_t>(rank);
+  replay::PartResult part = replay::replay_part(in, c.cuts, p, workdir / "part_vertices.bin", workdir / "part_faces.bin");
+  spdlog::info("replay over {} ranks: this rank's part, regions {} to {} of {}: {} vertices, {} splits left to the "
+               "border", size, c.cuts[p], c.cuts[p + 1], c.starts.size() - 1, part.staged.vertex_count,
+               part.totals.deferred);
+  Parts g = gather_parts(part, workdir);
+  RankFigures figures{part.staged.vertex_count, 0, 0, 0};
+  figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  figures.peak_private_bytes = memory.peak();
+  figures.bytes_sent = dist::bytes_sent() - sent_before;
+  const std::vector<RankFigures> all_figures = dist::gather_values_to_root(figures);
+  if (rank != 0) return {};
+  if (ranks) *ranks = all_figures;
+  // Rank 0: the parts in rank order, then the border replay.
+  g.remainders[0] = std::move(part.remainder);
+  StagedMeshWriter out(vertices_file, faces_file);
+  std::vector<std::uint64_t> offsets;
+  for (int r = 0; r < size; ++r) {
+    const StagedMesh staged =
+        r == 0 ? part.staged : StagedMesh{g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces};
+    offsets.push_back(out.vertices());
+    append_staged_mesh(out, staged);
+    fs::remove(staged.vertices);
+    fs::remove(staged.faces);
+  }
+  replay::RunTotals sum;
+  for (const replay::RunTotals& t : g.totals) sum += t;
+  const replay::RunTotals border = replay::replay_border(in, g.remainders, offsets, out);
+  sum += border;
+  StagedMesh staged = out.finish();
+  replay::report_replay(staged, *c.setup, sum, *decimation, left_out, stats_out);
+  if (streamed) {
+    *streamed = {c.starts.size() - 1, border.walled, sum.peak_vertices, sum.peak_triangles};
+    streamed->parts = static_cast<std::uint64_t>(size);
+    streamed->deferred_splits = sum.deferred;
+  }
+  return staged;
+}
+
+}  // namespace crust
