@@ -209,6 +209,10 @@ std::vector<std::uint32_t> StreamedReplay::split_iteration(std::uint32_t r, std:
     for (std::size_t c = 0; c < cells; ++c) bounds[c] = order[c * count / cells].first;
     cell_of_.resize(s_.w.vertices());
     tbb::parallel_for(std::size_t{0}, s_.w.vertices(), [&](std::size_t v) {
+      if (v < n0 && s_.w.node[v] == kNoNode) {  // the slot of a split not done: in no triangle
+        cell_of_[v] = 0;
+        return;
+      }
       const std::uint64_t code = v < n0 ? morton_of(s_.w.pos(static_cast<std::uint32_t>(v))) : order[v - n0].first;
       const auto at = std::upper_bound(bounds.begin(), bounds.end(), code) - bounds.begin();
       cell_of_[v] = static_cast<std::uint32_t>(std::max<std::ptrdiff_t>(0, at - 1));

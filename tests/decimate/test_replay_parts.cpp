@@ -45,6 +45,8 @@ Replays replay(const std::vector<Vec3>& points, std::size_t target, std::uint64_
   out.reduced_folds = test::count_fold_overs(reduced);
   StreamedReplayParams params;
   params.region_points = region_points;
+  params.cell_splits = 512;  // an iteration's splits in parallel cells, as at millions of points
+  params.parallel_min_splits = 1024;
   out.whole = read_staged_mesh(replay_streamed(reduced, d, grid, dir / "v.bin", dir / "f.bin", params));
   for (const std::uint32_t k : part_counts) {
     out.stats.emplace_back();
