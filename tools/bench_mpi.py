@@ -75,10 +75,11 @@ def mib(b):
 
 def mpi_table(sizes, budget):
     rows = ["| points | ranks | threads per rank | end to end (s) | decimate (s) | per rank: decimation s | "
-            "per rank: peak private MiB in it | per rank: MiB sent | replay (s) | per rank: replay s | "
+            "per rank: peak private MiB in it | per rank: MiB sent | replay (s) | per rank: its part s | "
+            "rank 0: shares, gather, concatenation, border s | "
             "per rank: peak private MiB in it | per rank: MiB sent | splits left to the borders | write (s) | "
             "per rank: tiles, encoding s | rank 0 peak private MiB | vertices | same bytes as one process |",
-            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---|---|---:|---:|---|---:|---:|---|"]
+            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---|---|---|---:|---:|---|---:|---:|---|"]
     for n in sizes:
         path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
                                os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
@@ -91,13 +92,15 @@ def mpi_table(sizes, budget):
             def per(st, key):
                 if "ranks" not in st:
                     return "-"
-                return " / ".join((f"{st[f'rank{i}_{key}']:.1f}" if key == "seconds" else mib(st[f"rank{i}_{key}"]))
+                return " / ".join((f"{st[f'rank{i}_{key}']:.1f}" if key.endswith("seconds") else mib(st[f"rank{i}_{key}"]))
                                   for i in range(int(st["ranks"])))
+            rank0 = " / ".join(f"{replay[k]:.1f}" for k in ("share_seconds", "gather_seconds", "concatenate_seconds",
+                                                             "border_seconds")) if "ranks" in replay else "-"
             tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
                                for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
                         f"{stage['seconds']:.1f} | {per(stage, 'seconds')} | {per(stage, 'peak_private_bytes')} | "
-                        f"{per(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per(replay, 'seconds')} | "
+                        f"{per(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per(replay, 'part_seconds')} | {rank0} | "
                         f"{per(replay, 'peak_private_bytes')} | {per(replay, 'bytes_sent')} | "
                         f"{replay.get('deferred_splits', 0):,.0f} | {write['seconds']:.1f} | {tiles} | "
                         f"{mib(report['peak_private_bytes'])} | {write['vertices']:,.0f} | "

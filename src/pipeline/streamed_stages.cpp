@@ -95,6 +95,13 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
       staged = replay_on_ranks(&reduced, &decimation, &grid, workdir, vertices, faces, params, &stats, &streamed, &stray,
                                &ranks);
       record_rank_figures(stage, ranks, "replay", "vertices");
+      for (std::size_t r = 0; r < streamed.part_seconds.size(); ++r)
+        stage.count("rank" + std::to_string(r) + "_part_seconds", streamed.part_seconds[r]);
+      stage.count("share_seconds", streamed.share_seconds);
+      stage.count("gather_seconds", streamed.gather_seconds);
+      stage.count("concatenate_seconds", streamed.concatenate_seconds);
+      stage.count("border_seconds", streamed.border_seconds);
+      stage.count("border_vertices", static_cast<double>(streamed.border_vertices));
       stage.count("deferred_splits", static_cast<double>(streamed.deferred_splits));
     } else {
       staged = replay_streamed(reduced, decimation, grid, vertices, faces, params, &stats, &streamed, &stray, checkpoints);

@@ -220,10 +220,13 @@ RunTotals replay_border(const PartsInput& in, const std::vector<Remainder>& rema
   std::vector<std::uint32_t> region_of;
   const auto regions = static_cast<std::uint32_t>(region_starts(in.m0, in.params.region_points, region_of).size() - 1);
   StreamedState state = border_state(remainders, vertex_offsets, regions, in.m0.vertices(), in.m0.triangles());
+  const std::uint64_t vertices = state.w.vertices();
   StreamedReplay border(in.m0, in.graph, in.merges_path, in.leaves, in.origin, in.input_index, out, in.params,
                         std::move(state));
   border.finish_border();
-  return border.totals();
+  RunTotals t = border.totals();
+  t.peak_vertices = std::max(t.peak_vertices, vertices);
+  return t;
 }
 
 }  // namespace crust::replay

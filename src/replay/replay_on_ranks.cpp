@@ -43,6 +43,10 @@ struct NodeRecord {
 };
 
 constexpr std::uint64_t kNone = ~std::uint64_t{0};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 constexpr std::size_t kRecordsPerMessage = std::size_t{1} << 20;
 constexpr std::size_t kBytesPerPiece = std::size_t{64} << 20;
 
@@ -229,6 +233,46 @@ Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
   return g;
 }
 
+/// Rank 0: the parts' staged meshes in rank order, then the border replay; the figures.
+StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
+                          const fs::path& vertices_file, const fs::path& faces_file, const DecimationResult& decimation,
+                          const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out,
+                          StreamedReplayStats* streamed, StreamedReplayStats& timing) {
+  const int size = dist::ranks().size;
+  g.remainders[0] = std::move(part.remainder);
+  auto t = std::chrono::steady_clock::now();
+  StagedMeshWriter out(vertices_file, faces_file);
+  std::vector<std::uint64_t> offsets;
+  for (int r = 0; r < size; ++r) {
+    const StagedMesh staged =
+        r == 0 ? part.staged : StagedMesh{g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces};
+    offsets.push_back(out.vertices());
+    append_staged_mesh(out, staged);
+    fs::remove(staged.vertices);
+    fs::remove(staged.faces);
+  }
+  timing.concatenate_seconds = seconds_since(t);
+  replay::RunTotals sum;
+  for (const replay::RunTotals& totals : g.totals) sum += totals;
+  t = std::chrono::steady_clock::now();
+  const replay::RunTotals border = replay::replay_border(in, g.remainders, offsets, out);
+  timing.border_seconds = seconds_since(t);
+  sum += border;
+  StagedMesh staged = out.finish();
+  replay::report_replay(staged, *c.setup, sum, decimation, left_out, stats_out);
+  if (streamed) {
+    timing.regions = c.starts.size() - 1;
+    timing.walled_splits = border.walled;
+    timing.peak_vertices_in_memory = sum.peak_vertices;
+    timing.peak_triangles_in_memory = sum.peak_triangles;
+    timing.parts = static_cast<std::uint64_t>(size);
+    timing.deferred_splits = sum.deferred;
+    timing.border_vertices = border.peak_vertices;
+    *streamed = std::move(timing);
+  }
+  return staged;
+}
+
 }  // namespace
 
 StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
@@ -246,8 +290,11 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
   // Every other rank's share of the merge graph.
   Share share;
   std::optional<MergeGraphReader> graph_copy;
+  StreamedReplayStats timing;
+  auto t = std::chrono::steady_clock::now();
   if (rank == 0) {
     for (int to = 1; to < size; ++to) send_share(to, m0, c.starts, c.cuts, c.setup->graph, *grid, decimation->merges);
+    timing.share_seconds = seconds_since(t);
   } else {
     share = receive_share(workdir, c.h, m0, c.reduced_nodes, c.counts);
     m0.nodes = static_cast<const GraphNode*>(share.nodes.data());
@@ -261,11 +308,16 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
                               },
                               c.h.params};
   const auto p = static_cast<std::uint32_t>(rank);
+  t = std::chrono::steady_clock::now();
   replay::PartResult part = replay::replay_part(in, c.cuts, p, workdir / "part_vertices.bin", workdir / "part_faces.bin");
+  const double part_seconds = seconds_since(t);
   spdlog::info("replay over {} ranks: this rank's part, regions {} to {} of {}: {} vertices, {} splits left to the "
-               "border", size, c.cuts[p], c.cuts[p + 1], c.starts.size() - 1, part.staged.vertex_count,
-               part.totals.deferred);
+               "border, in {:.2f} s", size, c.cuts[p], c.cuts[p + 1], c.starts.size() - 1, part.staged.vertex_count,
+               part.totals.deferred, part_seconds);
+  t = std::chrono::steady_clock::now();
+  timing.part_seconds = dist::gather_values_to_root(part_seconds);
   Parts g = gather_parts(part, workdir);
+  timing.gather_seconds = seconds_since(t);
   RankFigures figures{part.staged.vertex_count, 0, 0, 0};
   figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   figures.peak_private_bytes = memory.peak();
@@ -273,30 +325,7 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
   const std::vector<RankFigures> all_figures = dist::gather_values_to_root(figures);
   if (rank != 0) return {};
   if (ranks) *ranks = all_figures;
-  // Rank 0: the parts in rank order, then the border replay.
-  g.remainders[0] = std::move(part.remainder);
-  StagedMeshWriter out(vertices_file, faces_file);
-  std::vector<std::uint64_t> offsets;
-  for (int r = 0; r < size; ++r) {
-    const StagedMesh staged =
-        r == 0 ? part.staged : StagedMesh{g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces};
-    offsets.push_back(out.vertices());
-    append_staged_mesh(out, staged);
-    fs::remove(staged.vertices);
-    fs::remove(staged.faces);
-  }
-  replay::RunTotals sum;
-  for (const replay::RunTotals& t : g.totals) sum += t;
-  const replay::RunTotals border = replay::replay_border(in, g.remainders, offsets, out);
-  sum += border;
-  StagedMesh staged = out.finish();
-  replay::report_replay(staged, *c.setup, sum, *decimation, left_out, stats_out);
-  if (streamed) {
-    *streamed = {c.starts.size() - 1, border.walled, sum.peak_vertices, sum.peak_triangles};
-    streamed->parts = static_cast<std::uint64_t>(size);
-    streamed->deferred_splits = sum.deferred;
-  }
-  return staged;
+  return finish_on_root(c, in, part, g, vertices_file, faces_file, *decimation, left_out, stats_out, streamed, timing);
 }
 
 }  // namespace crust

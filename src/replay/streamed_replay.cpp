@@ -68,6 +68,7 @@ StagedMesh replay_streamed_in_parts(const Mesh& reduced, const DecimationResult&
     *streamed = {starts.size() - 1, border.walled, totals.peak_vertices, totals.peak_triangles};
     streamed->parts = parts;
     streamed->deferred_splits = totals.deferred;
+    streamed->border_vertices = border.peak_vertices;
   }
   return staged;
 }

@@ -44,6 +44,11 @@ struct StreamedReplayStats {
   std::uint64_t regions = 0, walled_splits = 0;  // splits that found their star beyond memory (not done)
   std::uint64_t peak_vertices_in_memory = 0, peak_triangles_in_memory = 0;
   std::uint64_t parts = 1, deferred_splits = 0;  // in parts: the splits a part left to the border replay
+  std::uint64_t border_vertices = 0;             // in the border replay's memory
+  // Over the ranks (replay_on_ranks), rank 0's seconds: sending the shares of the merge graph,
+  // taking the parts back, concatenating them, the border replay; and each rank's part alone.
+  double share_seconds = 0, gather_seconds = 0, concatenate_seconds = 0, border_seconds = 0;
+  std::vector<double> part_seconds;
 };
 
 /// A streamed replay's checkpoints (resume after a crash). After every region, the staged
