@@ -82,8 +82,8 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     StreamedReplayStats streamed;
     const std::filesystem::path vertices = workdir / detail::kStagedVerticesFile, faces = workdir / detail::kStagedFacesFile;
     const std::uint64_t k = replay_parts(config);
-    if (k > 0)  // at least two regions per part
-      params.region_points = std::min(params.region_points, std::max<std::uint64_t>(1000, decimation.leaves / (2 * k)));
+    if (k > 0)  // eight regions per part: a rank's memory falls with its share of the points
+      params.region_points = std::min(params.region_points, std::max<std::uint64_t>(1000, decimation.leaves / (8 * k)));
     if (k > 0 && !replay_over_ranks(config)) {
       staged = replay_streamed_in_parts(reduced, decimation, grid, vertices, faces, static_cast<std::uint32_t>(k), params,
                                         &stats, &streamed, &stray);

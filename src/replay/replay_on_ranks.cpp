@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
 
 #include "crust/dist/collectives.hpp"
 #include "crust/replay/streamed_replay.hpp"
@@ -63,14 +64,13 @@ void broadcast_array(std::vector<T>& v) {
   if (!v.empty()) std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));
 }
 
-/// Rank 0: the subtrees of the vertices of rank `to`'s regions, to it in messages.
-void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uint32_t>& starts,
-                const std::vector<std::uint32_t>& cuts, const MergeGraphReader& graph, const DiskGrid& grid,
-                const fs::path& merges_path) {
-  std::vector<NodeRecord> message;
+/// The subtrees of the reduced vertices [lo, hi) of `m0` as records.
+std::vector<NodeRecord> subtrees(const replay::CornerMesh& m0, std::uint32_t lo, std::uint32_t hi,
+                                 const MergeGraphReader& graph, const DiskGrid& grid, const fs::path& merges_path) {
+  std::vector<NodeRecord> records;
   std::vector<std::uint64_t> stack;
   const std::uint64_t leaves = graph.leaves();
-  for (std::uint32_t u = starts[cuts[to]]; u < starts[cuts[to + 1]]; ++u) {
+  for (std::uint32_t u = lo; u < hi; ++u) {
     if (m0.node[u] == replay::kNoNode) continue;
     stack.push_back(m0.node[u].value);
     while (!stack.empty()) {
@@ -86,8 +86,30 @@ void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uin
       } else {
         r.input_index = grid.record(n).index;
       }
-      message.push_back(r);
-      if (message.size() == kRecordsPerMessage) {
+      records.push_back(r);
+    }
+  }
+  return records;
+}
+
+/// Rank 0: the subtrees of the vertices of rank `to`'s regions, to it in messages; walked in
+/// parallel, a batch of reduced vertices per task, the batches sent in order.
+void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uint32_t>& starts,
+                const std::vector<std::uint32_t>& cuts, const MergeGraphReader& graph, const DiskGrid& grid,
+                const fs::path& merges_path) {
+  constexpr std::uint32_t kRootsPerTask = 4096, kTasksAtOnce = 64;
+  const std::uint32_t lo = starts[cuts[to]], hi = starts[cuts[to + 1]];
+  std::vector<NodeRecord> message;
+  for (std::uint32_t first = lo; first < hi; first += kRootsPerTask * kTasksAtOnce) {
+    const std::uint32_t tasks = std::min<std::uint32_t>(kTasksAtOnce, (hi - first + kRootsPerTask - 1) / kRootsPerTask);
+    std::vector<std::vector<NodeRecord>> walked(tasks);
+    tbb::parallel_for(std::uint32_t{0}, tasks, [&](std::uint32_t i) {
+      const std::uint32_t a = first + i * kRootsPerTask, b = std::min(hi, a + kRootsPerTask);
+      walked[i] = subtrees(m0, a, b, graph, grid, merges_path);
+    });
+    for (const std::vector<NodeRecord>& w : walked) {
+      message.insert(message.end(), w.begin(), w.end());
+      if (message.size() >= kRecordsPerMessage) {
         dist::send_to(to, bytes_of(message.data(), message.size()));
         message.clear();
       }
