@@ -7,10 +7,12 @@
 // writes the whole staged mesh as replay_streamed_in_parts does in one process.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -319,6 +321,8 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
     timing.share_seconds = seconds_since(t);
   } else {
     share = receive_share(workdir, c.h, m0, c.reduced_nodes, c.counts);
+    if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_IN_REPLAY_MS"))  // test hook: a rank killed in the replay
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(pause)));
     m0.nodes = static_cast<const GraphNode*>(share.nodes.data());
     graph_copy.emplace(share.merges);
   }

@@ -6,6 +6,7 @@
 // triangles differing only near the parts' borders. Every rank wrote a share.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -125,6 +126,39 @@ TEST(MpiReplay, ATilesetFromThePartsIsTheOneProcessPartsTilesetFileForFile) {
   const Mesh mesh = read_tileset(dir / "ranks");
   EXPECT_EQ(mesh.vertices.size(), points.size()) << "every point is a vertex";
   EXPECT_EQ(analyze_topology(mesh).genus(), 1);
+}
+
+TEST(MpiReplay, ARankKilledInTheReplayStopsTheJobAndARerunGivesTheSameMesh) {
+  // Rank 1 dies (SIGKILL) while it holds its share of the merge graph: mpirun stops rank 0,
+  // whose cleanup leaves no output, no temporary and no work directory of its own; the
+  // killed rank's stale directory stays, a rerun takes it over and writes the mesh of one
+  // process replaying in two parts.
+  test::TempDir dir("mpi-kill-replay");
+  const std::vector<Vec3> points = test::sphere_uniform(30000, 1.0, {}, 45);
+  test::write_xyz(dir / "in.xyz", points);
+  std::vector<std::string> one = args(dir / "in.xyz", dir / "one.ply", points.size());
+  one.insert(one.end(), {"--set", "run.debug_replay_parts=2"});
+  ASSERT_EQ(test::run_cli(one).status, 0);
+  std::vector<std::string> a = args(dir / "in.xyz", dir / "out.ply", points.size());
+  a.insert(a.end(), {"--workdir", (dir / "work").string()});
+  std::vector<std::string> env = mpi_environment();
+  env.push_back("CRUST_DEBUG_PAUSE_IN_REPLAY_MS=30000");
+  std::vector<std::string> all{"-n", "2", CRUST_CLI_PATH};
+  all.insert(all.end(), a.begin(), a.end());
+  const int mpirun = test::start_program(CRUST_MPIEXEC, all, dir / "killed.log", env);
+  ASSERT_TRUE(test::wait_for_path(dir / "work.rank-1/merges.bin", 60)) << test::read_text(dir / "killed.log");
+  const std::string lock = test::read_text(dir / "work.rank-1/crust.lock");
+  ASSERT_EQ(lock.rfind("pid ", 0), 0u) << lock;
+  ::kill(static_cast<pid_t>(std::stol(lock.substr(4))), SIGKILL);
+  EXPECT_NE(test::wait_cli(mpirun), 0);
+  const std::string log = test::read_text(dir / "killed.log");
+  EXPECT_TRUE(has(log, "stopped by SIGTERM")) << log;
+  EXPECT_EQ(test::dir_entries(dir.path()),
+            (std::vector<std::string>{"in.xyz", "killed.log", "one.ply", "one.ply.json", "work.rank-1"}))
+      << log;
+  const auto again = run_mpi(2, a);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(test::read_text(dir / "one.ply") == test::read_text(dir / "out.ply"));
 }
 
 }  // namespace
