@@ -32,19 +32,6 @@ struct Resolved {
   FarNeighbour neighbour;
 };
 
-template <typename T>
-std::string bytes_of(const std::vector<T>& items) {
-  return {reinterpret_cast<const char*>(items.data()), items.size() * sizeof(T)};
-}
-
-template <typename T>
-void append_items(const std::string& bytes, std::vector<T>& items) {
-  const std::size_t at = items.size(), n = bytes.size() / sizeof(T);
-  if (n == 0) return;  // memcpy wants real pointers even for no bytes
-  items.resize(at + n);
-  std::memcpy(items.data() + at, bytes.data(), n * sizeof(T));
-}
-
 /// Squared distance from p to the box (0 inside).
 double box_distance2(const Bounds& b, const Vec3& p) {
   double d2 = 0;
@@ -101,7 +88,7 @@ std::unordered_map<std::uint64_t, FarNeighbour> far_neighbours(const RankLevel& 
     mine.push_back({p.x, p.y, p.z, bound2[i], l.node[far[i]], me, i});
   }
   std::vector<FarQuery> queries;  // every rank's, in rank order
-  for (const std::string& part : dist::all_gather(bytes_of(mine))) append_items(part, queries);
+  for (const std::string& part : dist::all_gather(dist::bytes_of(mine))) dist::append_items(part, queries);
   // Each answer to the query's owner, which keeps the first by FarNeighbour::before.
   std::vector<std::string> out(static_cast<std::size_t>(dist::ranks().size));
   for (const Answer& a : answers_here(l, queries)) {
@@ -111,7 +98,7 @@ std::unordered_map<std::uint64_t, FarNeighbour> far_neighbours(const RankLevel& 
   std::vector<FarNeighbour> nearest(far.size());
   for (const std::string& in : dist::exchange(std::move(out))) {
     std::vector<Answer> answers;
-    append_items(in, answers);
+    dist::append_items(in, answers);
     for (const Answer& a : answers) {
       FarNeighbour& n = nearest[queries[a.slot].slot];
       if (a.neighbour.before(n)) n = a.neighbour;
@@ -120,9 +107,9 @@ std::unordered_map<std::uint64_t, FarNeighbour> far_neighbours(const RankLevel& 
   std::vector<Resolved> resolved;
   for (std::size_t i = 0; i < far.size(); ++i) resolved.push_back({l.node[far[i]], nearest[i]});
   std::unordered_map<std::uint64_t, FarNeighbour> all;
-  for (const std::string& part : dist::all_gather(bytes_of(resolved))) {
+  for (const std::string& part : dist::all_gather(dist::bytes_of(resolved))) {
     std::vector<Resolved> items;
-    append_items(part, items);
+    dist::append_items(part, items);
     for (const Resolved& r : items) all.emplace(r.node, r.neighbour);
   }
   return all;

@@ -149,7 +149,7 @@ std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const fs::path& dir,
   fs::remove_all(rank_dir, ec);
   Figures mine_figures{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0, 0};
   if (!from) {
-    std::string bytes(reinterpret_cast<const char*>(mine.data()), mine.size() * sizeof(Moved));
+    std::string bytes = dist::bytes_of(mine);
     mine = {};
     dist::stream_to_root(bytes, [](int, std::string_view) {});
     mine_figures.peak = memory.peak(), mine_figures.sent = dist::bytes_sent() - sent_before;

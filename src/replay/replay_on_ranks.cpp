@@ -53,19 +53,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 constexpr std::size_t kRecordsPerMessage = std::size_t{1} << 20;
 constexpr std::size_t kBytesPerPiece = std::size_t{64} << 20;
 
-template <class T>
-std::string bytes_of(const T* data, std::size_t n) {
-  return std::string(reinterpret_cast<const char*>(data), n * sizeof(T));
-}
-/// Rank 0's `v` on every rank.
-template <class T>
-void broadcast_array(std::vector<T>& v) {
-  std::string bytes = dist::ranks().rank == 0 ? bytes_of(v.data(), v.size()) : std::string();
-  dist::broadcast(bytes);
-  v.resize(bytes.size() / sizeof(T));
-  if (!v.empty()) std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));
-}
-
 /// The subtrees of the reduced vertices [lo, hi) of `m0` as records.
 std::vector<NodeRecord> subtrees(const replay::CornerMesh& m0, std::uint32_t lo, std::uint32_t hi,
                                  const MergeGraphReader& graph, const DiskGrid& grid, const fs::path& merges_path) {
@@ -112,12 +99,12 @@ void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uin
     for (const std::vector<NodeRecord>& w : walked) {
       message.insert(message.end(), w.begin(), w.end());
       if (message.size() >= kRecordsPerMessage) {
-        dist::send_to(to, bytes_of(message.data(), message.size()));
+        dist::send_to(to, dist::bytes_of(message));
         message.clear();
       }
     }
   }
-  if (!message.empty()) dist::send_to(to, bytes_of(message.data(), message.size()));
+  if (!message.empty()) dist::send_to(to, dist::bytes_of(message));
   dist::send_to(to, std::string());  // the end
 }
 
@@ -139,8 +126,8 @@ Share receive_share(const fs::path& dir, const Header& h, const replay::CornerMe
   for (;;) {
     const std::string bytes = dist::receive_from_root();
     if (bytes.empty()) break;
-    std::vector<NodeRecord> records(bytes.size() / sizeof(NodeRecord));
-    std::memcpy(records.data(), bytes.data(), records.size() * sizeof(NodeRecord));
+    std::vector<NodeRecord> records;
+    dist::append_items(bytes, records);
     for (const NodeRecord& r : records) {
       if (r.node >= h.node_count) throw input_error(s.merges.string(), "a node beyond the merge graph");
       nodes[r.node] = r.g;
@@ -205,14 +192,14 @@ void share_table(Common& c, const Mesh* reduced, const DecimationResult* decimat
   }
   dist::broadcast_value(c.h);
   replay::CornerMesh& m0 = c.m0();
-  broadcast_array(m0.node);
-  broadcast_array(m0.vertex_corner);
-  broadcast_array(m0.vertex);
-  broadcast_array(m0.opposite);
-  broadcast_array(c.counts);
-  broadcast_array(c.reduced_nodes);
-  broadcast_array(c.starts);
-  broadcast_array(c.cuts);
+  dist::broadcast_items(m0.node);
+  dist::broadcast_items(m0.vertex_corner);
+  dist::broadcast_items(m0.vertex);
+  dist::broadcast_items(m0.opposite);
+  dist::broadcast_items(c.counts);
+  dist::broadcast_items(c.reduced_nodes);
+  dist::broadcast_items(c.starts);
+  dist::broadcast_items(c.cuts);
 }
 
 /// The parts on rank 0: the other ranks' staged files (in `workdir`) and remainders.
@@ -244,7 +231,7 @@ Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
   if (!root) {
     replay::save_remainder(mine, part.remainder);
     const io::MappedFile map(mine);
-    bytes = bytes_of(static_cast<const char*>(map.data()), map.size());
+    bytes.assign(static_cast<const char*>(map.data()), map.size());
   }
   dist::stream_to_root(bytes, [&](int r, std::string_view b) {
     if (r == 0) return;

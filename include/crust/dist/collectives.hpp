@@ -42,6 +42,31 @@ std::vector<T> gather_values_to_root(const T& mine) {
   return all;
 }
 
+/// A vector's elements as the bytes of a message, and a message's elements (a whole number
+/// of them) appended to a vector; the elements are plain structs.
+template <class T>
+std::string bytes_of(const std::vector<T>& items) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  return {reinterpret_cast<const char*>(items.data()), items.size() * sizeof(T)};
+}
+template <class T>
+void append_items(std::string_view bytes, std::vector<T>& items) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::size_t at = items.size(), n = bytes.size() / sizeof(T);
+  if (n == 0) return;  // memcpy wants real pointers even for no bytes
+  items.resize(at + n);
+  std::memcpy(items.data() + at, bytes.data(), n * sizeof(T));
+}
+/// Rank 0's `items` on every rank (resized on the others).
+template <class T>
+void broadcast_items(std::vector<T>& items) {
+  std::string bytes = ranks().rank == 0 ? bytes_of(items) : std::string();
+  broadcast(bytes);
+  if (ranks().rank == 0) return;
+  items.clear();
+  append_items(bytes, items);
+}
+
 /// Element-wise over the ranks, in place, on every rank.
 void sum_over_ranks(std::span<std::uint64_t> values);
 void min_over_ranks(std::span<double> values);
