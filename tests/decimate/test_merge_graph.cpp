@@ -66,6 +66,42 @@ TEST(MergeGraph, RoundTripInPiecesAndTheInvariants) {
   EXPECT_NE(weights.problem.find("weight of node 7"), std::string::npos) << weights.problem;
 }
 
+TEST(MergeGraph, ASparseCopyHoldsTheMergesSetInItAtTheWholeGraphsPlaces) {
+  // A rank's share of a graph of 3 iterations (one empty): the copy has the whole file's
+  // size and iteration table, and the merges set read back as in the whole graph.
+  test::TempDir dir("sparse_graph");
+  const std::vector<std::vector<Merge>> iterations = {{{6, 0, 1}, {7, 2, 3}, {8, 4, 5}}, {}, {{9, 6, 7}, {10, 8, 9}}};
+  {
+    MergeGraphWriter w(dir / "whole.bin", 6);
+    for (std::size_t i = 0; i < iterations.size(); ++i) {
+      w.begin_iteration(static_cast<std::uint32_t>(i));
+      w.append(iterations[i]);
+      w.end_iteration();
+    }
+    w.close();
+  }
+  {
+    SparseMergeGraph copy(dir / "copy.bin", 6, {3, 0, 2});
+    copy.set({7, 2, 3});
+    copy.set({10, 8, 9});
+    EXPECT_THROW(copy.set({11, 0, 1}), Error);  // beyond the graph
+    EXPECT_THROW(copy.set({5, 0, 1}), Error);   // a leaf
+  }
+  EXPECT_EQ(fs::file_size(dir / "copy.bin"), fs::file_size(dir / "whole.bin"));
+  const MergeGraphReader whole(dir / "whole.bin"), copy(dir / "copy.bin");
+  ASSERT_EQ(copy.iterations(), 3u);
+  EXPECT_EQ(copy.leaves(), 6u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(copy.merges(i), whole.merges(i));
+  for (const std::uint64_t node : {7u, 10u}) {
+    ASSERT_TRUE(copy.merge_of(node).has_value()) << node;
+    EXPECT_EQ(copy.merge_of(node)->a, whole.merge_of(node)->a) << node;
+    EXPECT_EQ(copy.merge_of(node)->b, whole.merge_of(node)->b) << node;
+    EXPECT_EQ(copy.iteration_of(node), whole.iteration_of(node)) << node;
+  }
+  EXPECT_EQ(*copy.iteration_of(10), 2u);
+  EXPECT_FALSE(copy.merge_of(3).has_value());  // a leaf
+}
+
 TEST(MergeGraph, TheCheckerFindsBrokenForests) {
   test::TempDir dir("merge_graph_bad");
   const auto check = [&](std::vector<Merge> merges) {

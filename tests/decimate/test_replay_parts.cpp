@@ -16,6 +16,7 @@
 #include "crust/mesh/inspect.hpp"
 #include "crust/pipeline/pipeline.hpp"
 #include "crust/replay/streamed_replay.hpp"
+#include "replay/border_replay.hpp"
 #include "support/open_surfaces.hpp"
 #include "support/reconstruction_checks.hpp"
 #include "support/surfaces.hpp"
@@ -140,6 +141,30 @@ TEST(ReplayParts, OnePartIsTheWholeRunAndPartsAreDeterministic) {
   EXPECT_EQ(r.parts[1].triangles, r.parts[2].triangles);
   EXPECT_EQ(r.parts[1].vertex_input_index, r.parts[2].vertex_input_index);
   EXPECT_NE(r.parts[1].triangles, r.whole.triangles);  // three parts: the borders differ
+}
+
+TEST(ReplayParts, PartsAreRunsOfRegionsOfAboutEqualWeight) {
+  // 10 regions of one vertex each, weights 1..10 (55 in all).
+  std::vector<GraphNode> nodes;
+  replay::CornerMesh m;
+  std::vector<std::uint32_t> starts;
+  for (std::uint32_t u = 0; u < 10; ++u) {
+    nodes.push_back({0, 0, 0, u + 1});
+    m.node.push_back(replay::CompactNodeId{u});
+    starts.push_back(u);
+  }
+  starts.push_back(10);
+  m.nodes = nodes.data();
+  const std::vector<std::uint32_t> two = replay::part_cuts(m, starts, 2);
+  EXPECT_EQ(two, (std::vector<std::uint32_t>{0, 7, 10}));  // 1+..+7 = 28 and 8+9+10 = 27
+  const std::vector<std::uint32_t> three = replay::part_cuts(m, starts, 3);
+  EXPECT_EQ(three, (std::vector<std::uint32_t>{0, 6, 8, 10}));  // 21, 15 and 19: by the middles of the regions
+  // More parts than regions: some parts are empty, every region in one part.
+  const std::vector<std::uint32_t> many = replay::part_cuts(m, starts, 16);
+  ASSERT_EQ(many.size(), 17u);
+  EXPECT_EQ(many.front(), 0u);
+  EXPECT_EQ(many.back(), 10u);
+  EXPECT_TRUE(std::is_sorted(many.begin(), many.end()));
 }
 
 }  // namespace
