@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "crust/dist/collectives.hpp"
@@ -89,23 +90,33 @@ void send_share(int to, const replay::CornerMesh& m0, const std::vector<std::uin
   constexpr std::uint32_t kRootsPerTask = 4096, kTasksAtOnce = 64;
   const std::uint32_t lo = starts[cuts[to]], hi = starts[cuts[to + 1]];
   std::vector<NodeRecord> message;
+  double walk = 0, send = 0;
+  std::uint64_t nodes = 0;
+  const auto send_message = [&] {
+    const auto t = std::chrono::steady_clock::now();
+    dist::send_to(to, dist::bytes_of(message));
+    send += seconds_since(t);
+    nodes += message.size();
+    message.clear();
+  };
   for (std::uint32_t first = lo; first < hi; first += kRootsPerTask * kTasksAtOnce) {
+    const auto t = std::chrono::steady_clock::now();
     const std::uint32_t tasks = std::min<std::uint32_t>(kTasksAtOnce, (hi - first + kRootsPerTask - 1) / kRootsPerTask);
     std::vector<std::vector<NodeRecord>> walked(tasks);
     tbb::parallel_for(std::uint32_t{0}, tasks, [&](std::uint32_t i) {
       const std::uint32_t a = first + i * kRootsPerTask, b = std::min(hi, a + kRootsPerTask);
       walked[i] = subtrees(m0, a, b, graph, grid, merges_path);
     });
+    walk += seconds_since(t);
     for (const std::vector<NodeRecord>& w : walked) {
       message.insert(message.end(), w.begin(), w.end());
-      if (message.size() >= kRecordsPerMessage) {
-        dist::send_to(to, dist::bytes_of(message));
-        message.clear();
-      }
+      if (message.size() >= kRecordsPerMessage) send_message();
     }
   }
-  if (!message.empty()) dist::send_to(to, dist::bytes_of(message));
+  if (!message.empty()) send_message();
   dist::send_to(to, std::string());  // the end
+  spdlog::info("replay over the ranks: rank {}'s share, {} nodes: walked in {:.2f} s, sent in {:.2f} s", to, nodes, walk,
+               send);
 }
 
 /// Another rank: its share into sparse copies of nodes.bin, merges.bin and the leaves'
@@ -128,12 +139,17 @@ Share receive_share(const fs::path& dir, const Header& h, const replay::CornerMe
     if (bytes.empty()) break;
     std::vector<NodeRecord> records;
     dist::append_items(bytes, records);
-    for (const NodeRecord& r : records) {
+    for (const NodeRecord& r : records)
       if (r.node >= h.node_count) throw input_error(s.merges.string(), "a node beyond the merge graph");
-      nodes[r.node] = r.g;
-      if (r.a != kNone) merges.set({r.node, r.a, r.b});
-      else if (r.node < h.leaves) index[r.node] = r.input_index;
-    }
+    // Into the mapped copies in parallel: every record has a place of its own.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, records.size(), 4096), [&](const auto& range) {
+      for (std::size_t i = range.begin(); i < range.end(); ++i) {
+        const NodeRecord& r = records[i];
+        nodes[r.node] = r.g;
+        if (r.a != kNone) merges.set({r.node, r.a, r.b});
+        else if (r.node < h.leaves) index[r.node] = r.input_index;
+      }
+    });
   }
   return s;
 }
