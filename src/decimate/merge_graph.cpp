@@ -21,6 +21,20 @@ constexpr std::size_t kIterHeader = 16;
 
 static_assert(sizeof(Merge) == 24 && sizeof(GraphNode) == 16);
 
+/// The file's header (kHeader bytes at `d`) and an iteration's (kIterHeader bytes at `h`).
+void put_header(char* d, std::uint64_t leaves) {
+  const std::uint32_t version = kMergeGraphVersion, zero = 0;
+  std::memcpy(d, kMagic, 8);
+  std::memcpy(d + 8, &version, 4);
+  std::memcpy(d + 12, &zero, 4);
+  std::memcpy(d + 16, &leaves, 8);
+}
+void put_iteration_header(char* h, std::uint32_t iteration, std::uint64_t count) {
+  std::memcpy(h, kIter, 4);
+  std::memcpy(h + 4, &iteration, 4);
+  std::memcpy(h + 8, &count, 8);
+}
+
 }  // namespace
 
 struct MergeGraphWriter::Impl {
@@ -35,11 +49,7 @@ struct MergeGraphWriter::Impl {
 MergeGraphWriter::MergeGraphWriter(const std::filesystem::path& path, std::uint64_t leaves)
     : impl_(std::make_unique<Impl>(path)) {
   std::array<char, kHeader> h{};
-  std::memcpy(h.data(), kMagic, 8);
-  const std::uint32_t version = kMergeGraphVersion, zero = 0;
-  std::memcpy(h.data() + 8, &version, 4);
-  std::memcpy(h.data() + 12, &zero, 4);
-  std::memcpy(h.data() + 16, &leaves, 8);
+  put_header(h.data(), leaves);
   impl_->file.write_at(h.data(), h.size(), 0);
   impl_->offset = kHeader;
 }
@@ -57,8 +67,7 @@ std::uint64_t MergeGraphWriter::bytes() const { return impl_->offset; }
 
 void MergeGraphWriter::begin_iteration(std::uint32_t iteration) {
   std::array<char, kIterHeader> h{};
-  std::memcpy(h.data(), kIter, 4);
-  std::memcpy(h.data() + 4, &iteration, 4);
+  put_iteration_header(h.data(), iteration, 0);  // the count comes at end_iteration
   impl_->file.write_at(h.data(), h.size(), impl_->offset);
   impl_->iteration_at = impl_->offset;
   impl_->offset += kIterHeader;
@@ -240,17 +249,9 @@ SparseMergeGraph::SparseMergeGraph(const std::filesystem::path& path, std::uint6
   impl_->merges_before.push_back(before);
   impl_->map = io::MappedFile::writable(path, size);
   char* d = static_cast<char*>(impl_->map.data());
-  std::memcpy(d, kMagic, 8);
-  const std::uint32_t version = kMergeGraphVersion;
-  std::memcpy(d + 8, &version, 4);
-  std::memcpy(d + 16, &leaves, 8);
-  for (std::size_t i = 0; i < counts.size(); ++i) {
-    char* h = d + impl_->offset[i] - kIterHeader;
-    const auto iteration = static_cast<std::uint32_t>(i);
-    std::memcpy(h, kIter, 4);
-    std::memcpy(h + 4, &iteration, 4);
-    std::memcpy(h + 8, &counts[i], 8);
-  }
+  put_header(d, leaves);
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    put_iteration_header(d + impl_->offset[i] - kIterHeader, static_cast<std::uint32_t>(i), counts[i]);
 }
 
 SparseMergeGraph::~SparseMergeGraph() = default;

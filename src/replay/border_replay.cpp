@@ -215,10 +215,8 @@ PartResult replay_part(const PartsInput& in, const std::vector<std::uint32_t>& c
   return result;
 }
 
-RunTotals replay_border(const PartsInput& in, const std::vector<Remainder>& remainders,
+RunTotals replay_border(const PartsInput& in, std::uint32_t regions, const std::vector<Remainder>& remainders,
                         const std::vector<std::uint64_t>& vertex_offsets, StagedMeshWriter& out) {
-  std::vector<std::uint32_t> region_of;
-  const auto regions = static_cast<std::uint32_t>(region_starts(in.m0, in.params.region_points, region_of).size() - 1);
   StreamedState state = border_state(remainders, vertex_offsets, regions, in.m0.vertices(), in.m0.triangles());
   const std::uint64_t vertices = state.w.vertices();
   StreamedReplay border(in.m0, in.graph, in.merges_path, in.leaves, in.origin, in.input_index, out, in.params,
@@ -227,6 +225,17 @@ RunTotals replay_border(const PartsInput& in, const std::vector<Remainder>& rema
   RunTotals t = border.totals();
   t.peak_vertices = std::max(t.peak_vertices, vertices);
   return t;
+}
+
+void record_parts(StreamedReplayStats& s, std::uint64_t regions, std::uint64_t parts, const RunTotals& totals,
+                  const RunTotals& border) {
+  s.regions = regions;
+  s.walled_splits = border.walled;
+  s.peak_vertices_in_memory = totals.peak_vertices;
+  s.peak_triangles_in_memory = totals.peak_triangles;
+  s.parts = parts;
+  s.deferred_splits = totals.deferred;
+  s.border_vertices = border.peak_vertices;
 }
 
 }  // namespace crust::replay

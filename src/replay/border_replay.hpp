@@ -93,8 +93,13 @@ PartResult replay_part(const PartsInput& in, const std::vector<std::uint32_t>& c
                        const std::filesystem::path& vertices_file, const std::filesystem::path& faces_file);
 
 /// The border replay of the parts' `remainders` (their staged meshes appended to `out`
-/// already, part p's first vertex at `vertex_offsets[p]`), appended to `out`.
-RunTotals replay_border(const PartsInput& in, const std::vector<Remainder>& remainders,
+/// already, part p's first vertex at `vertex_offsets[p]`; `regions` in all), appended to `out`.
+RunTotals replay_border(const PartsInput& in, std::uint32_t regions, const std::vector<Remainder>& remainders,
                         const std::vector<std::uint64_t>& vertex_offsets, StagedMeshWriter& out);
+
+/// A replay in parts' figures (its timings left as they are): `totals` over the parts and
+/// the border, `border` the border replay's own.
+void record_parts(StreamedReplayStats& s, std::uint64_t regions, std::uint64_t parts, const RunTotals& totals,
+                  const RunTotals& border);
 
 }  // namespace crust::replay

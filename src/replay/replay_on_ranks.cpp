@@ -271,8 +271,8 @@ StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartR
   StagedMeshWriter out(vertices_file, faces_file);
   std::vector<std::uint64_t> offsets;
   for (int r = 0; r < size; ++r) {
-    const StagedMesh staged =
-        r == 0 ? part.staged : StagedMesh{g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces};
+    StagedMesh staged = part.staged;
+    if (r > 0) staged = {g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces, {}, false};
     offsets.push_back(out.vertices());
     append_staged_mesh(out, staged);
     fs::remove(staged.vertices);
@@ -282,19 +282,14 @@ StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartR
   replay::RunTotals sum;
   for (const replay::RunTotals& totals : g.totals) sum += totals;
   t = std::chrono::steady_clock::now();
-  const replay::RunTotals border = replay::replay_border(in, g.remainders, offsets, out);
+  const auto regions = static_cast<std::uint32_t>(c.starts.size() - 1);
+  const replay::RunTotals border = replay::replay_border(in, regions, g.remainders, offsets, out);
   timing.border_seconds = seconds_since(t);
   sum += border;
   StagedMesh staged = out.finish();
   replay::report_replay(staged, *c.setup, sum, decimation, left_out, stats_out);
   if (streamed) {
-    timing.regions = c.starts.size() - 1;
-    timing.walled_splits = border.walled;
-    timing.peak_vertices_in_memory = sum.peak_vertices;
-    timing.peak_triangles_in_memory = sum.peak_triangles;
-    timing.parts = static_cast<std::uint64_t>(size);
-    timing.deferred_splits = sum.deferred;
-    timing.border_vertices = border.peak_vertices;
+    replay::record_parts(timing, regions, static_cast<std::uint64_t>(size), sum, border);
     *streamed = std::move(timing);
   }
   return staged;
@@ -348,7 +343,7 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
   Parts g = gather_parts(part, workdir);
   timing.gather_seconds = seconds_since(t);
   RankFigures figures{part.staged.vertex_count, 0, 0, 0};
-  figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  figures.seconds = seconds_since(t0);
   figures.peak_private_bytes = memory.peak();
   figures.bytes_sent = dist::bytes_sent() - sent_before;
   const std::vector<RankFigures> all_figures = dist::gather_values_to_root(figures);

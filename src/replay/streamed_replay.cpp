@@ -30,7 +30,13 @@ StagedMesh replay_streamed(const Mesh& reduced, const DecimationResult& decimati
   StagedMesh staged = out.finish();
   const replay::RunTotals totals = replay.totals();
   replay::report_replay(staged, setup, totals, decimation, left_out, stats_out);
-  if (streamed) *streamed = {replay.regions(), totals.walled, totals.peak_vertices, totals.peak_triangles};
+  if (streamed) {
+    *streamed = {};
+    streamed->regions = replay.regions();
+    streamed->walled_splits = totals.walled;
+    streamed->peak_vertices_in_memory = totals.peak_vertices;
+    streamed->peak_triangles_in_memory = totals.peak_triangles;
+  }
   return staged;
 }
 
@@ -60,15 +66,14 @@ StagedMesh replay_streamed_in_parts(const Mesh& reduced, const DecimationResult&
     std::filesystem::remove(v);
     std::filesystem::remove(f);
   }
-  const replay::RunTotals border = replay::replay_border(in, remainders, offsets, out);
+  const auto regions = static_cast<std::uint32_t>(starts.size() - 1);
+  const replay::RunTotals border = replay::replay_border(in, regions, remainders, offsets, out);
   totals += border;
   StagedMesh staged = out.finish();
   replay::report_replay(staged, setup, totals, decimation, left_out, stats_out);
   if (streamed) {
-    *streamed = {starts.size() - 1, border.walled, totals.peak_vertices, totals.peak_triangles};
-    streamed->parts = parts;
-    streamed->deferred_splits = totals.deferred;
-    streamed->border_vertices = border.peak_vertices;
+    *streamed = {};
+    replay::record_parts(*streamed, regions, parts, totals, border);
   }
   return staged;
 }

@@ -291,16 +291,10 @@ TEST(MpiDecimation, ARankKilledInTheDecimationStopsTheJobAndARerunGivesTheSameMe
   args[2] = (dir / "out.ply").string();
   args[8] = (dir / "out.ply.json").string();
   args.insert(args.end(), {"--workdir", (dir / "work").string()});
-  std::vector<std::string> env = mpi_environment();
-  env.push_back("CRUST_DEBUG_PAUSE_IN_DECIMATION_MS=30000");
-  std::vector<std::string> all{"-n", "2", CRUST_CLI_PATH};
-  all.insert(all.end(), args.begin(), args.end());
-  const int mpirun = test::start_program(CRUST_MPIEXEC, all, dir / "killed.log", env);
-  ASSERT_TRUE(test::wait_for_path(dir / "work.rank-1/rank-level/points.bin", 60)) << test::read_text(dir / "killed.log");
-  const std::string lock = test::read_text(dir / "work.rank-1/crust.lock");
-  ASSERT_EQ(lock.rfind("pid ", 0), 0u) << lock;
-  ::kill(static_cast<pid_t>(std::stol(lock.substr(4))), SIGKILL);
-  EXPECT_NE(test::wait_cli(mpirun), 0);
+  int status = 0;
+  ASSERT_NO_FATAL_FAILURE(
+      kill_rank_one(args, "CRUST_DEBUG_PAUSE_IN_DECIMATION_MS=30000", dir / "work.rank-1", "rank-level/points.bin", dir / "killed.log", status));
+  EXPECT_NE(status, 0);
   const std::string log = test::read_text(dir / "killed.log");
   EXPECT_TRUE(has(log, "stopped by SIGTERM")) << log;
   EXPECT_EQ(test::dir_entries(dir.path()),

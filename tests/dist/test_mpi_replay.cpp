@@ -91,7 +91,9 @@ TEST(MpiReplay, EachRankReplaysAPartAndTheMeshIsTheOneProcessReplayInAsManyParts
       for (int k = 0; k < ranks; ++k) {
         const std::string rank = "rank" + std::to_string(k) + "_";
         EXPECT_GT(replay[rank + "vertices"].get<double>(), 0.3 * static_cast<double>(s.points.size()) / ranks) << k;
-        if (k > 0) EXPECT_GT(replay[rank + "bytes_sent"].get<double>(), 0) << k;
+        if (k > 0) {
+          EXPECT_GT(replay[rank + "bytes_sent"].get<double>(), 0) << k;
+        }
         written += replay[rank + "vertices"].get<double>();
       }
       EXPECT_LE(written, static_cast<double>(s.points.size()));
@@ -141,16 +143,10 @@ TEST(MpiReplay, ARankKilledInTheReplayStopsTheJobAndARerunGivesTheSameMesh) {
   ASSERT_EQ(test::run_cli(one).status, 0);
   std::vector<std::string> a = args(dir / "in.xyz", dir / "out.ply", points.size());
   a.insert(a.end(), {"--workdir", (dir / "work").string()});
-  std::vector<std::string> env = mpi_environment();
-  env.push_back("CRUST_DEBUG_PAUSE_IN_REPLAY_MS=30000");
-  std::vector<std::string> all{"-n", "2", CRUST_CLI_PATH};
-  all.insert(all.end(), a.begin(), a.end());
-  const int mpirun = test::start_program(CRUST_MPIEXEC, all, dir / "killed.log", env);
-  ASSERT_TRUE(test::wait_for_path(dir / "work.rank-1/merges.bin", 60)) << test::read_text(dir / "killed.log");
-  const std::string lock = test::read_text(dir / "work.rank-1/crust.lock");
-  ASSERT_EQ(lock.rfind("pid ", 0), 0u) << lock;
-  ::kill(static_cast<pid_t>(std::stol(lock.substr(4))), SIGKILL);
-  EXPECT_NE(test::wait_cli(mpirun), 0);
+  int status = 0;
+  ASSERT_NO_FATAL_FAILURE(
+      kill_rank_one(a, "CRUST_DEBUG_PAUSE_IN_REPLAY_MS=30000", dir / "work.rank-1", "merges.bin", dir / "killed.log", status));
+  EXPECT_NE(status, 0);
   const std::string log = test::read_text(dir / "killed.log");
   EXPECT_TRUE(has(log, "stopped by SIGTERM")) << log;
   EXPECT_EQ(test::dir_entries(dir.path()),
