@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "crust/dist/ranks.hpp"
+#include "crust/util/error.hpp"
 
 #if CRUST_HAVE_MPI
 #include <mpi.h>
@@ -213,6 +214,34 @@ void release_waiting_ranks() {
   std::string none;
   broadcast_patiently(none);
   g_released = true;  // nothing is announced after this
+}
+
+void pieces_to_root(std::uint64_t bytes, std::uint64_t piece_bytes,
+                    const std::function<std::string(std::uint64_t offset, std::uint64_t size)>& piece,
+                    const std::function<void(int rank, std::uint64_t offset, std::string_view bytes)>& consume) {
+  const std::uint64_t pieces = max_over_ranks((bytes + piece_bytes - 1) / piece_bytes);
+  for (std::uint64_t k = 0; k < pieces; ++k) {
+    const std::uint64_t at = k * piece_bytes;
+    const std::string mine = at < bytes ? piece(at, std::min(piece_bytes, bytes - at)) : std::string();
+    stream_to_root(mine, [&](int rank, std::string_view b) {
+      if (!b.empty()) consume(rank, at, b);
+    });
+  }
+}
+
+bool agree_on_errors(const std::function<void()>& step) {
+  std::string mine;  // empty, or the error's kind as one character and its message
+  try {
+    step();
+  } catch (const Error& e) {
+    mine = std::string(1, static_cast<char>('a' + static_cast<int>(e.kind()))) + e.what();
+  }
+  for (const std::string& failure : all_gather(mine)) {
+    if (failure.empty()) continue;
+    if (ranks().rank != 0) return false;
+    throw Error(static_cast<Error::Kind>(failure[0] - 'a'), failure.substr(1));
+  }
+  return true;
 }
 
 CollectivePhase::CollectivePhase() : exceptions_(std::uncaught_exceptions()) {}

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "crust/grid/disk_grid.hpp"
@@ -21,15 +23,47 @@ struct CellCounts {
   std::vector<std::uint64_t> count;
 };
 
+/// Records hold positions relative to the bounding-box centre as float32: points beyond that
+/// range are an input error naming `source`, how many they are, the first, and the point with
+/// the largest coordinate (usually a stray point that stretched the bounding box). One pass
+/// over `scan` when the bounds do not fit.
+void check_float_range(const DiskGrid::Scan& scan, const Bounds& bounds, std::uint64_t count, const Vec3& origin,
+                       const std::string& source);
+
 /// The cell codes of a batch's points (in parallel).
 void cell_codes(const PointBatch& batch, const Layout& layout, const Vec3& origin, std::vector<std::uint64_t>& codes);
 
 /// Counts the points of every cell of `cell`'s layout in one pass over the source.
 CellCounts count_cells(const DiskGrid::Scan& scan, const Bounds& bounds, const Vec3& origin, double cell);
 
-/// The mean points per non-empty cell of `layout`, measured on a quarter of the points
-/// (picked by a hash of their input index) and scaled to all of them.
-double sampled_mean(const DiskGrid::Scan& scan, const Layout& layout, const Vec3& origin);
+/// What a candidate cell size gives: the points counted, the non-empty cells, and those of
+/// them holding one and two of the counted points.
+struct CellCensus {
+  std::uint64_t points = 0, cells = 0, once = 0, twice = 0;
+  void add(const CellCensus& o) { points += o.points, cells += o.cells, once += o.once, twice += o.twice; }
+};
+/// The census of `layout`'s cells over every point or, with `sample`, over the occupancy
+/// sample (in_sample): one process's points, or an MPI job's over its ranks.
+using CellCensusFn = std::function<CellCensus(const Layout& layout, bool sample)>;
+
+/// Whether the occupancy sample holds the point of this input index (about a quarter do).
+bool in_sample(std::uint64_t input_index);
+
+/// The cells of `layout` holding points of the occupancy sample, with their sampled counts.
+CellCounts sampled_cells(const DiskGrid::Scan& scan, const Layout& layout, const Vec3& origin);
+
+/// The census of the counted points per cell.
+CellCensus census_of(const std::vector<std::uint64_t>& count);
+
+/// The mean points per non-empty cell of a sample's census, scaled to all points: the cells
+/// the sample missed (they hold few points: the surface only grazes them) added by Chao's
+/// bias-corrected estimate from the cells sampled once and twice.
+double sampled_mean(const CellCensus& sample);
+
+/// The cell size choose_cells settles on for `n` points in `bounds`, its censuses taken by
+/// `census` (the size to give make_layout).
+double choose_cell_size(const CellCensusFn& census, const Bounds& bounds, std::uint64_t n, const Vec3& origin,
+                        const GridParams& params);
 
 /// The cells of the build: `params.cell_size`, the thesis rule (`points_per_cell` 0), or the
 /// size whose measured mean occupancy is `points_per_cell` (raised when the cells of that

@@ -52,12 +52,11 @@ bool fits_float(const Vec3& p, const Vec3& origin) {
   return true;
 }
 
-/// Records store coordinates relative to the centre as float32: points beyond that range
-/// are an input error naming how many they are, the first, and the point with the largest
-/// coordinate (usually a stray point that stretched the bounding box).
-void check_float_range(const DiskGrid::Scan& scan, const SourceSummary& s, const Vec3& origin,
-                       const std::string& source) {
-  if (s.count == 0 || (fits_float(s.bounds.min, origin) && fits_float(s.bounds.max, origin))) return;
+}  // namespace
+
+void grid::check_float_range(const DiskGrid::Scan& scan, const Bounds& bounds, std::uint64_t count,
+                             const Vec3& origin, const std::string& source) {
+  if (count == 0 || (fits_float(bounds.min, origin) && fits_float(bounds.max, origin))) return;
   std::uint64_t beyond = 0, first = 0, largest = 0;
   double largest_abs = -1;
   scan([&](const PointBatch& batch) {
@@ -69,13 +68,15 @@ void check_float_range(const DiskGrid::Scan& scan, const SourceSummary& s, const
       if (beyond++ == 0) first = batch.input_index[i];
     }
   });
-  throw input_error(source, std::to_string(beyond) + " of " + std::to_string(s.count) +
+  throw input_error(source, std::to_string(beyond) + " of " + std::to_string(count) +
                                 " points have coordinates that exceed the float32 range (about 3.4e38) "
                                 "relative to the bounding-box centre; the first is point " +
                                 std::to_string(first) + " (0-based, in file order); the largest "
                                 "coordinate, " + io::number_text(largest_abs) + " in magnitude, is point " +
                                 std::to_string(largest) + "'s: remove such stray points");
 }
+
+namespace {
 
 void check_workdir(const fs::path& workdir) {
   std::error_code ec;
@@ -115,7 +116,7 @@ DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::
   spdlog::debug("grid: pass 1 (bounds) done at {:.3f} s", since());
   const std::uint64_t n = summary.count;
   impl->origin = summary.bounds.centre();
-  check_float_range(scan, summary, impl->origin, source);
+  grid::check_float_range(scan, summary.bounds, summary.count, impl->origin, source);
   grid::CellCounts counted = grid::choose_cells(scan, summary.bounds, n, impl->origin, params);
   impl->layout = counted.layout;
   const Layout& layout = impl->layout;

@@ -18,9 +18,10 @@ struct LevelPoint {
   std::uint64_t index;  // merge graph node (decimation) or file index (preprocessing)
 };
 
-/// The points of a mapped level file as a grid source (batches of PointStream::kBatchSize).
-inline DiskGrid::Scan level_scan(const io::MappedFile& file) {
-  return [&file](const PointStream::Visitor& visit) {
+/// The points of a mapped level file as a grid source (batches of PointStream::kBatchSize),
+/// `index_base` added to their indices.
+inline DiskGrid::Scan level_scan(const io::MappedFile& file, std::uint64_t index_base = 0) {
+  return [&file, index_base](const PointStream::Visitor& visit) {
     const auto* pts = static_cast<const LevelPoint*>(file.data());
     const std::size_t n = file.size() / sizeof(LevelPoint);
     std::vector<Vec3> pos;
@@ -31,7 +32,7 @@ inline DiskGrid::Scan level_scan(const io::MappedFile& file) {
       ids.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
         pos[i] = {pts[first + i].x, pts[first + i].y, pts[first + i].z};
-        ids[i] = pts[first + i].index;
+        ids[i] = pts[first + i].index + index_base;
       }
       visit(PointBatch{pos, ids});
     }

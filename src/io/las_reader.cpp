@@ -27,17 +27,28 @@ std::int32_t get_int32(std::string_view data, std::size_t pos) {
   return std::bit_cast<std::int32_t>(bytes);
 }
 
-}  // namespace
-
-void read_las(const std::string& file, std::string_view data, PointSink& points) {
-  const LasHeader h = parse_las_header(file, data);
-  points.expect(h.count);
-  for (std::uint64_t i = 0; i < h.count; ++i) {
+void read_las_records(const LasHeader& h, std::string_view data, std::uint64_t first, std::uint64_t last,
+                      PointSink& points) {
+  points.expect(last - first);
+  for (std::uint64_t i = first; i < last; ++i) {
     const std::size_t pos = h.point_offset + i * h.record_length;
     points.add({get_int32(data, pos) * h.scale.x + h.offset.x,
                 get_int32(data, pos + 4) * h.scale.y + h.offset.y,
                 get_int32(data, pos + 8) * h.scale.z + h.offset.z});
   }
+}
+
+}  // namespace
+
+void read_las(const std::string& file, std::string_view data, PointSink& points) {
+  const LasHeader h = parse_las_header(file, data);
+  read_las_records(h, data, 0, h.count, points);
+}
+
+void read_las_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& points) {
+  const LasHeader h = parse_las_header(file, data);  // checks that the file holds every record
+  read_las_records(h, data, share_begin(h.count, share, share.part), share_begin(h.count, share, share.part + 1),
+                   points);
 }
 
 }  // namespace crust::io

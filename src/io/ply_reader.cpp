@@ -32,6 +32,30 @@ std::string singular(const PlyElement& e) {
   return e.name == "vertex" ? "vertex" : "'" + e.name + "' element";
 }
 
+/// Where x, y, z sit in a binary vertex record of fixed size.
+struct FixedVertex {
+  std::array<std::size_t, 3> offset{};
+  std::array<PlyType, 3> type{};
+  std::size_t size = 0;
+  template <class Source>
+  Vec3 point(const Source& src, const char* record) const {
+    return {src.decode(record + offset[0], type[0]), src.decode(record + offset[1], type[1]),
+            src.decode(record + offset[2], type[2])};
+  }
+};
+
+FixedVertex fixed_vertex(const PlyPlan& plan) {
+  const PlyElement& e = *plan.vertex;
+  FixedVertex v;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto p = static_cast<std::size_t>(plan.xyz[c]);
+    v.type[c] = e.properties[p].type;
+    for (std::size_t i = 0; i < p; ++i) v.offset[c] += type_size(e.properties[i].type);
+  }
+  v.size = e.record_size();
+  return v;
+}
+
 template <class Source>
 class ElementReader {
  public:
@@ -106,19 +130,11 @@ void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out) {
 template <class Source>
 void ElementReader<Source>::read_fixed_vertices(const PlyPlan& plan, PointSink& out) {
   const PlyElement& e = *plan.vertex;
-  std::array<std::size_t, 3> offset{};
-  std::array<PlyType, 3> type{};
-  for (std::size_t c = 0; c < 3; ++c) {
-    const auto p = static_cast<std::size_t>(plan.xyz[c]);
-    type[c] = e.properties[p].type;
-    for (std::size_t i = 0; i < p; ++i) offset[c] += type_size(e.properties[i].type);
-  }
-  const std::size_t size = e.record_size();
+  const FixedVertex v = fixed_vertex(plan);
   for (std::uint64_t k = 0; k < e.count; ++k) {
-    const char* record = src_.take(size);
+    const char* record = src_.take(v.size);
     if (record == nullptr) truncated(e, k);
-    out.add({src_.decode(record + offset[0], type[0]), src_.decode(record + offset[1], type[1]),
-             src_.decode(record + offset[2], type[2])});
+    out.add(v.point(src_, record));
   }
 }
 
@@ -245,6 +261,29 @@ void read_ply(const std::string& file, std::string_view data, PointSink& vertice
   }
   const bool big = header.format == PlyFormat::binary_big_endian;
   read_elements(file, header, plan, BinarySource(data, header.data_offset, big), vertices, faces);
+}
+
+bool read_ply_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& vertices) {
+  const PlyHeader header = parse_ply_header(file, data);
+  const PlyPlan plan = make_plan(file, header, false);
+  const PlyElement& e = *plan.vertex;
+  if (header.format == PlyFormat::ascii || e.has_lists()) return false;
+  std::uint64_t offset = header.data_offset;  // of the first vertex record
+  for (const PlyElement& before : header.elements) {
+    if (&before == &e) break;
+    const std::size_t size = before.record_size();
+    if (before.has_lists() || offset > data.size() || (size > 0 && before.count > (data.size() - offset) / size))
+      return false;
+    offset += before.count * size;
+  }
+  const FixedVertex v = fixed_vertex(plan);
+  if (v.size == 0 || offset > data.size() || e.count > (data.size() - offset) / v.size) return false;
+  const BinarySource src(data, 0, header.format == PlyFormat::binary_big_endian);
+  const std::uint64_t first = share_begin(e.count, share, share.part);
+  const std::uint64_t last = share_begin(e.count, share, share.part + 1);
+  vertices.expect(last - first);
+  for (std::uint64_t k = first; k < last; ++k) vertices.add(v.point(src, data.data() + offset + k * v.size));
+  return true;
 }
 
 }  // namespace crust::io

@@ -16,10 +16,14 @@ namespace crust {
 namespace {
 
 using Reader = void (*)(const std::string& file, std::string_view data, io::PointSink& points);
+/// A share of the records (ReadShare); false when the file cannot be cut.
+using ShareReader = bool (*)(const std::string& file, std::string_view data, const ReadShare& share,
+                             io::PointSink& points);
 
 struct PointFormat {
   std::string_view extension;
   Reader read;
+  ShareReader read_share = nullptr;  // none: part 0 reads the whole file
 };
 
 void ply_points(const std::string& file, std::string_view data, io::PointSink& points) {
@@ -41,19 +45,35 @@ void pts_points(const std::string& file, std::string_view data, io::PointSink& p
   io::read_text_points(file, data, true, points);
 }
 
+bool ply_share(const std::string& file, std::string_view data, const ReadShare& share, io::PointSink& points) {
+  return io::read_ply_share(file, data, share, points);
+}
+bool text_share(const std::string& file, std::string_view data, const ReadShare& share, io::PointSink& points) {
+  io::read_text_share(file, data, false, share, points);
+  return true;
+}
+bool pts_share(const std::string& file, std::string_view data, const ReadShare& share, io::PointSink& points) {
+  io::read_text_share(file, data, true, share, points);
+  return true;
+}
+bool las_share(const std::string& file, std::string_view data, const ReadShare& share, io::PointSink& points) {
+  io::read_las_share(file, data, share, points);
+  return true;
+}
+
 constexpr std::array<PointFormat, 9> kFormats{{
-    {".ply", ply_points},
-    {".xyz", text_points},
-    {".pts", pts_points},
-    {".txt", text_points},
-    {".csv", text_points},
+    {".ply", ply_points, ply_share},
+    {".xyz", text_points, text_share},
+    {".pts", pts_points, pts_share},
+    {".txt", text_points, text_share},
+    {".csv", text_points, text_share},
     {".off", off_points},
     {".obj", obj_points},
     {".drc", draco_points},
-    {".las", io::read_las},
+    {".las", io::read_las, las_share},
 }};
 
-Reader find_reader(const std::filesystem::path& path) {
+const PointFormat& find_format(const std::filesystem::path& path) {
   const std::string ext = io::lowercase_extension(path);
   if (ext == ".laz") {
     throw input_error(path.string(),
@@ -61,7 +81,7 @@ Reader find_reader(const std::filesystem::path& path) {
                       "e.g. with `laszip` or PDAL");
   }
   for (const PointFormat& f : kFormats) {
-    if (f.extension == ext) return f.read;
+    if (f.extension == ext) return f;
   }
   std::string supported;
   for (const PointFormat& f : kFormats) {
@@ -78,6 +98,7 @@ Reader find_reader(const std::filesystem::path& path) {
 struct PointStream::Impl {
   std::filesystem::path path;
   Reader read = nullptr;
+  ShareReader read_share = nullptr;
   io::FileBuffer file;
   std::uint64_t records = 0;
   std::uint64_t dropped = 0;
@@ -86,7 +107,9 @@ struct PointStream::Impl {
 
 PointStream::PointStream(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->read = find_reader(path);
+  const PointFormat& format = find_format(path);
+  impl_->read = format.read;
+  impl_->read_share = format.read_share;
   impl_->file = io::load_file(path);
 }
 
@@ -94,12 +117,14 @@ PointStream::PointStream(PointStream&&) noexcept = default;
 PointStream& PointStream::operator=(PointStream&&) noexcept = default;
 PointStream::~PointStream() = default;
 
-void PointStream::scan(const Visitor& visit) {
+void PointStream::scan(const Visitor& visit) { scan_share(ReadShare{}, 0, visit); }
+
+void PointStream::scan_share(const ReadShare& share, std::uint64_t first_index, const Visitor& visit) {
   std::vector<Vec3> kept;
   std::vector<std::uint64_t> index;
   kept.reserve(kBatchSize);
   index.reserve(kBatchSize);
-  std::uint64_t record = 0;
+  std::uint64_t record = first_index;
   std::uint64_t dropped = 0;
   io::PointSink sink(
       [&](std::span<const Vec3> records) {
@@ -117,11 +142,26 @@ void PointStream::scan(const Visitor& visit) {
         if (!kept.empty()) visit(PointBatch{kept, index});
       },
       kBatchSize);
-  sink.set_warnings(impl_->scans++ == 0);
-  impl_->read(impl_->path.string(), impl_->file.view(), sink);
+  const std::string file = impl_->path.string();
+  if (share.parts <= 1) {
+    sink.set_warnings(impl_->scans++ == 0);
+    impl_->read(file, impl_->file.view(), sink);
+  } else {
+    sink.set_warnings(false);
+    const bool cut = impl_->read_share && impl_->read_share(file, impl_->file.view(), share, sink);
+    if (!cut && share.part == 0) {
+      sink.set_warnings(impl_->scans++ == 0);
+      impl_->read(file, impl_->file.view(), sink);
+    }
+  }
   sink.finish();
-  impl_->records = record;
+  impl_->records = record - first_index;
   impl_->dropped = dropped;
+}
+
+void PointStream::note_counts(std::uint64_t points_in_file, std::uint64_t dropped_nonfinite) {
+  impl_->records = points_in_file;
+  impl_->dropped = dropped_nonfinite;
 }
 
 const std::filesystem::path& PointStream::path() const { return impl_->path; }

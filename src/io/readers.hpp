@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "crust/io/output_params.hpp"
+#include "crust/io/point_stream.hpp"
 #include "crust/util/types.hpp"
 #include "io/point_sink.hpp"
 
@@ -35,6 +36,20 @@ void read_obj(const std::string& file, std::string_view data, PointSink& vertice
 /// (a leading count line; Hoppe's "p x y z" lines with d/s/g header lines).
 void read_text_points(const std::string& file, std::string_view data, bool pts,
                       PointSink& points);
+
+/// The share readers (ReadShare, point_stream.hpp): `share`'s records into `points`, in file
+/// order. read_ply_share returns false, reading nothing, when the file cannot be cut (ASCII,
+/// vertex records of varying size, elements of varying size before them, too short for its
+/// vertices): part 0 then reads it whole.
+bool read_ply_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& points);
+void read_text_share(const std::string& file, std::string_view data, bool pts, const ReadShare& share,
+                     PointSink& points);
+void read_las_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& points);
+
+/// The first record of `share` of `count` records (the last share ends at `count`).
+inline std::uint64_t share_begin(std::uint64_t count, const ReadShare& share, std::size_t part) {
+  return share.parts == 0 ? 0 : count * part / share.parts;
+}
 
 /// ASPRS LAS 1.0-1.4, uncompressed, point data record formats 0-10 (las_reader.cpp): the
 /// scaled and offset X, Y, Z of every record. Throws crust::Error (input) naming the file and

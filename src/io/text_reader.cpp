@@ -23,24 +23,36 @@ bool is_comment(std::string_view line) { return line.starts_with('#') || line.st
 /// One pass over the lines of a text point file.
 class TextPointParser {
  public:
-  TextPointParser(const std::string& file, std::string_view data, bool pts)
-      : file_(file), data_(data), lines_(data), pts_(pts) {}
+  /// The lines of `whole` in [begin, end) (line starts; the whole file: 0, size).
+  TextPointParser(const std::string& file, std::string_view whole, std::size_t begin, std::size_t end, bool pts)
+      : file_(file),
+        whole_(whole),
+        begin_(begin),
+        lines_(whole.substr(begin, end - begin), begin == 0 ? 1 : 2),  // no byte order mark inside
+        pts_(pts),
+        first_record_(begin == 0),
+        whole_file_(begin == 0 && end == whole.size()) {}
 
   void run(PointSink& points);
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw input_error(file_, "line " + std::to_string(lines_.line_number()) + ": " + what);
+    // A share's lines are numbered from 2 (see the constructor): the lines before it added.
+    const std::size_t before =
+        begin_ == 0 ? 0 : static_cast<std::size_t>(std::count(whole_.begin(), whole_.begin() + begin_, '\n')) - 1;
+    throw input_error(file_, "line " + std::to_string(lines_.line_number() + before) + ": " + what);
   }
   bool count_header(std::string_view line);
   bool pts_tag(std::string_view first);
   Vec3 point(Fields& fields, std::string_view first);
 
   const std::string& file_;
-  std::string_view data_;
+  std::string_view whole_;
+  std::size_t begin_;
   LineReader lines_;
   bool pts_;
-  bool first_record_ = true;
+  bool first_record_;
+  bool whole_file_;
   std::optional<std::uint64_t> announced_;
 };
 
@@ -57,7 +69,7 @@ void TextPointParser::run(PointSink& points) {
     if (pts_ && pts_tag(token)) continue;
     points.add(point(fields, token));
   }
-  if (announced_ && *announced_ != points.count()) {
+  if (whole_file_ && announced_ && *announced_ != points.count()) {
     spdlog::warn("{}: the count line announces {} points, the file holds {}", file_, *announced_,
                  points.count());
   }
@@ -100,7 +112,26 @@ Vec3 TextPointParser::point(Fields& fields, std::string_view token) {
 
 void read_text_points(const std::string& file, std::string_view data, bool pts,
                       PointSink& points) {
-  TextPointParser(file, data, pts).run(points);
+  TextPointParser(file, data, 0, data.size(), pts).run(points);
+}
+
+namespace {
+
+/// The first line start at or after byte `at`.
+std::size_t line_start(std::string_view data, std::uint64_t at) {
+  if (at == 0) return 0;
+  if (at >= data.size()) return data.size();
+  const std::size_t end = data.find('\n', static_cast<std::size_t>(at) - 1);
+  return end == std::string_view::npos ? data.size() : end + 1;
+}
+
+}  // namespace
+
+void read_text_share(const std::string& file, std::string_view data, bool pts, const ReadShare& share,
+                     PointSink& points) {
+  const std::size_t begin = line_start(data, share_begin(data.size(), share, share.part));
+  const std::size_t end = line_start(data, share_begin(data.size(), share, share.part + 1));
+  if (begin < end) TextPointParser(file, data, begin, end, pts).run(points);
 }
 
 }  // namespace crust::io

@@ -53,6 +53,10 @@ std::vector<KeyDecl> grid_keys() {
               1000000000, "the cell size for about this many points per non-empty cell, measured by counting passes "
               "(more when the cells would take over an eighth of grid.memory_budget); 0 = the thesis's rule "
               "(grid.density), whose cells hold N^(1/3) points on a surface"),
+      int_key("grid.sample_above", [](Config& c) -> std::uint64_t& { return c.grid.sample_above; }, 0,
+              std::int64_t{1} << 40, "inputs of more points measure the occupancy of grid.points_per_cell's candidate "
+              "cell sizes on a quarter of the points (picked by a hash of the file index), then count every point "
+              "once at the size found"),
       size_key("grid.memory_budget", [](Config& c) -> std::uint64_t& { return c.grid.memory_budget; },
                "bound on private (anonymous) memory for buffers, the cell directory and per-brick working "
                "sets, e.g. \"2GiB\"; \"auto\" = half of the physical memory (mapped file pages not counted)"),

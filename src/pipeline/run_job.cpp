@@ -202,7 +202,7 @@ void run_shared_item(const std::vector<JobItem>& all, std::size_t index, const s
   } else {
     Config item_config = config;
     item_config.run.workdir = item_work_directory(item, config, job_file.parent_path(), items).string();
-    serve_shared_job(item.output, item_config);
+    serve_shared_job(item.input, item.output, item_config);
   }
   dist::set_shared_job(false);
 }

@@ -63,6 +63,7 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
                                 const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage);
 
 /// The steps rank 0 of a shared job calls the other ranks into (dist::announce_work).
+inline constexpr const char* kSharedGrid = "grid";
 inline constexpr const char* kSharedDecimation = "decimate";
 inline constexpr const char* kSharedTiles = "tiles";
 inline constexpr const char* kSharedDenoise = "denoise";

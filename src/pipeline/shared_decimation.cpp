@@ -1,9 +1,10 @@
 // One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
-// pipeline; the denoising iterations (shared_preprocess.cpp), the decimation
+// pipeline; the grid (grid_on_ranks.cpp), the denoising iterations (shared_preprocess.cpp), the decimation
 // (decimate_on_ranks), the replay (replay_on_ranks) and the tiles (shared_tiles.cpp) are the
 // steps all ranks share. The other ranks wait for them here, each with its own work directory.
 #include <spdlog/spdlog.h>
 
+#include "crust/decimate/grid_on_ranks.hpp"
 #include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
 #include "crust/pipeline/pipeline.hpp"
@@ -42,7 +43,7 @@ void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& rank
   }
 }
 
-int serve_shared_job(const std::filesystem::path& output, const Config& config) {
+int serve_shared_job(const std::filesystem::path& input, const std::filesystem::path& output, const Config& config) {
   for (;;) {
     const std::string work = dist::await_work();
     if (work.empty()) return 0;  // rank 0's run is over (or it needed none of them, or failed)
@@ -53,6 +54,11 @@ int serve_shared_job(const std::filesystem::path& output, const Config& config) 
     const std::filesystem::path dir =
         work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
     const WorkDirectory workdir(dir, config.run.keep_workdir);
+    if (work == kSharedGrid) {
+      PointStream stream(input);
+      build_grid_on_ranks(stream, workdir.path(), workdir.path() / "grid-part", config.grid);
+      continue;
+    }
     if (work == kSharedDenoise) {
       pass_on_ranks(nullptr, {}, workdir.path() / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
       continue;

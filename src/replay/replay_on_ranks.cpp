@@ -157,21 +157,14 @@ Share receive_share(const fs::path& dir, const Header& h, const replay::CornerMe
 /// Every rank's file `mine` (`bytes` long) onto rank 0 in pieces: rank r's into `into[r]`
 /// (r > 0; rank 0's stays where it is).
 void gather_file(const fs::path& mine, std::uint64_t bytes, const std::vector<fs::path>& into) {
-  const std::uint64_t pieces = dist::max_over_ranks((bytes + kBytesPerPiece - 1) / kBytesPerPiece);
-  const bool root = dist::ranks().rank == 0;
   io::MappedFile map;
-  if (bytes > 0 && !root) map = io::MappedFile(mine);
+  if (bytes > 0 && dist::ranks().rank != 0) map = io::MappedFile(mine);
   std::vector<std::ofstream> out(into.size());
   for (std::size_t r = 1; r < into.size(); ++r) out[r].open(into[r], std::ios::binary | std::ios::trunc);
-  for (std::uint64_t k = 0; k < pieces; ++k) {
-    std::string piece;
-    if (!root && k * kBytesPerPiece < bytes)
-      piece.assign(static_cast<const char*>(map.data()) + k * kBytesPerPiece,
-                   std::min<std::uint64_t>(kBytesPerPiece, bytes - k * kBytesPerPiece));
-    dist::stream_to_root(piece, [&](int rank, std::string_view b) {
-      if (rank > 0) out[rank].write(b.data(), static_cast<std::streamsize>(b.size()));
-    });
-  }
+  dist::pieces_to_root(
+      dist::ranks().rank == 0 ? 0 : bytes, kBytesPerPiece,
+      [&](std::uint64_t at, std::uint64_t size) { return std::string(static_cast<const char*>(map.data()) + at, size); },
+      [&](int rank, std::uint64_t, std::string_view b) { out[static_cast<std::size_t>(rank)].write(b.data(), static_cast<std::streamsize>(b.size())); });
   for (std::size_t r = 1; r < into.size(); ++r)
     if (!out[r].flush()) throw resource_error(into[r].string() + ": cannot write a rank's part of the replay");
 }

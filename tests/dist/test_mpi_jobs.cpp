@@ -81,8 +81,11 @@ TEST(Mpi, AJobOnTwoAndThreeRanksWritesTheSameMeshesAsOneProcess) {
     for (const auto& rank : run["ranks"]) {
       rank_points += rank["points"].get<double>(), rank_items += rank["items"].get<double>();
       // Rank 0 keeps its part; every other rank sent its rows, each with its item's report.
-      if (rank["rank"] == 0) EXPECT_EQ(rank["bytes_sent"], 0);
-      if (rank["rank"] != 0) EXPECT_GT(rank["bytes_sent"].get<double>(), 1000.0 * rank["items"].get<double>());
+      if (rank["rank"] == 0) {
+        EXPECT_EQ(rank["bytes_sent"], 0);
+      } else {
+        EXPECT_GT(rank["bytes_sent"].get<double>(), 1000.0 * rank["items"].get<double>());
+      }
     }
     EXPECT_EQ(rank_items, 4);
     EXPECT_EQ(rank_points, points);
@@ -135,7 +138,7 @@ TEST(Mpi, ARankKilledStopsTheOthersCleanlyAndTheJobResumes) {
   const auto again = run_mpi(2, {"run", (dir / "job.toml").string()});
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_TRUE(has(again.err, "resuming from it")) << again.err;
-  for (const std::string& stem : {"a", "b"})
+  for (const std::string stem : {"a", "b"})
     EXPECT_EQ(test::read_text(dir / "one" / (stem + ".ply")), test::read_text(dir / "out" / (stem + ".ply"))) << stem;
   for (const std::string& name : test::dir_entries(dir / "out")) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
 }
@@ -221,10 +224,10 @@ TEST(Mpi, ARankFailingInASharedInputStopsTheJobWithItsErrorAndLeavesNoOutput) {
   EXPECT_FALSE(fs::exists(dir / "work", ec)) << "rank 0's work directory is removed";
 }
 
-TEST(Mpi, ReconstructWithNothingToDecimateRunsOnRankZeroAndTheOthersWaitSilently) {
-  // An input within the budget is not decimated: rank 0 reconstructs it alone, the other
-  // ranks are released at the end and exit 0 without a line (tests/dist/test_mpi_decimation.cpp
-  // has the inputs that are decimated over the ranks).
+TEST(Mpi, ReconstructWithNothingToDecimateReconstructsOnRankZeroAndTheOthersOnlyReadTheGridSilently) {
+  // An input within the budget is not decimated: the ranks read it into the grid, rank 0
+  // reconstructs it alone, the other ranks are released at the end and exit 0 without a
+  // line (tests/dist/test_mpi_decimation.cpp has the inputs that are decimated over the ranks).
   Job job;
   const auto in = (job.dir / "b_torus.xyz").string();
   ASSERT_EQ(test::run_cli({"reconstruct", in, (job.dir / "one.ply").string(), "-t", "1"}).status, 0);
@@ -233,6 +236,7 @@ TEST(Mpi, ReconstructWithNothingToDecimateRunsOnRankZeroAndTheOthersWaitSilently
   EXPECT_EQ(test::read_text(job.dir / "one.ply"), test::read_text(job.dir / "two.ply"));
   EXPECT_FALSE(has(r.err, "[rank 1] ")) << "the other ranks do nothing: " << r.err;
   EXPECT_FALSE(has(r.err, "decimation over")) << r.err;
+  EXPECT_TRUE(has(r.err, "grid over 2 ranks")) << r.err;
 }
 
 TEST(Mpi, WithoutALauncherCrustRunsAsOneProcess) {

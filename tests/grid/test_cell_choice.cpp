@@ -39,7 +39,7 @@ TEST(CellChoice, OccupancyOnAQuarterOfThePointsMatchesAllOfThem) {
   for (const double cell : {0.03, 0.06, 0.15}) {  // about 23, 92 and 620 points per cell
     const grid::CellCounts exact = grid::count_cells(scan_of(torus), b, origin, cell);
     const double mean = double(torus.size()) / double(exact.table.size());
-    const double sampled = grid::sampled_mean(scan_of(torus), exact.layout, origin);
+    const double sampled = grid::sampled_mean(grid::census_of(grid::sampled_cells(scan_of(torus), exact.layout, origin).count));
     EXPECT_NEAR(sampled / mean, 1.0, 0.05) << "cell " << cell << ": exact mean " << mean;
   }
 }

@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) return crust::run_job(job.config_file, job_config, force, &progress_state) == 0 ? 0 : 1;
-    if (many_ranks && mpi.ranks.rank != 0) return crust::serve_shared_job(rec.output, rec_config);
+    if (many_ranks && mpi.ranks.rank != 0) return crust::serve_shared_job(rec.input, rec.output, rec_config);
     return run_reconstruct(rec, rec_config, progress_state);
   } catch (const crust::Error& e) {
     spdlog::error("{}", e.what());

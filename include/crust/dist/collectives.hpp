@@ -84,6 +84,20 @@ std::vector<std::string> exchange(std::vector<std::string> outgoing);
 /// rank order (rank 0 holds its own and one other rank's bytes at a time).
 void stream_to_root(const std::string& mine, const std::function<void(int rank, std::string_view bytes)>& consume);
 
+/// Every rank's `bytes` bytes, read as `piece(offset, size)`, handed to rank 0's
+/// `consume(rank, offset, bytes)` in pieces of at most `piece_bytes`: round by round, each
+/// round every rank's next piece in rank order (rank 0 holds one piece per rank at a time).
+/// Rank 0's own pieces are consumed too.
+void pieces_to_root(std::uint64_t bytes, std::uint64_t piece_bytes,
+                    const std::function<std::string(std::uint64_t offset, std::uint64_t size)>& piece,
+                    const std::function<void(int rank, std::uint64_t offset, std::string_view bytes)>& consume);
+
+/// Runs `step` on every rank, then agrees on how it went: when it threw crust::Error on any
+/// rank, the error of the lowest such rank (its kind and message) is thrown on rank 0 and
+/// the other ranks return false, so that none is left in a collective call and rank 0
+/// reports the error as one process would. True when every rank succeeded. Collective.
+bool agree_on_errors(const std::function<void()>& step);
+
 /// Rank 0's `bytes` to rank `to` (blocking until it can reuse them), and what another rank
 /// receives of it: receive_from_root() waits patiently (a rank may wait in it while rank 0
 /// works), as await_work does.

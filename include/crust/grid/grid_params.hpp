@@ -16,6 +16,10 @@ struct GridParams {
   /// every k-nearest query gets slower as the input grows; 32 keeps the query rate flat
   /// (docs/BENCHMARKS.md).
   std::size_t points_per_cell = 32;
+  /// Above this many points, points_per_cell's candidate sizes are measured on a quarter of
+  /// the points (a hash of their file index picks them), then every point is counted once at
+  /// the size found.
+  std::uint64_t sample_above = 8'000'000;
   /// Bound on the process's private (anonymous) memory in bytes: buffers, the cell
   /// directory, per-brick working sets. 0 = half of the physical memory (see
   /// resolve_memory_budget in memory.hpp). Pages of mapped files are not counted.

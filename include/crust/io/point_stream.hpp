@@ -21,6 +21,16 @@ struct PointBatch {
   std::span<const std::uint64_t> input_index;
 };
 
+/// A share of a file's records that one of `parts` readers (the ranks of an MPI job) reads by
+/// itself: binary PLY and LAS by record offsets (records [n * part / parts, n * (part + 1) /
+/// parts)), text by byte ranges moved to the next line start, so that every line is in one
+/// share. The shares in part order are the file's records in order. Formats that cannot be
+/// cut (OFF, OBJ, Draco, ASCII PLY, PLY whose vertex records vary in size, a truncated
+/// file) are part 0's whole, so that its errors are the one-reader errors.
+struct ReadShare {
+  std::size_t part = 0, parts = 1;
+};
+
 class PointStream {
  public:
   static constexpr std::size_t kBatchSize = std::size_t{1} << 16;
@@ -37,6 +47,15 @@ class PointStream {
   /// kBatchSize points). Repeatable: every pass yields the same points. A malformed or
   /// truncated file throws crust::Error (input) naming the file and the line or byte offset.
   void scan(const Visitor& visit);
+
+  /// One pass over `share`'s records in file order, their indices counted from `first_index`
+  /// (the records of the shares before it: the pass's records_in_share(), summed). Records
+  /// dropped and records read by the pass are its own: points_in_file() and
+  /// dropped_nonfinite() after it are the share's. The readers' warnings about the whole file
+  /// (a count line, trailing data) are not given.
+  void scan_share(const ReadShare& share, std::uint64_t first_index, const Visitor& visit);
+  /// The counts of the whole file when the ranks read it in shares (rank 0 reports them).
+  void note_counts(std::uint64_t points_in_file, std::uint64_t dropped_nonfinite);
 
   const std::filesystem::path& path() const;
   std::uint64_t file_bytes() const;

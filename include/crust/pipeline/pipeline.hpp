@@ -37,10 +37,11 @@ void build_grid_file(const std::filesystem::path& input, const std::filesystem::
                      Report& report, std::size_t knn_k = 0);
 
 /// A rank other than 0 of `crust reconstruct` under mpirun (dist::shared_job): serves the
-/// steps rank 0 calls it into (the decimation, in its own work directory: the run's with
-/// ".rank-N" appended, node-local when run.workdir is; the tiles) until rank 0 says there are
-/// no more. Returns the exit status.
-int serve_shared_job(const std::filesystem::path& output, const Config& config);
+/// steps rank 0 calls it into (the grid, reading its share of `input`; the denoising, the
+/// decimation and the replay, in its own work directory: the run's with ".rank-N" appended,
+/// node-local when run.workdir is; the tiles) until rank 0 says there are no more. Returns
+/// the exit status.
+int serve_shared_job(const std::filesystem::path& input, const std::filesystem::path& output, const Config& config);
 
 /// Where a run writing `output` keeps its work files: run.workdir, or beside the output.
 std::filesystem::path work_directory_for(const std::filesystem::path& output, const Config& config);

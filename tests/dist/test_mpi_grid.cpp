@@ -1,0 +1,181 @@
+// The input grid over the ranks of an MPI job (build_grid_on_ranks): every rank reads its own
+// share of the file, and the grid rank 0 gathers is the single process's (its records, their
+// order and every cell's range), and so is the mesh byte for byte, for binary PLY with non-finite records, messy text, LAS,
+// a format read by rank 0 alone (OFF), and the sampled occupancy census; every rank owned
+// part of the cells of a format that is cut; a malformed line in another rank's share fails
+// the job on rank 0 with the single process's message, leaving nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "crust/grid/disk_grid.hpp"
+#include "dist/mpi_support.hpp"
+#include "support/cli.hpp"
+#include "support/las_file.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+/// Binary PLY (little endian): double x, y, z and a float property; every 53rd record NaN.
+std::string binary_ply(const std::vector<Vec3>& pts) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(pts.size()) +
+                  "\nproperty double x\nproperty double y\nproperty double z\nproperty float intensity\nend_header\n";
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    put(s, i % 53 == 9 ? std::numeric_limits<double>::quiet_NaN() : pts[i].x);
+    put(s, pts[i].y), put(s, pts[i].z), put(s, 1.0f);
+  }
+  return s;
+}
+
+/// Text: a header comment, comment lines, blank lines and CRLF line ends among the points.
+std::string messy_text(const std::vector<Vec3>& pts) {
+  std::string s = "# x y z\n";
+  char line[128];
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i % 40 == 3) s += "# more\n\n";
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g%s", pts[i].x, pts[i].y, pts[i].z, i % 3 ? "\n" : "\r\n");
+    s += line;
+  }
+  return s;
+}
+
+std::string las_file(const std::vector<Vec3>& pts) {
+  test::LasSpec spec;
+  spec.offset = {400000, 5000000, 100};
+  for (const Vec3& p : pts)
+    spec.records.push_back({static_cast<std::int32_t>(std::lround(p.x * 1e5)), static_cast<std::int32_t>(std::lround(p.y * 1e5)),
+                            static_cast<std::int32_t>(std::lround(p.z * 1e5))});
+  spec.scale = {1e-5, 1e-5, 1e-5};
+  return test::las_bytes(spec);
+}
+
+std::string off_file(const std::vector<Vec3>& pts) {
+  std::string s = "OFF\n" + std::to_string(pts.size()) + " 0 0\n";
+  char line[128];
+  for (const Vec3& p : pts) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+    s += line;
+  }
+  return s;
+}
+
+/// A reconstruction that keeps its work directory (the grid's files stay in it).
+std::vector<std::string> kept(const fs::path& in, const fs::path& out, const fs::path& work,
+                              const std::vector<std::string>& extra) {
+  std::vector<std::string> args{"reconstruct", in.string(), out.string(), "-t", "1", "--workdir", work.string(),
+                                "--set", "run.keep_workdir=true", "--set", "decimate.replay_on_ranks=false",
+                                "--report", out.string() + ".json"};
+  for (const std::string& e : extra) args.insert(args.end(), {"--set", e});
+  return args;
+}
+
+/// The grids in `a` and `b` are the same: geometry, records (positions and file indices; the
+/// records' padding bytes are not written deterministically) and every cell's range.
+void expect_same_grid(const fs::path& a, const fs::path& b, const std::string& what) {
+  const DiskGrid one = DiskGrid::open(a), two = DiskGrid::open(b);
+  ASSERT_EQ(one.size(), two.size()) << what;
+  EXPECT_EQ(one.cell_count(), two.cell_count()) << what;
+  EXPECT_EQ(one.cell_size(), two.cell_size()) << what;
+  EXPECT_EQ(one.dims(), two.dims()) << what;
+  EXPECT_EQ(one.origin(), two.origin()) << what;
+  std::size_t differing = 0, cells_differing = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const GridRecord &r = one.record(i), &s = two.record(i);
+    differing += r.x != s.x || r.y != s.y || r.z != s.z || r.index != s.index;
+    const auto c = one.geometry().cell_of({r.x, r.y, r.z});
+    const auto p = one.cell(c[0], c[1], c[2]), q = two.cell(c[0], c[1], c[2]);
+    cells_differing += p.data() - one.records().data() != q.data() - two.records().data() || p.size() != q.size();
+  }
+  EXPECT_EQ(differing, 0u) << what << ": records differ";
+  EXPECT_EQ(cells_differing, 0u) << what << ": cells differ";
+}
+
+const nlohmann::json& grid_stage(const nlohmann::json& report) {
+  for (const auto& st : report["stages"])
+    if (st["name"] == "grid") return st;
+  throw std::runtime_error("no grid stage");
+}
+
+struct Input {
+  std::string name;
+  std::string bytes;
+  bool cut;                       // read in shares (else rank 0 reads it whole)
+  std::vector<std::string> extra;  // --set
+};
+
+TEST(MpiGrid, EveryRankReadsItsShareAndTheGridAndTheMeshAreTheSingleProcesss) {
+  test::TempDir dir("mpi-grid");
+  const std::vector<Vec3> sphere = test::sphere_uniform(16000, 1.0, {}, 31);
+  const std::vector<Input> inputs = {
+      {"sphere.ply", binary_ply(sphere), true, {}},
+      {"sphere.xyz", messy_text(sphere), true, {}},
+      {"sphere.las", las_file(sphere), true, {}},
+      {"sampled.xyz", messy_text(sphere), true, {"grid.sample_above=1000"}},  // the census of a sample
+      {"sphere.off", off_file(sphere), false, {}},
+  };
+  for (const Input& input : inputs) {
+    const fs::path in = dir / input.name;
+    test::write_text(in, input.bytes);
+    const auto one = test::run_cli(kept(in, dir / (input.name + "-one.ply"), dir / (input.name + "-one"), input.extra));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const double points = static_cast<double>(DiskGrid::open(dir / (input.name + "-one")).size());
+    ASSERT_GT(points, 0) << input.name;
+    for (const int ranks : {2, 3}) {
+      const std::string tag = input.name + "-" + std::to_string(ranks);
+      const auto r = run_mpi(ranks, kept(in, dir / (tag + ".ply"), dir / tag, input.extra));
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_TRUE(has(r.err, "grid over " + std::to_string(ranks) + " ranks")) << r.err;
+      expect_same_grid(dir / (input.name + "-one"), dir / tag, tag);
+      EXPECT_TRUE(test::read_text(dir / (tag + ".ply")) == test::read_text(dir / (input.name + "-one.ply"))) << tag;
+      const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (tag + ".ply.json")));
+      const nlohmann::json& stage = grid_stage(report);
+      ASSERT_EQ(stage["ranks"].get<double>(), ranks) << tag;
+      double owned = 0;
+      for (int k = 0; k < ranks; ++k) {
+        const double mine = stage["rank" + std::to_string(k) + "_points"].get<double>();
+        owned += mine;
+        if (input.cut) {
+          EXPECT_GT(mine, 0.5 * points / ranks) << tag << ": rank " << k << " owns cells";
+        }
+      }
+      EXPECT_EQ(owned, points) << tag << ": every record owned once";
+      EXPECT_EQ(stage["points_in_file"].get<double>(), static_cast<double>(sphere.size())) << tag;
+    }
+  }
+}
+
+TEST(MpiGrid, AMalformedLineInAnotherRanksShareFailsOnRankZeroWithTheSingleProcessError) {
+  test::TempDir dir("mpi-grid-bad");
+  std::string text = messy_text(test::sphere_uniform(12000, 1.0, {}, 32));
+  text += "0.5 0.5 not-a-number\n";  // in the last rank's share
+  text += messy_text(test::sphere_uniform(100, 1.0, {}, 33));
+  test::write_text(dir / "bad.xyz", text);
+  const auto one = test::run_cli({"reconstruct", (dir / "bad.xyz").string(), (dir / "one.ply").string()});
+  ASSERT_NE(one.status, 0);
+  const std::size_t at = one.err.find("bad.xyz: line ");
+  ASSERT_NE(at, std::string::npos) << one.err;
+  const std::string message = one.err.substr(at, one.err.find('\n', at) - at);
+  const auto r = run_mpi(3, {"reconstruct", (dir / "bad.xyz").string(), (dir / "out.ply").string()});
+  EXPECT_EQ(r.status, one.status) << r.err;
+  EXPECT_TRUE(has(r.err, message)) << message << "\n" << r.err;
+  EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"bad.xyz"}));
+}
+
+}  // namespace
+}  // namespace crust
