@@ -227,7 +227,8 @@ RankLevel exact_level(const LevelSource& source, std::uint64_t level_size, bool 
 }  // namespace
 
 DecimationResult decimate_on_ranks(const DiskGrid* grid, const fs::path& workdir, std::uint64_t target,
-                                   const DecimateParams& params, const GridParams& grid_params) {
+                                   const DecimateParams& params, const GridParams& grid_params,
+                                   const GridPart* part) {
   const dist::CollectivePhase phase;  // an exception on one rank leaves the others in a collective
   const auto t0 = std::chrono::steady_clock::now();
   const PrivateMemorySampler memory(20);
@@ -251,6 +252,7 @@ DecimationResult decimate_on_ranks(const DiskGrid* grid, const fs::path& workdir
       4096, budget / 16 / sizeof(RankPoint) / static_cast<std::uint64_t>(dist::ranks().size));
   LevelSource source;
   source.grid = grid;
+  source.part = part;
   source.geometry = start.geometry;
   std::uint64_t level_size = start.leaves, next_id = start.leaves;
   bool stopped = false;

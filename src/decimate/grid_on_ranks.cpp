@@ -207,16 +207,14 @@ GridOnRanks build_grid_on_ranks(PointStream& stream, const fs::path& workdir, co
     }
     fs::remove(routed_file, ec);
     const std::uint64_t owned = part->size();
-    const fs::path part_file = part->point_file();
-    part.reset();  // unmapped: the file is read by the gather
-    gather_parts(part_file, owned * sizeof(GridRecord), workdir);
+    gather_parts(part->point_file(), owned * sizeof(GridRecord), workdir);
+    result.part.emplace(GridPart{std::move(*part), dist::sum_before(owned)});
     const RankFigures mine{owned,
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                            memory.peak(), dist::bytes_sent() - sent_before};
     result.ranks = dist::gather_values_to_root(mine);
     if (ranks.rank == 0) result.grid.emplace(DiskGrid::from_sorted_records(geometry, workdir));
   }
-  fs::remove_all(part_dir, ec);
   result.points_in_file = whole.records;
   result.dropped_nonfinite = whole.dropped;
   return result;

@@ -38,19 +38,21 @@ bool same_cells(const GridGeometry& a, const GridGeometry& b) {
          a.lo.y == b.lo.y && a.lo.z == b.lo.z && a.cell == b.cell && a.dims == b.dims;
 }
 
-/// The first level: rank 0's records, each carrying its record number (its node) instead of
-/// its file index, which the decimation does not use.
-void distribute_first(const LevelSource& s, RankLevel& l, const fs::path& dir, std::uint64_t per_round) {
+/// The first level: rank 0's records, or every rank's part of them, each carrying its record
+/// number (its node) instead of its file index, which the decimation does not use.
+void distribute_first(const LevelSource& s, bool parts, RankLevel& l, const fs::path& dir, std::uint64_t per_round) {
   io::PositionedFile out(dir / "points.bin");
+  const DiskGrid* from = parts ? &s.part->grid : s.grid;
+  const std::uint64_t first = parts ? s.part->first : 0;
   route_items<GridRecord>(
-      s.grid ? s.grid->size() : 0, per_round,
+      from ? from->size() : 0, per_round,
       [&](std::uint64_t i) {
-        GridRecord r = s.grid->record(i);
-        r.index = i;
+        GridRecord r = from->record(i);
+        r.index = first + i;
         return r;
       },
       [&](std::uint64_t i, std::vector<int>& dest) {
-        const GridRecord& r = s.grid->record(i);
+        const GridRecord& r = from->record(i);
         destinations(s.geometry, l.cuts, s.geometry.cell_of({r.x, r.y, r.z}), l.width, dest);
       },
       out);
@@ -120,9 +122,13 @@ RankLevel distribute_level(const LevelSource& s, int width, const fs::path& dir,
   l.width = width;
   l.geometry = s.geometry;
   CodeHistogram histogram(s.geometry);
+  bool parts = s.part != nullptr;  // rank 0's choice
   if (s.first) {
-    if (s.grid)
-      for (const GridRecord& r : s.grid->records()) histogram.add(s.grid->cell_code(r));
+    dist::broadcast_value(parts);
+    if (parts && !s.part) throw std::logic_error("rank 0 takes the first level from the grid's parts: this rank has none");
+    const DiskGrid* from = parts ? &s.part->grid : s.grid;
+    if (from)
+      for (const GridRecord& r : from->records()) histogram.add(from->cell_code(r));
   } else if (s.count > 0) {
     const io::MappedFile source(s.file);
     const auto* pts = static_cast<const RankPoint*>(source.data());
@@ -131,7 +137,7 @@ RankLevel distribute_level(const LevelSource& s, int width, const fs::path& dir,
   }
   l.cuts = histogram.cuts(dist::ranks().size);
   if (s.first) {
-    distribute_first(s, l, dir, per_round);
+    distribute_first(s, parts, l, dir, per_round);
   } else {
     distribute_later(s, l, dir, per_round);
   }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "crust/decimate/decimation.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "decimate/rank_partition.hpp"
 
@@ -24,6 +25,7 @@ struct RankPoint {
 /// file (RankPoints, the ranks' files in rank order being the level in order).
 struct LevelSource {
   const DiskGrid* grid = nullptr;  // the first level, on rank 0 (nullptr on the others)
+  const GridPart* part = nullptr;  // the first level: this rank's part of it, on every rank, when rank 0 has one
   bool first = true;
   std::filesystem::path file;      // later levels
   std::uint64_t count = 0;         // this rank's points of a later level

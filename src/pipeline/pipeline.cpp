@@ -130,6 +130,7 @@ struct RunContext {
   bool inspect;
   PrivateMemorySampler& sampler;
   std::optional<DiskGrid> input_grid{};        // grid
+  std::optional<GridPart> grid_part{};         // grid over the ranks: rank 0's part of input_grid
   std::optional<DiskGrid> preprocessed{};      // outliers, analyse, denoise: the last new grid
   bool denoised = false;                       // denoise moved points
   std::optional<DecimationResult> decimation{};  // decimate
@@ -210,7 +211,7 @@ bool decimating(const RunContext& r) {
 constexpr RunStep kRunSteps[] = {
     {"grid", [](const RunContext&) { return true; },
      [](RunContext& r) {
-       r.input_grid.emplace(grid_stage(r.stream, r.workdir, r.config, r.report));
+       r.input_grid.emplace(grid_stage(r.stream, r.workdir, r.config, r.report, &r.grid_part));
        const std::filesystem::path output = r.mesh_output.target();
        check_free_space(output.parent_path(), estimated_mesh_bytes(output, r.input_grid->size()), output.string());
        // The work files still to come: the grid is there already.
@@ -232,8 +233,9 @@ constexpr RunStep kRunSteps[] = {
                       format_byte_size(held_by_grids(r)));
        }
        StageTimer stage(r.report, StageId::decimate);
+       const GridPart* part = r.preprocessed || !r.grid_part ? nullptr : &*r.grid_part;  // the grid the ranks built
        r.decimation.emplace(run_decimation(r.grid(), r.workdir, target, r.config,
-                                           detail::decimation_checkpoints(*r.resume, r.workdir, r.config), stage));
+                                           detail::decimation_checkpoints(*r.resume, r.workdir, r.config), stage, part));
        record(stage, r.decimation->stats);
        r.decimation->reduced.points_in_file = r.stream.points_in_file();
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();
@@ -295,6 +297,7 @@ constexpr RunStep kRunSteps[] = {
        r.decimation.reset();
        r.preprocessed.reset();
        r.input_grid.reset();
+       r.grid_part.reset();
      }},
     {"input_positions", [](const RunContext& r) { return !r.denoised && !r.staged; },  // a streamed replay's: in it
      [](RunContext& r) {

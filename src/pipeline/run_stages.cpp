@@ -34,12 +34,13 @@ namespace {
 /// The grid of a shared job: every rank reads its share of the input and sorts the points of
 /// its cells; rank 0 gathers the parts (the single process's grid, byte for byte).
 DiskGrid grid_on_ranks(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
-                       StageTimer& stage) {
+                       StageTimer& stage, std::optional<GridPart>* part) {
   spdlog::info("grid over {} ranks, each reading its share of the input", dist::ranks().size);
   dist::announce_work(kSharedGrid);
   GridOnRanks g = build_grid_on_ranks(stream, workdir, workdir / "grid-part", config.grid);
   stream.note_counts(g.points_in_file, g.dropped_nonfinite);
   record_rank_figures(stage, g.ranks, "grid", "points");
+  if (part) *part = std::move(g.part);
   return std::move(*g.grid);
 }
 
@@ -47,9 +48,9 @@ DiskGrid grid_on_ranks(PointStream& stream, const std::filesystem::path& workdir
 
 /// The first stage: the input streamed into the disk-backed grid.
 DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
-                    Report& report) {
+                    Report& report, std::optional<GridPart>* part) {
   StageTimer stage(report, StageId::grid);
-  DiskGrid grid = dist::shared_job() ? grid_on_ranks(stream, workdir, config, stage)
+  DiskGrid grid = dist::shared_job() ? grid_on_ranks(stream, workdir, config, stage, part)
                                      : DiskGrid::build(stream, workdir, config.grid);
   stage.count("points_in_file", static_cast<double>(stream.points_in_file()));
   stage.count("dropped_nonfinite", static_cast<double>(stream.dropped_nonfinite()));

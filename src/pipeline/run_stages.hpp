@@ -43,7 +43,9 @@ inline constexpr double kInMemoryReplayBytesPerPoint = 200;
 inline constexpr std::uint64_t kStreamedRegionBytesPerPoint = 512;
 
 /// Stage grid: the input streamed into the disk-backed grid in `workdir`.
-DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config, Report& report);
+/// `part` (a shared job): rank 0's part of the grid built over the ranks, for the decimation.
+DiskGrid grid_stage(PointStream& stream, const std::filesystem::path& workdir, const Config& config, Report& report,
+                    std::optional<GridPart>* part = nullptr);
 
 /// Stage load: the grid's records as points in memory for the in-memory stages.
 PointCloud load_cloud(const DiskGrid& grid, const PointStream& stream, const Config& config, Report& report);
@@ -58,9 +60,11 @@ std::uint64_t decimation_target(const Config& config, std::uint64_t held_bytes =
 
 /// Stage decimate: decimate(), or decimate_on_ranks() when one input is spread over the
 /// ranks of an MPI job (dist::shared_job; rank 0 calls the other ranks in, whose figures go
-/// into `stage`). shared_decimation.cpp.
+/// into `stage`; `part`: rank 0's part of `grid` when the ranks built it and keep theirs).
+/// shared_decimation.cpp.
 DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
-                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage);
+                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage,
+                                const GridPart* part = nullptr);
 
 /// The steps rank 0 of a shared job calls the other ranks into (dist::announce_work).
 inline constexpr const char* kSharedGrid = "grid";

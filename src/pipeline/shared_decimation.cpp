@@ -16,14 +16,16 @@
 namespace crust {
 
 DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::path& workdir, std::uint64_t target,
-                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage) {
+                                const Config& config, const DecimationCheckpoints& checkpoints, StageTimer& stage,
+                                const GridPart* part) {
   if (!dist::shared_job()) {
     return decimate(grid, workdir, target, config.decimate, config.grid, effective_threads(config), checkpoints);
   }
   spdlog::info("decimation over {} ranks (its level checkpoints are not kept: a killed job decimates again)",
                dist::ranks().size);
   dist::announce_work(kSharedDecimation);
-  DecimationResult d = decimate_on_ranks(&grid, workdir, target, config.decimate, config.grid);
+  if (part) spdlog::info("the decimation's first level from the ranks' parts of the grid");
+  DecimationResult d = decimate_on_ranks(&grid, workdir, target, config.decimate, config.grid, part);
   record_rank_figures(stage, d.ranks, "decimation", "points");
   return d;
 }
@@ -44,6 +46,8 @@ void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& rank
 }
 
 int serve_shared_job(const std::filesystem::path& input, const std::filesystem::path& output, const Config& config) {
+  std::optional<WorkDirectory> workdir;  // made for the first step that needs it, removed at the end
+  std::optional<GridPart> part;          // this rank's part of the grid, for the decimation
   for (;;) {
     const std::string work = dist::await_work();
     if (work.empty()) return 0;  // rank 0's run is over (or it needed none of them, or failed)
@@ -51,25 +55,24 @@ int serve_shared_job(const std::filesystem::path& input, const std::filesystem::
       serve_tiles(config.output);
       continue;
     }
-    const std::filesystem::path dir =
-        work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank);
-    const WorkDirectory workdir(dir, config.run.keep_workdir);
+    if (!workdir)
+      workdir.emplace(work_directory_for(output, config).string() + ".rank-" + std::to_string(dist::ranks().rank),
+                      config.run.keep_workdir);
+    const std::filesystem::path dir = workdir->path();
     if (work == kSharedGrid) {
       PointStream stream(input);
-      build_grid_on_ranks(stream, workdir.path(), workdir.path() / "grid-part", config.grid);
-      continue;
+      part = std::move(build_grid_on_ranks(stream, dir, dir / "grid-part", config.grid).part);
+    } else if (work == kSharedDenoise) {
+      pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
+    } else if (work == kSharedReplay) {
+      replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, {}, {});
+    } else if (work == kSharedDecimation) {
+      const DecimationResult d =
+          decimate_on_ranks(nullptr, dir, 0, config.decimate, config.grid, part ? &*part : nullptr);
+      spdlog::info("decimation done: {} iterations", d.stats.iterations);
+    } else {
+      throw std::logic_error("rank 0 asked for unknown work: " + work);
     }
-    if (work == kSharedDenoise) {
-      pass_on_ranks(nullptr, {}, workdir.path() / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
-      continue;
-    }
-    if (work == kSharedReplay) {
-      replay_on_ranks(nullptr, nullptr, nullptr, workdir.path(), {}, {}, {});
-      continue;
-    }
-    if (work != kSharedDecimation) throw std::logic_error("rank 0 asked for unknown work: " + work);
-    const DecimationResult d = decimate_on_ranks(nullptr, workdir.path(), 0, config.decimate, config.grid);
-    spdlog::info("decimation done: {} iterations", d.stats.iterations);
   }
 }
 

@@ -2,7 +2,8 @@
 // share of the file, and the grid rank 0 gathers is the single process's (its records, their
 // order and every cell's range), and so is the mesh byte for byte, for binary PLY with non-finite records, messy text, LAS,
 // a format read by rank 0 alone (OFF), and the sampled occupancy census; every rank owned
-// part of the cells of a format that is cut; a malformed line in another rank's share fails
+// part of the cells of a format that is cut, and kept it as its part of the decimation's first
+// level (rank 0 does not send its grid out again); a malformed line in another rank's share fails
 // the job on rank 0 with the single process's message, leaving nothing.
 #include <gtest/gtest.h>
 
@@ -75,12 +76,13 @@ std::string off_file(const std::vector<Vec3>& pts) {
   return s;
 }
 
-/// A reconstruction that keeps its work directory (the grid's files stay in it).
+/// A reconstruction decimated to a quarter that keeps its work directory (the grid's files
+/// stay in it); rank 0 replays alone, so that the mesh is the single process's bytes.
 std::vector<std::string> kept(const fs::path& in, const fs::path& out, const fs::path& work,
                               const std::vector<std::string>& extra) {
   std::vector<std::string> args{"reconstruct", in.string(), out.string(), "-t", "1", "--workdir", work.string(),
                                 "--set", "run.keep_workdir=true", "--set", "decimate.replay_on_ranks=false",
-                                "--report", out.string() + ".json"};
+                                "--set", "decimate.target_points=4000", "--report", out.string() + ".json"};
   for (const std::string& e : extra) args.insert(args.end(), {"--set", e});
   return args;
 }
@@ -141,6 +143,8 @@ TEST(MpiGrid, EveryRankReadsItsShareAndTheGridAndTheMeshAreTheSingleProcesss) {
       const auto r = run_mpi(ranks, kept(in, dir / (tag + ".ply"), dir / tag, input.extra));
       ASSERT_EQ(r.status, 0) << r.err;
       EXPECT_TRUE(has(r.err, "grid over " + std::to_string(ranks) + " ranks")) << r.err;
+      // A clean sphere keeps every point: the decimation starts from the ranks' parts.
+      EXPECT_TRUE(has(r.err, "the decimation's first level from the ranks' parts")) << r.err;
       expect_same_grid(dir / (input.name + "-one"), dir / tag, tag);
       EXPECT_TRUE(test::read_text(dir / (tag + ".ply")) == test::read_text(dir / (input.name + "-one.ply"))) << tag;
       const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (tag + ".ply.json")));

@@ -71,13 +71,24 @@ DecimationResult decimate(const DiskGrid& grid, const std::filesystem::path& wor
                           const DecimateParams& params, const GridParams& grid_params, int threads,
                           const DecimationCheckpoints& checkpoints = {});
 
+/// This rank's part of an input grid built over the ranks (build_grid_on_ranks): the records
+/// of the cells it owns, which are the whole grid's records from `first` on.
+struct GridPart {
+  DiskGrid grid;
+  std::uint64_t first = 0;
+};
+
 /// decimate() over the ranks of an MPI job (crust/dist): every rank calls it, rank 0 with the
 /// grid (`grid`; nullptr on the others) and `target`, each with its own (node-local) work
 /// directory. Each rank takes the cells of a Morton range of every level with a halo around
 /// them, so the work and the level files are split over the ranks; the merge graph,
 /// the nodes and the reduced points, on rank 0, are decimate()'s byte for byte. The other
-/// ranks get the stats only. Not resumable within (a killed job decimates again).
+/// ranks get the stats only. Not resumable within (a killed job decimates again). With `part`
+/// on rank 0 (`grid` built over the ranks, unchanged since), every rank passes its own part and
+/// the first level's records go from the parts to their owners and halos: rank 0 does not
+/// send its grid (the same forest).
 DecimationResult decimate_on_ranks(const DiskGrid* grid, const std::filesystem::path& workdir, std::uint64_t target,
-                                   const DecimateParams& params, const GridParams& grid_params);
+                                   const DecimateParams& params, const GridParams& grid_params,
+                                   const GridPart* part = nullptr);
 
 }  // namespace crust
