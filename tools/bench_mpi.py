@@ -10,8 +10,8 @@ one after another:
                 rank 0 runs every stage but the decimation alone, the others sleep until
                 it calls them in; in the decimation K x 2 workers share the 2 cores
 
-Prints one markdown row per run: the wall time of the command, the decimate and replay
-stages' seconds, every rank's seconds in each, peak private memory over it and bytes sent to
+Prints one markdown row per run: the wall time of the command, the grid, outliers, decimate
+and replay stages' seconds, every rank's seconds in each, peak private memory over it and bytes sent to
 other ranks (the report's rankN_* counts), the splits the replay's parts left to the borders
 (decimate.replay_on_ranks: the replay streams in one part per rank), the write stage's
 seconds and, under mpirun, every rank's tiles encoded and seconds encoding them
@@ -74,12 +74,13 @@ def mib(b):
 
 
 def mpi_table(sizes, budget):
-    rows = ["| points | ranks | threads per rank | end to end (s) | decimate (s) | per rank: decimation s | "
+    rows = ["| points | ranks | threads per rank | end to end (s) | grid (s) | per rank: grid s | "
+            "per rank: peak private MiB in it | per rank: MiB sent | outliers (s) | per rank: its bounds s | decimate (s) | per rank: decimation s | "
             "per rank: peak private MiB in it | per rank: MiB sent | replay (s) | per rank: its part s | "
             "rank 0: shares, gather, concatenation, border s | "
             "per rank: peak private MiB in it | per rank: MiB sent | splits left to the borders | write (s) | "
             "per rank: tiles, encoding s | rank 0 peak private MiB | vertices | same bytes as one process |",
-            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---|---|---|---:|---:|---|---:|---:|---|"]
+            "|---:|---:|---:|---:|---:|---|---|---|---:|---|---:|---|---|---|---:|---|---|---|---|---:|---:|---|---:|---:|---|"]
     for n in sizes:
         path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
                                os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
@@ -87,6 +88,8 @@ def mpi_table(sizes, budget):
         for ranks in RANKS:
             wall, stage, write, report, sha, threads = one_run(path, n, ranks, budget)
             replay = next(s for s in report["stages"] if s["name"] == "replay")
+            grid = next(s for s in report["stages"] if s["name"] == "grid")
+            outliers = next(s for s in report["stages"] if s["name"] == "outliers")
             reference = reference or sha
 
             def per(st, key):
@@ -99,6 +102,8 @@ def mpi_table(sizes, budget):
             tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
                                for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
+                        f"{grid['seconds']:.1f} | {per(grid, 'seconds')} | {per(grid, 'peak_private_bytes')} | "
+                        f"{per(grid, 'bytes_sent')} | {outliers['seconds']:.1f} | {per(outliers, 'seconds')} | "
                         f"{stage['seconds']:.1f} | {per(stage, 'seconds')} | {per(stage, 'peak_private_bytes')} | "
                         f"{per(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per(replay, 'part_seconds')} | {rank0} | "
                         f"{per(replay, 'peak_private_bytes')} | {per(replay, 'bytes_sent')} | "

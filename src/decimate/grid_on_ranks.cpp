@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -206,6 +207,9 @@ GridOnRanks build_grid_on_ranks(PointStream& stream, const fs::path& workdir, co
       part.emplace(DiskGrid::build_within(grid::level_scan(routed_map), whole.bounds, part_dir, same, source));
     }
     fs::remove(routed_file, ec);
+    for (const GridRecord& r : part->records())  // routed by the cells the records have (grid::relative)
+      if (cuts.owner(part->cell_code(r)) != ranks.rank)
+        throw std::logic_error("a point reached rank " + std::to_string(ranks.rank) + " whose cell is another rank's");
     const std::uint64_t owned = part->size();
     gather_parts(part->point_file(), owned * sizeof(GridRecord), workdir);
     result.part.emplace(GridPart{std::move(*part), dist::sum_before(owned)});

@@ -71,10 +71,22 @@ inline Layout make_layout(const Bounds& b, const Vec3& origin, double cell) {
   return l;
 }
 
+/// `v` rounded to float. The empty asm has the compiler make the float itself: GCC 12's SLP
+/// vectoriser (-O3 -frounding-math) dropped the rounding of a packed x, y pair in
+/// grid_on_ranks.cpp, so that a point went to the rank owning its unrounded cell (30M points
+/// on 2 ranks: one record out of cell order).
+inline double rounded_to_float(double v) {
+  float f = static_cast<float>(v);
+#if defined(__GNUC__)
+  __asm__("" : "+x"(f));
+#endif
+  return f;
+}
+
 /// `p` relative to `origin`, rounded to float as stored, so that cells match the records.
 inline Vec3 relative(const Vec3& p, const Vec3& origin) {
   const Vec3 d = p - origin;
-  return {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)};
+  return {rounded_to_float(d.x), rounded_to_float(d.y), rounded_to_float(d.z)};
 }
 
 }  // namespace crust::grid

@@ -139,6 +139,8 @@ struct RunContext {
   std::vector<std::uint64_t> stray_points{};   // of the reduced set: not joined back by the replay
   ResumeState* resume = nullptr;               // the manifests of the resumable steps
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
+  /// Rank 0's part of grid() while it is the grid the ranks built (nothing removed or moved).
+  const GridPart* part() const { return preprocessed || !grid_part ? nullptr : &*grid_part; }
 };
 
 /// How a step's result is kept for a resumed run (resumable_step.hpp): its manifest's name,
@@ -180,7 +182,7 @@ void run_preprocess_passes(RunContext& r) {
     bool moved = false;  // the pass wrote a grid
     const auto run = [&] {
       std::optional<DiskGrid> next =
-          preprocess_pass(pass.step, r.grid(), pass.dir, r.config, effective_threads(r.config), r.report);
+          preprocess_pass(pass.step, r.grid(), pass.dir, r.config, effective_threads(r.config), r.report, r.part());
       if (!next) return;
       r.preprocessed.reset();  // the old mapping goes first
       r.preprocessed.emplace(std::move(*next));
@@ -233,9 +235,9 @@ constexpr RunStep kRunSteps[] = {
                       format_byte_size(held_by_grids(r)));
        }
        StageTimer stage(r.report, StageId::decimate);
-       const GridPart* part = r.preprocessed || !r.grid_part ? nullptr : &*r.grid_part;  // the grid the ranks built
        r.decimation.emplace(run_decimation(r.grid(), r.workdir, target, r.config,
-                                           detail::decimation_checkpoints(*r.resume, r.workdir, r.config), stage, part));
+                                           detail::decimation_checkpoints(*r.resume, r.workdir, r.config), stage,
+                                           r.part()));
        record(stage, r.decimation->stats);
        r.decimation->reduced.points_in_file = r.stream.points_in_file();
        r.decimation->reduced.dropped_nonfinite = r.stream.dropped_nonfinite();
@@ -296,8 +298,7 @@ constexpr RunStep kRunSteps[] = {
      [](RunContext& r) {  // the grids and the merge graph are done with: their memory goes
        r.decimation.reset();
        r.preprocessed.reset();
-       r.input_grid.reset();
-       r.grid_part.reset();
+       r.input_grid.reset(), r.grid_part.reset();
      }},
     {"input_positions", [](const RunContext& r) { return !r.denoised && !r.staged; },  // a streamed replay's: in it
      [](RunContext& r) {
@@ -325,10 +326,6 @@ constexpr RunStep kRunSteps[] = {
        }
      }},
 };
-
-}  // namespace
-
-namespace {
 
 /// Runs a step, or takes its result from the work directory (a resumed run).
 void run_step(const RunStep& step, RunContext& r) {

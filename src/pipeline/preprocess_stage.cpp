@@ -16,17 +16,27 @@ namespace crust {
 
 std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesystem::path& dir,
                                       const OutlierParams& params, const GridParams& grid_params, int threads,
-                                      Report& report) {
+                                      Report& report, const GridPart* part) {
   if (params.method == OutlierMethod::none) return std::nullopt;
   StageTimer stage(report, StageId::outliers);
   OutlierStats stats;
   std::optional<DiskGrid> out;
+  std::vector<RankFigures> ranks;
+  CandidateFinder find;
+  if (part && dist::shared_job()) {
+    find = [&](const DiskGrid& g, std::size_t k, double floor) -> std::optional<std::vector<std::size_t>> {
+      if (&g != &grid) return std::nullopt;  // a later round's grid: the parts are of the input grid
+      dist::announce_work(kSharedOutliers);
+      return outlier_candidates_on_ranks(*part, k, floor, &ranks);
+    };
+  }
   if (params.method == OutlierMethod::local || params.method == OutlierMethod::automatic) {
-    out = remove_local_outliers(grid, dir, params, grid_params, threads, &stats);
+    out = remove_local_outliers(grid, dir, params, grid_params, threads, &stats, find);
   } else {
     out.emplace(remove_outliers(grid, dir, params, grid_params, threads, &stats));
   }
   record(stage, stats);
+  if (!ranks.empty()) record_rank_figures(stage, ranks, "outliers", "points");
   return out;
 }
 
@@ -102,8 +112,8 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
 }
 
 std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
-                                        const Config& config, int threads, Report& report) {
-  if (name == "outliers") return outlier_stage(from, dir, config.outliers, config.grid, threads, report);
+                                        const Config& config, int threads, Report& report, const GridPart* part) {
+  if (name == "outliers") return outlier_stage(from, dir, config.outliers, config.grid, threads, report, part);
   if (name == "denoise") return denoise_stage(from, dir, config.denoise, config.grid, threads, report);
   throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "crust/decimate/decimation.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/pipeline/report.hpp"
@@ -13,10 +14,12 @@
 namespace crust {
 
 /// The outlier removal of `params.method` as the stage "outliers": the new grid, or nullopt
-/// when the method is none or (local, automatic) every point is kept.
+/// when the method is none or (local, automatic) every point is kept. `part`: this rank's part
+/// of `grid` when a shared job's ranks built it (its first round's candidates are then found
+/// over the ranks).
 std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesystem::path& dir,
                                       const OutlierParams& params, const GridParams& grid_params, int threads,
-                                      Report& report);
+                                      Report& report, const GridPart* part = nullptr);
 
 /// The automatic denoising (the default): stage "analyse" measures the noise on a sample
 /// (noise_analysis.hpp, and whether it is noisy); a clean input is left as it is (nullopt: no
@@ -35,7 +38,8 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
 /// new grid, or nullopt when the step is off or (automatic) leaves every point as it is.
 /// Throws crust::Error (config) on an unknown step name.
 std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
-                                        const Config& config, int threads, Report& report);
+                                        const Config& config, int threads, Report& report,
+                                        const GridPart* part = nullptr);
 
 /// A step of config.preprocess.order: "outliers" or "denoise", its name as a resumable step
 /// ("denoise-2" for a second denoise) and the directory it writes its grid into (workdir/pre-N).

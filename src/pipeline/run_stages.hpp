@@ -68,6 +68,7 @@ DecimationResult run_decimation(const DiskGrid& grid, const std::filesystem::pat
 
 /// The steps rank 0 of a shared job calls the other ranks into (dist::announce_work).
 inline constexpr const char* kSharedGrid = "grid";
+inline constexpr const char* kSharedOutliers = "outliers";
 inline constexpr const char* kSharedDecimation = "decimate";
 inline constexpr const char* kSharedTiles = "tiles";
 inline constexpr const char* kSharedDenoise = "denoise";
@@ -92,6 +93,13 @@ struct RankPass {
 std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const std::filesystem::path& dir,
                                       const std::filesystem::path& rank_dir, const GridParams& grid_params,
                                       const GridPass& pass, std::uint64_t* moved, RankPass* figures);
+
+/// The candidates of a round of local outliers (CandidateFinder, preprocess.hpp) over the
+/// ranks of a shared job, each bounding the cells of its part of the input grid
+/// (shared_outliers.cpp): on rank 0 every candidate in record order and every rank's figures;
+/// rank 0's `k` and `floor` count. Collective.
+std::vector<std::size_t> outlier_candidates_on_ranks(const GridPart& part, std::size_t k, double floor,
+                                                     std::vector<RankFigures>* figures);
 
 /// A staged tileset's tiles encoded over the ranks of a shared job (shared_tiles.cpp): rank
 /// 0's encoder (tiles_on_ranks) sends each rank its share of every batch, encodes its own

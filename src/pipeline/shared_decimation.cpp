@@ -62,6 +62,9 @@ int serve_shared_job(const std::filesystem::path& input, const std::filesystem::
     if (work == kSharedGrid) {
       PointStream stream(input);
       part = std::move(build_grid_on_ranks(stream, dir, dir / "grid-part", config.grid).part);
+    } else if (work == kSharedOutliers) {
+      if (!part) throw std::logic_error("rank 0 asked for the outliers' candidates: this rank has no part of the grid");
+      outlier_candidates_on_ranks(*part, 0, 0, nullptr);
     } else if (work == kSharedDenoise) {
       pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr);
     } else if (work == kSharedReplay) {

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -69,15 +71,15 @@ std::pair<double, double> distance_quantiles(const DiskGrid& g, std::size_t k) {
 /// times as far from its neighbours as they are from theirs is at least local_ratio times the
 /// 0.1% quantile of the distances, a scattered one 8 times the median; the cheap per-cell
 /// bound rules out the rest.
-std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& params, double& scattered) {
+std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& params, const CandidateFinder& find,
+                                 double& scattered) {
   const std::size_t n = grid.size();
   const auto [low, median] = distance_quantiles(grid, params.k);
   scattered = kScatteredDistance * median;
   const double floor = std::min(scattered, params.local_ratio * low);
-  const std::vector<float> bound = neighbourhood::cell_distance_bounds(grid, params.k);
-  std::vector<std::size_t> candidates;
-  for (std::size_t r = 0; r < n; ++r)
-    if (bound[r] > floor) candidates.push_back(r);
+  std::optional<std::vector<std::size_t>> found = find ? find(grid, params.k, floor) : std::nullopt;
+  const std::vector<std::size_t> candidates =
+      found ? std::move(*found) : neighbourhood::bounded_above(grid, params.k, floor);
   // Few candidates (clean or dense input): their neighbours' distances are queried as needed.
   // Many (exact duplicates make the 0.1% quantile tiny): every distance once, as an array.
   std::vector<float> exact;
@@ -106,14 +108,14 @@ std::vector<char> local_outliers(const DiskGrid& grid, const OutlierParams& para
 
 std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
                                               const OutlierParams& params, const GridParams& grid_params, int threads,
-                                              OutlierStats* stats) {
+                                              OutlierStats* stats, const CandidateFinder& find) {
   std::optional<DiskGrid> current;
   std::size_t removed = 0;
   int rounds = 0;
   double scattered = 0;
   for (; rounds < kMaxRounds; ++rounds) {
     const DiskGrid& from = current ? *current : grid;
-    const std::vector<char> outlier = local_outliers(from, params, scattered);
+    const std::vector<char> outlier = local_outliers(from, params, find, scattered);
     const auto now = static_cast<std::size_t>(std::count(outlier.begin(), outlier.end(), 1));
     if (now == 0) break;
     removed += now;

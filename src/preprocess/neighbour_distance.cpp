@@ -23,6 +23,14 @@ double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k) 
   return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
+std::vector<std::size_t> bounded_above(const DiskGrid& g, std::size_t k, double floor) {
+  const std::vector<float> bound = cell_distance_bounds(g, k);
+  std::vector<std::size_t> records;
+  for (std::size_t r = 0; r < bound.size(); ++r)
+    if (bound[r] > floor) records.push_back(r);
+  return records;
+}
+
 std::vector<float> cell_distance_bounds(const DiskGrid& g, std::size_t k, std::size_t cell_sample) {
   const std::size_t n = g.size();
   std::vector<float> bound(n, std::numeric_limits<float>::infinity());

@@ -18,4 +18,7 @@ double mean_neighbour_distance(const DiskGrid& g, std::size_t r, std::size_t k);
 /// in parallel.
 std::vector<float> cell_distance_bounds(const DiskGrid& g, std::size_t k, std::size_t cell_sample = 512);
 
+/// The records whose cell_distance_bounds is above `floor`, in record order.
+std::vector<std::size_t> bounded_above(const DiskGrid& g, std::size_t k, double floor);
+
 }  // namespace crust::neighbourhood

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -160,6 +161,49 @@ TEST(MpiGrid, EveryRankReadsItsShareAndTheGridAndTheMeshAreTheSingleProcesss) {
       }
       EXPECT_EQ(owned, points) << tag << ": every record owned once";
       EXPECT_EQ(stage["points_in_file"].get<double>(), static_cast<double>(sphere.size())) << tag;
+    }
+  }
+}
+
+const nlohmann::json* stage_named(const nlohmann::json& report, const std::string& name) {
+  for (const auto& st : report["stages"])
+    if (st["name"] == name) return &st;
+  return nullptr;
+}
+
+TEST(MpiOutliers, TheLocalOutliersCandidatesAreFoundOnEveryRankAndTheMeshIsTheSingleProcesss) {
+  // A sphere with points scattered around it (the automatic outlier removal takes them): every
+  // rank bounds the cells of its part of the grid, rank 0 evaluates the candidates. The same
+  // points go and the mesh is the single process's; the grid changed, so the decimation's
+  // first level comes from rank 0's new grid. A clean sphere (nothing removed) keeps the parts.
+  test::TempDir dir("mpi-outliers");
+  std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 71);
+  std::mt19937 random(72);
+  std::uniform_real_distribution<double> box(-3, 3);
+  for (int i = 0; i < 150; ++i) points.push_back({box(random), box(random), box(random)});
+  test::write_xyz(dir / "strays.xyz", points);
+  test::write_xyz(dir / "clean.xyz", test::sphere_uniform(20000, 1.0, {}, 73));
+  for (const std::string stem : {"strays", "clean"}) {
+    const fs::path in = dir / (stem + ".xyz");
+    const auto one = test::run_cli(kept(in, dir / (stem + "-one.ply"), dir / (stem + "-one"), {}));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const nlohmann::json one_report = nlohmann::json::parse(test::read_text(dir / (stem + "-one.ply.json")));
+    const double removed = (*stage_named(one_report, "outliers"))["removed"].get<double>();
+    EXPECT_EQ(removed > 100, stem == "strays") << removed;
+    for (const int ranks : {2, 3}) {
+      const std::string tag = stem + "-" + std::to_string(ranks);
+      const auto r = run_mpi(ranks, kept(in, dir / (tag + ".ply"), dir / tag, {}));
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_TRUE(test::read_text(dir / (tag + ".ply")) == test::read_text(dir / (stem + "-one.ply"))) << tag;
+      const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (tag + ".ply.json")));
+      const nlohmann::json& outliers = *stage_named(report, "outliers");
+      EXPECT_EQ(outliers["removed"].get<double>(), removed) << tag;
+      ASSERT_TRUE(outliers.contains("ranks")) << tag << ": the candidates were found over the ranks";
+      EXPECT_EQ(outliers["ranks"].get<double>(), ranks) << tag;
+      double bounded = 0;
+      for (int k = 0; k < ranks; ++k) bounded += outliers["rank" + std::to_string(k) + "_points"].get<double>();
+      EXPECT_EQ(bounded, static_cast<double>(stem == "strays" ? points.size() : 20000)) << tag << ": every record once";
+      EXPECT_EQ(has(r.err, "the decimation's first level from the ranks' parts"), stem == "clean") << tag << r.err;
     }
   }
 }

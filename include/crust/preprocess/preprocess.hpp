@@ -63,12 +63,19 @@ struct DenoiseStats {
 DiskGrid remove_outliers(const DiskGrid& grid, const std::filesystem::path& dir, const OutlierParams& params,
                          const GridParams& grid_params, int threads, OutlierStats* stats = nullptr);
 
+/// Who finds the candidates of a round of local outliers on `grid`: the records whose bound
+/// of the mean distance to their k nearest from their own cell (no grid query) is above
+/// `floor`, in record order. nullopt, or an empty finder: this process bounds every cell. In
+/// an MPI job the ranks bound the cells of their parts of the input grid.
+using CandidateFinder =
+    std::function<std::optional<std::vector<std::size_t>>(const DiskGrid& grid, std::size_t k, double floor)>;
+
 /// Local outliers (methods local and automatic): a point whose mean distance to its k nearest
 /// neighbours is above local_ratio times the median of theirs. nullopt when every point is kept
 /// (no new grid is written).
 std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::filesystem::path& dir,
                                               const OutlierParams& params, const GridParams& grid_params, int threads,
-                                              OutlierStats* stats = nullptr);
+                                              OutlierStats* stats = nullptr, const CandidateFinder& find = {});
 
 /// One iteration of a denoising: `step(g, r)` is record r of grid g's new position (it reads
 /// r's k + 1 nearest records of g and nothing else, so any grid holding those answers the
