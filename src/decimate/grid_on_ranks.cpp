@@ -211,13 +211,22 @@ GridOnRanks build_grid_on_ranks(PointStream& stream, const fs::path& workdir, co
       if (cuts.owner(part->cell_code(r)) != ranks.rank)
         throw std::logic_error("a point reached rank " + std::to_string(ranks.rank) + " whose cell is another rank's");
     const std::uint64_t owned = part->size();
+    const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    const auto gathering = std::chrono::steady_clock::now();
     gather_parts(part->point_file(), owned * sizeof(GridRecord), workdir);
+    const double gathered = seconds_since(gathering);
     result.part.emplace(GridPart{std::move(*part), dist::sum_before(owned)});
-    const RankFigures mine{owned,
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+    const RankFigures mine{owned, seconds_since(start),
                            memory.peak(), dist::bytes_sent() - sent_before};
     result.ranks = dist::gather_values_to_root(mine);
-    if (ranks.rank == 0) result.grid.emplace(DiskGrid::from_sorted_records(geometry, workdir));
+    if (ranks.rank == 0) {
+      const auto directory = std::chrono::steady_clock::now();
+      result.grid.emplace(DiskGrid::from_sorted_records(geometry, workdir));
+      spdlog::info("grid: the ranks' parts gathered in {:.2f} s, the cell directory built in {:.2f} s", gathered,
+                   seconds_since(directory));
+    }
   }
   result.points_in_file = whole.records;
   result.dropped_nonfinite = whole.dropped;

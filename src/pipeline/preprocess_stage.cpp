@@ -42,16 +42,19 @@ std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesyste
 
 namespace {
 
-/// In a shared job (rank 0), every denoising iteration over all ranks (pass_on_ranks).
+/// In a shared job (rank 0), every denoising iteration over all ranks (pass_on_ranks); the
+/// first from the ranks' parts when `input` is the grid they built (`part` rank 0's).
 struct SharedPasses {
   RankPass figures;
   PassRunner runner;
-  explicit SharedPasses(const GridParams& grid_params) {
+  SharedPasses(const GridParams& grid_params, const DiskGrid* input, const GridPart* part) {
     if (!dist::shared_job()) return;
-    runner = [this, grid_params](const DiskGrid& from, const std::filesystem::path& dir, const GridPass& pass,
-                                 std::uint64_t& moved) {
+    runner = [this, grid_params, input, part](const DiskGrid& from, const std::filesystem::path& dir,
+                                              const GridPass& pass, std::uint64_t& moved) {
       dist::announce_work(kSharedDenoise);
-      return std::move(*pass_on_ranks(&from, dir, dir.string() + ".rank-part", grid_params, pass, &moved, &figures));
+      if (&from == input && part) spdlog::info("denoise: the first iteration from the ranks' parts of the grid");
+      return std::move(*pass_on_ranks(&from, dir, dir.string() + ".rank-part", grid_params, pass, &moved, &figures,
+                                      &from == input ? part : nullptr));
     };
   }
   void record(StageTimer& stage) const {
@@ -73,7 +76,7 @@ struct SharedPasses {
 
 std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                     Report& report) {
+                                     Report& report, const GridPart* part) {
   NoiseAnalysis before;
   bool noisy = false;
   {
@@ -90,7 +93,7 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
   if (!noisy) return std::nullopt;
   StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
-  const SharedPasses shared(grid_params);
+  const SharedPasses shared(grid_params, &grid, part);
   DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats, shared.runner);
   record(stage, stats);
   shared.record(stage);
@@ -99,12 +102,13 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
 
 std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesystem::path& dir,
                                       const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                      Report& report) {
+                                      Report& report, const GridPart* part) {
   if (params.method == DenoiseMethod::none) return std::nullopt;
-  if (params.method == DenoiseMethod::automatic) return auto_denoise(grid, dir, params, grid_params, threads, report);
+  if (params.method == DenoiseMethod::automatic)
+    return auto_denoise(grid, dir, params, grid_params, threads, report, part);
   StageTimer stage(report, StageId::denoise);
   DenoiseStats stats;
-  const SharedPasses shared(grid_params);
+  const SharedPasses shared(grid_params, &grid, part);
   DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats, shared.runner);
   record(stage, stats);
   shared.record(stage);
@@ -114,7 +118,7 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
 std::optional<DiskGrid> preprocess_pass(const std::string& name, const DiskGrid& from, const std::filesystem::path& dir,
                                         const Config& config, int threads, Report& report, const GridPart* part) {
   if (name == "outliers") return outlier_stage(from, dir, config.outliers, config.grid, threads, report, part);
-  if (name == "denoise") return denoise_stage(from, dir, config.denoise, config.grid, threads, report);
+  if (name == "denoise") return denoise_stage(from, dir, config.denoise, config.grid, threads, report, part);
   throw config_error("preprocess.order: unknown step '" + name + "' (the steps are \"outliers\" and \"denoise\")");
 }
 

@@ -26,13 +26,14 @@ std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesyste
 /// point moved); a noisy one is jet-denoised (jet_denoise) as the stage "denoise".
 std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
                                      const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                     Report& report);
+                                     Report& report, const GridPart* part = nullptr);
 
 /// The denoising of `params.method` as the stage "denoise" (auto_denoise for automatic):
 /// the new grid, or nullopt when the method is none or the automatic mode moves no point.
+/// `part`: as outlier_stage's (the first iteration starts from the ranks' parts).
 std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesystem::path& dir,
                                       const DenoiseParams& params, const GridParams& grid_params, int threads,
-                                      Report& report);
+                                      Report& report, const GridPart* part = nullptr);
 
 /// One step of config.preprocess.order ("outliers" or "denoise") on `from`, into `dir`: the
 /// new grid, or nullopt when the step is off or (automatic) leaves every point as it is.

@@ -83,7 +83,9 @@ void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& rank
 /// passes its grid `from` (the others nullptr) and gets the next grid in `dir`, the single
 /// process's; every rank's part goes to `rank_dir` meanwhile. `moved` and `figures` (rank 0)
 /// add up the points moved, the ranks' seconds and the points rank 0 moved itself (their
-/// neighbours beyond the halo). Collective.
+/// neighbours beyond the halo). `part`: this rank's part of `from` when the ranks built it (rank
+/// 0's choice counts: with one, every rank sends its part's records instead of rank 0 its
+/// grid). Collective.
 struct RankPass {
   std::vector<double> seconds;                   // per rank, over the passes
   std::vector<std::uint64_t> peak_private_bytes;  // per rank, the highest over the passes
@@ -92,7 +94,8 @@ struct RankPass {
 };
 std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const std::filesystem::path& dir,
                                       const std::filesystem::path& rank_dir, const GridParams& grid_params,
-                                      const GridPass& pass, std::uint64_t* moved, RankPass* figures);
+                                      const GridPass& pass, std::uint64_t* moved, RankPass* figures,
+                                      const GridPart* part = nullptr);
 
 /// The candidates of a round of local outliers (CandidateFinder, preprocess.hpp) over the
 /// ranks of a shared job, each bounding the cells of its part of the input grid

@@ -128,7 +128,7 @@ std::uint64_t write_moved(const DiskGrid& from, const GridPass& pass, const std:
 
 std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const fs::path& dir, const fs::path& rank_dir,
                                       const GridParams& grid_params, const GridPass& pass, std::uint64_t* moved,
-                                      RankPass* figures) {
+                                      RankPass* figures, const GridPart* part) {
   const dist::CollectivePhase phase;  // an exception on one rank leaves the others in a collective
   const auto t0 = std::chrono::steady_clock::now();
   const PrivateMemorySampler memory(20);
@@ -136,6 +136,7 @@ std::optional<DiskGrid> pass_on_ranks(const DiskGrid* from, const fs::path& dir,
   const Start start = broadcast_start(from);
   decimation::LevelSource source;
   source.grid = from;
+  source.part = part;
   source.geometry = start.geometry;
   const std::uint64_t per_round = std::max<std::uint64_t>(
       4096, resolve_memory_budget(grid_params.memory_budget) / 16 / sizeof(decimation::RankPoint) /

@@ -188,6 +188,13 @@ TEST(MpiDenoise, EveryDenoisingIterationRunsOnEveryRankAndTheMeshIsTheSingleProc
       ASSERT_EQ(r.status, 0) << r.err;
       EXPECT_TRUE(test::read_text(dir / (out + ".ply")) == expected) << name << " on " << ranks << " ranks differs";
       const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / (out + ".ply.json")));
+      const nlohmann::json* outliers = nullptr;
+      for (const auto& st : report["stages"])
+        if (st["name"] == "outliers") outliers = &st;
+      ASSERT_NE(outliers, nullptr) << name;
+      // No point removed: the first iteration starts from the ranks' parts of the grid.
+      EXPECT_EQ(has(r.err, "the first iteration from the ranks' parts"), (*outliers)["removed"].get<double>() == 0)
+          << name << ": " << r.err;
       const nlohmann::json* denoise = nullptr;
       for (const auto& st : report["stages"])
         if (st["name"] == "denoise") denoise = &st;
