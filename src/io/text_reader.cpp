@@ -20,6 +20,18 @@ constexpr std::string_view kSeparators = " \t\v\f,;";
 
 bool is_comment(std::string_view line) { return line.starts_with('#') || line.starts_with("//"); }
 
+/// Whether `text` holds a line that is neither blank nor a comment (the first such line of a
+/// .pts file may be its count line: a share after blank and comment lines alone starts there).
+bool has_record(std::string_view text) {
+  LineReader lines(text);
+  std::string_view line;
+  while (lines.next(line)) {
+    line = trim(line);
+    if (!line.empty() && !is_comment(line)) return true;
+  }
+  return false;
+}
+
 /// One pass over the lines of a text point file.
 class TextPointParser {
  public:
@@ -30,7 +42,7 @@ class TextPointParser {
         begin_(begin),
         lines_(whole.substr(begin, end - begin), begin == 0 ? 1 : 2),  // no byte order mark inside
         pts_(pts),
-        first_record_(begin == 0),
+        first_record_(begin == 0 || (pts && !has_record(whole.substr(0, begin)))),
         whole_file_(begin == 0 && end == whole.size()) {}
 
   void run(PointSink& points);

@@ -1,4 +1,5 @@
-// Fuzz target: the LAS reader (header fields, point data record formats 0-10).
+// Fuzz target: the LAS reader (header fields, point data record formats 0-10), and its shares
+// (ReadShare) against the whole read.
 #include "fuzz_support.hpp"
 #include "io/readers.hpp"
 
@@ -7,5 +8,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     crust::io::PointSink sink;
     crust::io::read_las("fuzz.las", crust::fuzz::bytes(data, size), sink);
   });
-  return 0;
+  return crust::fuzz::share_reader(
+      [](std::string_view d, crust::io::PointSink& sink) { crust::io::read_las("fuzz.las", d, sink); },
+      [](std::string_view d, const crust::ReadShare& share, crust::io::PointSink& sink) {
+        crust::io::read_las_share("fuzz.las", d, share, sink);
+        return true;
+      },
+      data, size);
 }

@@ -9,6 +9,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -52,6 +54,45 @@ int mesh_reader(Reader read, const char* file, const std::uint8_t* data, std::si
     std::vector<Triangle> faces;
     read(file, bytes(data, size), sink, &faces);
   });
+  return 0;
+}
+
+/// A share reader's target (ReadShare): the shares of 1 to 4 parts, the size choosing how
+/// many. Whenever the whole read succeeds, every share read succeeds too and the shares
+/// in part order hold the whole read's points, bit for bit; anything else aborts (a finding).
+/// `whole(sink)` and `share(part, parts, sink)` read into a collecting sink; `share` returns
+/// false when the file cannot be cut (part 0 then reads it whole).
+template <class Whole, class Share>
+int share_reader(Whole whole, Share share, const std::uint8_t* data, std::size_t size) {
+  quiet_log();
+  const std::size_t parts = 1 + size % 4;
+  const std::string_view file = bytes(data, size);
+  std::vector<Vec3> all;
+  try {
+    io::PointSink sink;
+    whole(file, sink);
+    all = sink.take();
+  } catch (const Error&) {
+    for (std::size_t part = 0; part < parts; ++part) expect_clean([&] {
+        io::PointSink sink;
+        share(file, ReadShare{part, parts}, sink);
+      });
+    return 0;
+  }
+  std::vector<Vec3> joined;
+  for (std::size_t part = 0; part < parts; ++part) {
+    io::PointSink sink;
+    try {
+      if (!share(file, ReadShare{part, parts}, sink) && part == 0)
+        whole(file, sink);
+    } catch (const Error&) {
+      std::abort();  // the whole file reads: no share may fail
+    }
+    const std::vector<Vec3> mine = sink.take();
+    joined.insert(joined.end(), mine.begin(), mine.end());
+  }
+  if (joined.size() != all.size() || (!all.empty() && std::memcmp(joined.data(), all.data(), all.size() * sizeof(Vec3)) != 0))
+    std::abort();  // the shares are not the whole file
   return 0;
 }
 

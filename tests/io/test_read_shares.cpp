@@ -120,7 +120,8 @@ TEST(ReadShares, EveryFormatInAnyNumberOfSharesIsTheWholeScan) {
   write_file(dir / "little.ply", binary_ply(pts, false));
   write_file(dir / "big.ply", binary_ply(pts, true));
   write_file(dir / "messy.xyz", messy_text(pts));
-  std::string pts_file = "1000\n";
+  // A comment longer than a share before the count line: a share starts at that line.
+  std::string pts_file = "#" + std::string(5000, '=') + "\n\n1000\n";
   for (std::size_t i = 0; i < 1000; ++i) pts_file += std::to_string(pts[i].x) + " 1 " + std::to_string(i) + "\n";
   write_file(dir / "counted.pts", pts_file);
   test::LasSpec las;
