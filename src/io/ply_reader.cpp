@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,7 +62,9 @@ class ElementReader {
  public:
   ElementReader(const std::string& file, Source source) : file_(file), src_(std::move(source)) {}
 
-  void read_vertices(const PlyPlan& plan, PointSink& out);
+  /// Records [first, last) of the vertex element, the source at the first (ASCII shares).
+  void read_vertices(const PlyPlan& plan, PointSink& out, std::uint64_t first = 0,
+                     std::uint64_t last = std::numeric_limits<std::uint64_t>::max());
   void read_faces(const PlyPlan& plan, std::vector<Triangle>& out);
   void read_fixed_vertices(const PlyPlan& plan, PointSink& out);
   void skip_element(const PlyElement& e);
@@ -103,16 +106,17 @@ class ElementReader {
 };
 
 template <class Source>
-void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out) {
+void ElementReader<Source>::read_vertices(const PlyPlan& plan, PointSink& out, std::uint64_t first, std::uint64_t last) {
   const PlyElement& e = *plan.vertex;
+  last = std::min<std::uint64_t>(last, e.count);
   const std::size_t min_bytes = std::max<std::size_t>(1, Source::kBinary ? e.record_size() : 6);
-  out.expect(std::min<std::uint64_t>(e.count, src_.remaining() / min_bytes));
+  out.expect(std::min<std::uint64_t>(last - first, src_.remaining() / min_bytes));
   if constexpr (Source::kBinary) {
     if (!e.has_lists()) return read_fixed_vertices(plan, out);
   }
   std::vector<int> role(e.properties.size(), -1);
   for (int c = 0; c < 3; ++c) role[static_cast<std::size_t>(plan.xyz[c])] = c;
-  for (std::uint64_t k = 0; k < e.count; ++k) {
+  for (std::uint64_t k = first; k < last; ++k) {
     if (!src_.begin_record(e)) truncated(e, k);
     std::array<double, 3> c{};
     for (std::size_t i = 0; i < role.size(); ++i) {
@@ -263,11 +267,61 @@ void read_ply(const std::string& file, std::string_view data, PointSink& vertice
   read_elements(file, header, plan, BinarySource(data, header.data_offset, big), vertices, faces);
 }
 
+namespace {
+
+/// ASCII PLY: the bytes [begin, end) holding vertex records [first, last), and the lines
+/// before `begin`.
+struct AsciiRange {
+  std::size_t begin = 0, end = 0, lines_before = 0;
+};
+
+/// A record is one non-blank line (as AsciiSource reads them), after the records of the
+/// elements before the vertices (an element without properties takes none). nullopt when the
+/// file holds fewer records than the header declares up to the last vertex: part 0 then reads
+/// it whole, for the whole read's error.
+std::optional<AsciiRange> ascii_vertex_range(std::string_view data, const PlyHeader& header, const PlyElement& vertex,
+                                             std::uint64_t first, std::uint64_t last) {
+  std::uint64_t skip = 0;
+  for (const PlyElement& e : header.elements) {
+    if (&e == &vertex) break;
+    if (e.count > data.size()) return std::nullopt;  // more records than bytes
+    if (!e.properties.empty()) skip += e.count;
+  }
+  if (vertex.count > data.size() || skip > data.size()) return std::nullopt;
+  const std::uint64_t total = skip + vertex.count;
+  AsciiRange r{header.data_offset, header.data_offset, header.header_lines};
+  std::uint64_t records = 0;
+  std::size_t pos = header.data_offset, lines = header.header_lines;
+  while (records < total && pos < data.size()) {
+    const std::size_t newline = data.find('\n', pos);
+    const std::size_t next = newline == std::string_view::npos ? data.size() : newline + 1;
+    std::string_view line = data.substr(pos, (newline == std::string_view::npos ? data.size() : newline) - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = next, ++lines;
+    if (line.find_first_not_of(kWhitespace) == std::string_view::npos) continue;
+    ++records;
+    if (records == skip + first) r.begin = pos, r.lines_before = lines;
+    if (records == skip + last) r.end = pos;
+  }
+  if (records < total) return std::nullopt;
+  return r;
+}
+
+}  // namespace
+
 bool read_ply_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& vertices) {
   const PlyHeader header = parse_ply_header(file, data);
   const PlyPlan plan = make_plan(file, header, false);
   const PlyElement& e = *plan.vertex;
-  if (header.format == PlyFormat::ascii || e.has_lists()) return false;
+  if (header.format == PlyFormat::ascii) {
+    const std::uint64_t first = share_begin(e.count, share, share.part), last = share_begin(e.count, share, share.part + 1);
+    const std::optional<AsciiRange> r = ascii_vertex_range(data, header, e, first, last);
+    if (!r) return false;
+    ElementReader<AsciiSource> reader(file, AsciiSource(file, data.substr(r->begin, r->end - r->begin), r->lines_before));
+    reader.read_vertices(plan, vertices, first, last);
+    return true;
+  }
+  if (e.has_lists()) return false;
   std::uint64_t offset = header.data_offset;  // of the first vertex record
   for (const PlyElement& before : header.elements) {
     if (&before == &e) break;

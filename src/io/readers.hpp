@@ -38,9 +38,9 @@ void read_text_points(const std::string& file, std::string_view data, bool pts,
                       PointSink& points);
 
 /// The share readers (ReadShare, point_stream.hpp): `share`'s records into `points`, in file
-/// order. read_ply_share returns false, reading nothing, when the file cannot be cut (ASCII,
-/// vertex records of varying size, elements of varying size before them, too short for its
-/// vertices): part 0 then reads it whole.
+/// order. read_ply_share returns false, reading nothing, when the file cannot be cut (binary
+/// vertex records of varying size, or elements of varying size before them; too short for
+/// its vertices): part 0 then reads it whole. An ASCII PLY is cut at its vertex lines.
 bool read_ply_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& points);
 void read_text_share(const std::string& file, std::string_view data, bool pts, const ReadShare& share,
                      PointSink& points);

@@ -1,6 +1,7 @@
 // The input grid over the ranks of an MPI job (build_grid_on_ranks): every rank reads its own
 // share of the file, and the grid rank 0 gathers is the single process's (its records, their
-// order and every cell's range), and so is the mesh byte for byte, for binary PLY with non-finite records, messy text, LAS,
+// order and every cell's range), and so is the mesh byte for byte, for binary and ASCII PLY
+// (non-finite records in the binary one), messy text, LAS,
 // a format read by rank 0 alone (OFF), and the sampled occupancy census; every rank owned
 // part of the cells of a format that is cut, and kept it as its part of the decimation's first
 // level (rank 0 does not send its grid out again); a malformed line in another rank's share fails
@@ -67,6 +68,19 @@ std::string las_file(const std::vector<Vec3>& pts) {
   return test::las_bytes(spec);
 }
 
+/// ASCII PLY with faces after the vertices (cut at its vertex lines).
+std::string ascii_ply(const std::vector<Vec3>& pts) {
+  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(pts.size()) +
+                  "\nproperty double x\nproperty double y\nproperty double z\nelement face 0\n"
+                  "property list uchar int vertex_indices\nend_header\n";
+  char line[128];
+  for (const Vec3& p : pts) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+    s += line;
+  }
+  return s;
+}
+
 std::string off_file(const std::vector<Vec3>& pts) {
   std::string s = "OFF\n" + std::to_string(pts.size()) + " 0 0\n";
   char line[128];
@@ -129,6 +143,7 @@ TEST(MpiGrid, EveryRankReadsItsShareAndTheGridAndTheMeshAreTheSingleProcesss) {
       {"sphere.ply", binary_ply(sphere), true, {}},
       {"sphere.xyz", messy_text(sphere), true, {}},
       {"sphere.las", las_file(sphere), true, {}},
+      {"ascii.ply", ascii_ply(sphere), true, {}},
       {"sampled.xyz", messy_text(sphere), true, {"grid.sample_above=1000"}},  // the census of a sample
       {"sphere.off", off_file(sphere), false, {}},
   };

@@ -94,6 +94,22 @@ std::string binary_ply(const std::vector<Vec3>& pts, bool big) {
   return s;
 }
 
+/// ASCII PLY: an element before the vertices, blank lines and CRLF among the vertex lines,
+/// faces after them.
+std::string ascii_ply(const std::vector<Vec3>& pts) {
+  std::string s = "ply\nformat ascii 1.0\nelement camera 2\nproperty float view\nelement vertex " +
+                  std::to_string(pts.size()) + "\nproperty double x\nproperty double y\nproperty double z\n"
+                  "property uchar flags\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                  "1.5\n\n2.5\n";
+  char line[160];
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i % 70 == 3) s += "  \n";
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g 7%s", pts[i].x, pts[i].y, pts[i].z, i % 2 ? "\r\n" : "\n");
+    s += line;
+  }
+  return s + "3 0 1 2\n";
+}
+
 /// Text with what text files hold: comments, blank lines, CRLF, extra columns, a
 /// non-finite value, a byte order mark, and no line end at the end.
 std::string messy_text(const std::vector<Vec3>& pts) {
@@ -127,10 +143,7 @@ TEST(ReadShares, EveryFormatInAnyNumberOfSharesIsTheWholeScan) {
   test::LasSpec las;
   for (int i = 0; i < 5000; ++i) las.records.push_back({i * 7, -i * 3, i % 101});
   write_file(dir / "scan.las", test::las_bytes(las));
-  std::string ascii = "ply\nformat ascii 1.0\nelement vertex 300\nproperty float x\nproperty float y\n"
-                      "property float z\nend_header\n";
-  for (int i = 0; i < 300; ++i) ascii += std::to_string(i) + " 0 1\n";
-  write_file(dir / "ascii.ply", ascii);
+  write_file(dir / "ascii.ply", ascii_ply(points(3000, 6)));
   std::string off = "OFF\n200 0 0\n";
   for (int i = 0; i < 200; ++i) off += std::to_string(i) + " 2 3\n";
   write_file(dir / "cloud.off", off);
@@ -149,10 +162,11 @@ TEST(ReadShares, CutFormatsAreSharedEvenlyAndTheOthersArePartZerosWhole) {
   const std::vector<Vec3> pts = points(30000, 4);
   write_file(dir / "p.ply", binary_ply(pts, false));
   write_file(dir / "p.xyz", messy_text(pts));
+  write_file(dir / "ascii.ply", ascii_ply(pts));
   std::string off = "OFF\n300 0 0\n";
   for (int i = 0; i < 300; ++i) off += std::to_string(i) + " 2 3\n";
   write_file(dir / "p.off", off);
-  for (const char* name : {"p.ply", "p.xyz"}) {
+  for (const char* name : {"p.ply", "p.xyz", "ascii.ply"}) {
     std::vector<std::size_t> share;
     in_shares(dir / name, 4, &share);
     ASSERT_EQ(share.size(), 4u);
@@ -175,6 +189,29 @@ TEST(ReadShares, AnErrorInAShareNamesTheLineAWholeScanNames) {
   const std::string expected = error_message([&] { stream.scan([](const PointBatch&) {}); });
   ASSERT_TRUE(contains(expected, "line 15322")) << expected;
   for (const std::size_t parts : {2, 3, 7}) {
+    std::size_t failing = 0;
+    for (std::size_t part = 0; part < parts; ++part) {
+      try {
+        stream.scan_share(ReadShare{part, parts}, 0, [](const PointBatch&) {});
+      } catch (const Error& e) {
+        ++failing;
+        EXPECT_EQ(std::string(e.what()), expected) << parts;
+      }
+    }
+    EXPECT_EQ(failing, 1u) << parts;
+  }
+}
+
+TEST(ReadShares, AnErrorInAnAsciiPlyShareNamesTheLineAndTheVertexAWholeScanNames) {
+  test::TempDir dir("read_shares_ascii_error");
+  std::string bad = ascii_ply(points(5000, 8));
+  const std::size_t at = bad.find('\n', bad.size() * 3 / 4);
+  bad.insert(at + 1, "1 2 oops 7\n");  // one more vertex line than declared: the rest shift
+  write_file(dir / "bad.ply", bad);
+  PointStream stream(dir / "bad.ply");
+  const std::string expected = error_message([&] { stream.scan([](const PointBatch&) {}); });
+  ASSERT_TRUE(contains(expected, "bad number")) << expected;
+  for (const std::size_t parts : {2, 3, 5}) {
     std::size_t failing = 0;
     for (std::size_t part = 0; part < parts; ++part) {
       try {

@@ -24,9 +24,10 @@ struct PointBatch {
 /// A share of a file's records that one of `parts` readers (the ranks of an MPI job) reads by
 /// itself: binary PLY and LAS by record offsets (records [n * part / parts, n * (part + 1) /
 /// parts)), text by byte ranges moved to the next line start, so that every line is in one
-/// share. The shares in part order are the file's records in order. Formats that cannot be
-/// cut (OFF, OBJ, Draco, ASCII PLY, PLY whose vertex records vary in size, a truncated
-/// file) are part 0's whole, so that its errors are the one-reader errors.
+/// share; ASCII PLY by its vertex lines (every reader finds them with one pass over the line
+/// ends). The shares in part order are the file's records in order. Formats that cannot be
+/// cut (OFF, OBJ, Draco, binary PLY whose vertex records vary in size, a truncated file) are
+/// part 0's whole, so that its errors are the one-reader errors.
 struct ReadShare {
   std::size_t part = 0, parts = 1;
 };
