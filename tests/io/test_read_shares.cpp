@@ -130,6 +130,20 @@ std::string messy_text(const std::vector<Vec3>& pts) {
   return s;
 }
 
+/// Exactly one of `parts` shares fails, with `expected` (the whole scan's message).
+void expect_one_share_fails(PointStream& stream, std::size_t parts, const std::string& expected) {
+  std::size_t failing = 0;
+  for (std::size_t part = 0; part < parts; ++part) {
+    try {
+      stream.scan_share(ReadShare{part, parts}, 0, [](const PointBatch&) {});
+    } catch (const Error& e) {
+      ++failing;
+      EXPECT_EQ(std::string(e.what()), expected) << parts;
+    }
+  }
+  EXPECT_EQ(failing, 1u) << parts;
+}
+
 TEST(ReadShares, EveryFormatInAnyNumberOfSharesIsTheWholeScan) {
   test::TempDir dir("read_shares");
   const std::vector<Vec3> pts = points(PointStream::kBatchSize + 4321, 3);
@@ -188,18 +202,7 @@ TEST(ReadShares, AnErrorInAShareNamesTheLineAWholeScanNames) {
   PointStream stream(dir / "bad.xyz");
   const std::string expected = error_message([&] { stream.scan([](const PointBatch&) {}); });
   ASSERT_TRUE(contains(expected, "line 15322")) << expected;
-  for (const std::size_t parts : {2, 3, 7}) {
-    std::size_t failing = 0;
-    for (std::size_t part = 0; part < parts; ++part) {
-      try {
-        stream.scan_share(ReadShare{part, parts}, 0, [](const PointBatch&) {});
-      } catch (const Error& e) {
-        ++failing;
-        EXPECT_EQ(std::string(e.what()), expected) << parts;
-      }
-    }
-    EXPECT_EQ(failing, 1u) << parts;
-  }
+  for (const std::size_t parts : {2, 3, 7}) expect_one_share_fails(stream, parts, expected);
 }
 
 TEST(ReadShares, AnErrorInAnAsciiPlyShareNamesTheLineAndTheVertexAWholeScanNames) {
@@ -211,18 +214,7 @@ TEST(ReadShares, AnErrorInAnAsciiPlyShareNamesTheLineAndTheVertexAWholeScanNames
   PointStream stream(dir / "bad.ply");
   const std::string expected = error_message([&] { stream.scan([](const PointBatch&) {}); });
   ASSERT_TRUE(contains(expected, "bad number")) << expected;
-  for (const std::size_t parts : {2, 3, 5}) {
-    std::size_t failing = 0;
-    for (std::size_t part = 0; part < parts; ++part) {
-      try {
-        stream.scan_share(ReadShare{part, parts}, 0, [](const PointBatch&) {});
-      } catch (const Error& e) {
-        ++failing;
-        EXPECT_EQ(std::string(e.what()), expected) << parts;
-      }
-    }
-    EXPECT_EQ(failing, 1u) << parts;
-  }
+  for (const std::size_t parts : {2, 3, 5}) expect_one_share_fails(stream, parts, expected);
 }
 
 TEST(ReadShares, ATruncatedBinaryFileIsPartZerosWholeWithItsError) {
