@@ -15,6 +15,7 @@
 
 #include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
+#include "crust/util/clock.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
 #include "decimate/rank_levels.hpp"
@@ -31,8 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using grid::LevelPoint;
-
-constexpr std::uint64_t kBytesPerPiece = std::uint64_t{64} << 20;
 
 /// This rank's share of the file, staged as level points (index: the record number within
 /// the share, the share's first record added once the shares before it are counted).
@@ -142,7 +141,7 @@ void gather_parts(const fs::path& part_file, std::uint64_t bytes, const fs::path
   std::optional<io::PositionedFile> out;
   if (dist::ranks().rank == 0) out.emplace(workdir / "points.bin");
   dist::pieces_to_root(
-      bytes, kBytesPerPiece,
+      bytes,
       [&](std::uint64_t offset, std::uint64_t size) {
         return std::string(static_cast<const char*>(map.data()) + offset, size);
       },
@@ -211,9 +210,6 @@ GridOnRanks build_grid_on_ranks(PointStream& stream, const fs::path& workdir, co
       if (cuts.owner(part->cell_code(r)) != ranks.rank)
         throw std::logic_error("a point reached rank " + std::to_string(ranks.rank) + " whose cell is another rank's");
     const std::uint64_t owned = part->size();
-    const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    };
     const auto gathering = std::chrono::steady_clock::now();
     gather_parts(part->point_file(), owned * sizeof(GridRecord), workdir);
     const double gathered = seconds_since(gathering);

@@ -216,13 +216,13 @@ void release_waiting_ranks() {
   g_released = true;  // nothing is announced after this
 }
 
-void pieces_to_root(std::uint64_t bytes, std::uint64_t piece_bytes,
+void pieces_to_root(std::uint64_t bytes,
                     const std::function<std::string(std::uint64_t offset, std::uint64_t size)>& piece,
                     const std::function<void(int rank, std::uint64_t offset, std::string_view bytes)>& consume) {
-  const std::uint64_t pieces = max_over_ranks((bytes + piece_bytes - 1) / piece_bytes);
+  const std::uint64_t pieces = max_over_ranks((bytes + kPieceBytes - 1) / kPieceBytes);
   for (std::uint64_t k = 0; k < pieces; ++k) {
-    const std::uint64_t at = k * piece_bytes;
-    const std::string mine = at < bytes ? piece(at, std::min(piece_bytes, bytes - at)) : std::string();
+    const std::uint64_t at = k * kPieceBytes;
+    const std::string mine = at < bytes ? piece(at, std::min(kPieceBytes, bytes - at)) : std::string();
     stream_to_root(mine, [&](int rank, std::string_view b) {
       if (!b.empty()) consume(rank, at, b);
     });

@@ -26,11 +26,11 @@ constexpr double kSampleFraction = 0.25;
 constexpr int kMaxPasses = 8;  // clusters far apart: the first cells hold whole clusters
 constexpr double kTolerance = 0.15;
 
-}  // namespace
-
 bool in_sample(std::uint64_t input_index) {
   return ((input_index + 1) * 0x9E3779B97F4A7C15ULL) >> kSampleShift == 0;
 }
+
+}  // namespace
 
 void cell_codes(const PointBatch& batch, const Layout& layout, const Vec3& origin, std::vector<std::uint64_t>& codes) {
   codes.resize(batch.positions.size());

@@ -40,14 +40,11 @@ CellCounts count_cells(const DiskGrid::Scan& scan, const Bounds& bounds, const V
 /// them holding one and two of the counted points.
 struct CellCensus {
   std::uint64_t points = 0, cells = 0, once = 0, twice = 0;
-  void add(const CellCensus& o) { points += o.points, cells += o.cells, once += o.once, twice += o.twice; }
 };
 /// The census of `layout`'s cells over every point or, with `sample`, over the occupancy
-/// sample (in_sample): one process's points, or an MPI job's over its ranks.
+/// sample (a quarter of the points, picked by a hash of their file index): one process's
+/// points, or an MPI job's over its ranks.
 using CellCensusFn = std::function<CellCensus(const Layout& layout, bool sample)>;
-
-/// Whether the occupancy sample holds the point of this input index (about a quarter do).
-bool in_sample(std::uint64_t input_index);
 
 /// The cells of `layout` holding points of the occupancy sample, with their sampled counts.
 CellCounts sampled_cells(const DiskGrid::Scan& scan, const Layout& layout, const Vec3& origin);

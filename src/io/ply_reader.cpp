@@ -313,8 +313,9 @@ bool read_ply_share(const std::string& file, std::string_view data, const ReadSh
   const PlyHeader header = parse_ply_header(file, data);
   const PlyPlan plan = make_plan(file, header, false);
   const PlyElement& e = *plan.vertex;
+  const std::uint64_t first = share_begin(e.count, share, share.part);
+  const std::uint64_t last = share_begin(e.count, share, share.part + 1);
   if (header.format == PlyFormat::ascii) {
-    const std::uint64_t first = share_begin(e.count, share, share.part), last = share_begin(e.count, share, share.part + 1);
     const std::optional<AsciiRange> r = ascii_vertex_range(data, header, e, first, last);
     if (!r) return false;
     ElementReader<AsciiSource> reader(file, AsciiSource(file, data.substr(r->begin, r->end - r->begin), r->lines_before));
@@ -333,8 +334,6 @@ bool read_ply_share(const std::string& file, std::string_view data, const ReadSh
   const FixedVertex v = fixed_vertex(plan);
   if (v.size == 0 || offset > data.size() || e.count > (data.size() - offset) / v.size) return false;
   const BinarySource src(data, 0, header.format == PlyFormat::binary_big_endian);
-  const std::uint64_t first = share_begin(e.count, share, share.part);
-  const std::uint64_t last = share_begin(e.count, share, share.part + 1);
   vertices.expect(last - first);
   for (std::uint64_t k = first; k < last; ++k) vertices.add(v.point(src, data.data() + offset + k * v.size));
   return true;

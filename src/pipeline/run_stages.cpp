@@ -32,7 +32,8 @@ namespace crust {
 namespace {
 
 /// The grid of a shared job: every rank reads its share of the input and sorts the points of
-/// its cells; rank 0 gathers the parts (the single process's grid, byte for byte).
+/// its cells; rank 0 gathers the parts (the single process's grid: its records, their order
+/// and its cells).
 DiskGrid grid_on_ranks(PointStream& stream, const std::filesystem::path& workdir, const Config& config,
                        StageTimer& stage, std::optional<GridPart>* part) {
   spdlog::info("grid over {} ranks, each reading its share of the input", dist::ranks().size);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "crust/dist/collectives.hpp"
+#include "crust/util/clock.hpp"
 #include "crust/util/memory.hpp"
 #include "pipeline/run_stages.hpp"
 #include "preprocess/neighbour_distance.hpp"
@@ -29,7 +30,7 @@ std::vector<std::size_t> outlier_candidates_on_ranks(const GridPart& part, std::
     mine.push_back(part.first + r);
   std::vector<std::uint64_t> all;
   dist::stream_to_root(dist::bytes_of(mine), [&](int, std::string_view bytes) { dist::append_items(bytes, all); });
-  const RankFigures f{part.grid.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+  const RankFigures f{part.grid.size(), seconds_since(t0),
                       memory.peak(), dist::bytes_sent() - sent_before};
   const std::vector<RankFigures> every = dist::gather_values_to_root(f);
   if (figures) *figures = every;

@@ -17,6 +17,7 @@
 
 #include "crust/dist/collectives.hpp"
 #include "crust/dist/ranks.hpp"
+#include "crust/util/clock.hpp"
 #include "crust/util/memory.hpp"
 #include "pipeline/run_stages.hpp"
 
@@ -91,10 +92,6 @@ EncodedTile take_tile(Reader& r) {
   t.drc = r.text();
   t.glb = r.text();
   return t;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace

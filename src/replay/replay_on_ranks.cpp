@@ -21,6 +21,7 @@
 
 #include "crust/dist/collectives.hpp"
 #include "crust/replay/streamed_replay.hpp"
+#include "crust/util/clock.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
 #include "io/mapped_file.hpp"
@@ -48,11 +49,7 @@ struct NodeRecord {
 
 constexpr std::uint64_t kNone = ~std::uint64_t{0};
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 constexpr std::size_t kRecordsPerMessage = std::size_t{1} << 20;
-constexpr std::size_t kBytesPerPiece = std::size_t{64} << 20;
 
 /// The subtrees of the reduced vertices [lo, hi) of `m0` as records.
 std::vector<NodeRecord> subtrees(const replay::CornerMesh& m0, std::uint32_t lo, std::uint32_t hi,
@@ -162,7 +159,7 @@ void gather_file(const fs::path& mine, std::uint64_t bytes, const std::vector<fs
   std::vector<std::ofstream> out(into.size());
   for (std::size_t r = 1; r < into.size(); ++r) out[r].open(into[r], std::ios::binary | std::ios::trunc);
   dist::pieces_to_root(
-      dist::ranks().rank == 0 ? 0 : bytes, kBytesPerPiece,
+      dist::ranks().rank == 0 ? 0 : bytes,
       [&](std::uint64_t at, std::uint64_t size) { return std::string(static_cast<const char*>(map.data()) + at, size); },
       [&](int rank, std::uint64_t, std::string_view b) { out[static_cast<std::size_t>(rank)].write(b.data(), static_cast<std::streamsize>(b.size())); });
   for (std::size_t r = 1; r < into.size(); ++r)

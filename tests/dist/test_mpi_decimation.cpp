@@ -9,7 +9,6 @@
 #include <csignal>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -133,10 +132,7 @@ TEST(MpiDecimation, StrayPointsAreAskedOfEveryRankAndManyWidenTheHaloAndTheMeshS
   // the ranks ask (4096), so that level is sent again with a wider halo. Either way the
   // mesh is the single process's.
   test::TempDir dir("mpi-strays");
-  std::vector<Vec3> points = test::sphere_uniform(24000, 1.0, {}, 61);
-  std::mt19937 random(62);
-  std::uniform_real_distribution<double> box(-4, 4);
-  for (int i = 0; i < 300; ++i) points.push_back({box(random), box(random), box(random)});
+  const std::vector<Vec3> points = test::with_strays(test::sphere_uniform(24000, 1.0, {}, 61), 300, 4, 62);
   test::write_xyz(dir / "in.xyz", points);
   for (const std::string cells : {"32", "1"}) {
     const auto args = [&](const std::string& out) {

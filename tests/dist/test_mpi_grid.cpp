@@ -13,7 +13,6 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -192,10 +191,7 @@ TEST(MpiOutliers, TheLocalOutliersCandidatesAreFoundOnEveryRankAndTheMeshIsTheSi
   // points go and the mesh is the single process's; the grid changed, so the decimation's
   // first level comes from rank 0's new grid. A clean sphere (nothing removed) keeps the parts.
   test::TempDir dir("mpi-outliers");
-  std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 71);
-  std::mt19937 random(72);
-  std::uniform_real_distribution<double> box(-3, 3);
-  for (int i = 0; i < 150; ++i) points.push_back({box(random), box(random), box(random)});
+  const std::vector<Vec3> points = test::with_strays(test::sphere_uniform(20000, 1.0, {}, 71), 150, 3, 72);
   test::write_xyz(dir / "strays.xyz", points);
   test::write_xyz(dir / "clean.xyz", test::sphere_uniform(20000, 1.0, {}, 73));
   for (const std::string stem : {"strays", "clean"}) {

@@ -102,6 +102,13 @@ std::vector<Vec3> with_noise(std::vector<Vec3> points, double sigma, std::uint64
   return points;
 }
 
+std::vector<Vec3> with_strays(std::vector<Vec3> points, std::size_t count, double half_width, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> box(-half_width, half_width);
+  for (std::size_t i = 0; i < count; ++i) points.push_back({box(random), box(random), box(random)});
+  return points;
+}
+
 double distance_to_sphere(const Vec3& p, const Vec3& centre, double radius) {
   return std::abs(norm(p - centre) - radius);
 }

@@ -37,6 +37,10 @@ std::vector<Vec3> torus(std::size_t n, double R, double r, std::uint64_t seed = 
 /// The points with Gaussian noise of standard deviation `sigma` added to each coordinate.
 std::vector<Vec3> with_noise(std::vector<Vec3> points, double sigma, std::uint64_t seed);
 
+/// The points with `count` stray points appended, uniform in the cube [-half_width, half_width]^3
+/// (std::mt19937 seeded with `seed`).
+std::vector<Vec3> with_strays(std::vector<Vec3> points, std::size_t count, double half_width, unsigned seed);
+
 /// Root mean square of distance_to_sphere over the points.
 double rms_distance_to_sphere(const std::vector<Vec3>& points, const Vec3& centre, double radius);
 

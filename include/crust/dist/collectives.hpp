@@ -85,10 +85,11 @@ std::vector<std::string> exchange(std::vector<std::string> outgoing);
 void stream_to_root(const std::string& mine, const std::function<void(int rank, std::string_view bytes)>& consume);
 
 /// Every rank's `bytes` bytes, read as `piece(offset, size)`, handed to rank 0's
-/// `consume(rank, offset, bytes)` in pieces of at most `piece_bytes`: round by round, each
-/// round every rank's next piece in rank order (rank 0 holds one piece per rank at a time).
-/// Rank 0's own pieces are consumed too.
-void pieces_to_root(std::uint64_t bytes, std::uint64_t piece_bytes,
+/// `consume(rank, offset, bytes)` in pieces of at most kPieceBytes (64 MiB): round by round,
+/// each round every rank's next piece in rank order (rank 0 holds one piece per rank at a
+/// time). Rank 0's own pieces are consumed too.
+inline constexpr std::uint64_t kPieceBytes = std::uint64_t{64} << 20;
+void pieces_to_root(std::uint64_t bytes,
                     const std::function<std::string(std::uint64_t offset, std::uint64_t size)>& piece,
                     const std::function<void(int rank, std::uint64_t offset, std::string_view bytes)>& consume);
 
