@@ -63,11 +63,13 @@ struct StagedMeshWriter::Impl {
       : vertices(v, s.vertex_count * sizeof(StagedVertex)), faces(f, s.face_count * sizeof(StagedFace)), staged(s) {}
   Appender vertices, faces;
   StagedMesh staged;
+  std::uint64_t numbered_from = 0;
 };
 
 StagedMeshWriter::StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces,
-                                   const StagedMesh* so_far)
+                                   const StagedMesh* so_far, std::uint64_t numbered_from)
     : impl_(so_far ? std::make_unique<Impl>(vertices, faces, *so_far) : std::make_unique<Impl>(vertices, faces)) {
+  impl_->numbered_from = numbered_from;
   impl_->staged.vertices = vertices;
   impl_->staged.faces = faces;
 }
@@ -81,7 +83,7 @@ const StagedMesh& StagedMeshWriter::so_far() const { return impl_->staged; }
 
 StagedMeshWriter::~StagedMeshWriter() = default;
 
-std::uint64_t StagedMeshWriter::vertices() const { return impl_->staged.vertex_count; }
+std::uint64_t StagedMeshWriter::vertices() const { return impl_->numbered_from + impl_->staged.vertex_count; }
 std::uint64_t StagedMeshWriter::faces() const { return impl_->staged.face_count; }
 
 void StagedMeshWriter::vertex(const StagedVertex& v) {
@@ -217,55 +219,6 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
   std::filesystem::rename(exact_file, staged.vertices, ec);
   if (ec) throw resource_error(staged.vertices.string() + ": cannot replace it (" + ec.message() + ")");
   return set;
-}
-
-void write_staged_ply(const std::filesystem::path& path, const StagedMesh& staged, const OutputParams& params) {
-  const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
-  const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
-  const auto faces = records<StagedFace>(fmap, staged.face_count, staged.faces);
-  vmap.advise(io::MappedFile::Advice::sequential);
-  fmap.advise(io::MappedFile::Advice::sequential);
-  const bool indexed = params.input_index;
-  const bool wide = staged.wide_index;
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by crust\nelement vertex " +
-                       std::to_string(staged.vertex_count) + "\nproperty double x\nproperty double y\nproperty double z\n";
-  if (indexed) header += wide ? "property double input_index\n" : "property uint input_index\n";
-  header += "element face " + std::to_string(staged.face_count) + "\nproperty list uchar int vertex_indices\nend_header\n";
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
-  static_assert(std::endian::native == std::endian::little, "the staged PLY writer copies native records");
-  std::vector<char> block;
-  block.reserve((std::size_t{1} << 20) + 64);
-  const auto put = [&](const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const char*>(data);
-    block.insert(block.end(), p, p + bytes);
-    if (block.size() >= (std::size_t{1} << 20)) {
-      out.write(block.data(), static_cast<std::streamsize>(block.size()));
-      block.clear();
-    }
-  };
-  for (const StagedVertex& v : vertices) {
-    put(&v.x, 3 * sizeof(double));
-    if (!indexed) continue;
-    if (wide) {
-      const double index = v.input_index == kNoInputIndex ? -1.0 : static_cast<double>(v.input_index);
-      put(&index, sizeof index);
-    } else {
-      const std::uint32_t index = v.input_index == kNoInputIndex ? kNone : static_cast<std::uint32_t>(v.input_index);
-      put(&index, sizeof index);
-    }
-  }
-  for (const StagedFace& f : faces) {
-    const std::uint8_t three = 3;
-    put(&three, 1);
-    for (const std::uint32_t i : f.v) {
-      const auto k = static_cast<std::int32_t>(i);
-      put(&k, sizeof k);
-    }
-  }
-  out.write(block.data(), static_cast<std::streamsize>(block.size()));
-  out.close();
-  if (out.fail()) throw resource_error(path.string() + ": writing the mesh failed (" + std::strerror(errno) + ")");
 }
 
 }  // namespace crust

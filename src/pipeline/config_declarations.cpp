@@ -226,6 +226,11 @@ std::vector<KeyDecl> output_keys() {
                "done when encoding one .drc would not fit grid.memory_budget"),
       int_key("output.tile_max_faces", [](Config& c) -> std::size_t& { return c.output.tile_max_faces; }, 1,
               1000000000, "tiled output: triangles per tile at most (tiles are spatial regions)"),
+      bool_key("output.write_on_ranks", [](Config& c) -> bool& { return c.output.write_on_ranks; },
+               ".ply output under mpirun with the replay over the ranks (decimate.replay_on_ranks): every rank "
+               "writes its own part of the file at its place (MPI-IO); when a rank does not see the output "
+               "directory, rank 0 writes all of it from pieces the ranks send; false: the parts come to rank 0, "
+               "which writes the file"),
   };
 }
 

@@ -136,6 +136,7 @@ struct RunContext {
   std::optional<DecimationResult> decimation{};  // decimate
   Mesh mesh{};                                 // load .. assemble, then replay .. write
   std::optional<StagedMesh> staged{};          // replay .. write, when the replay streams
+  std::optional<StagedOnRanks> on_ranks{};     // replay .. inspect, when its parts stay on the ranks
   std::vector<std::uint64_t> stray_points{};   // of the reduced set: not joined back by the replay
   ResumeState* resume = nullptr;               // the manifests of the resumable steps
   const DiskGrid& grid() const { return preprocessed ? *preprocessed : *input_grid; }
@@ -282,7 +283,9 @@ constexpr RunStep kRunSteps[] = {
                   !why.empty()) {
          spdlog::info("replay: streamed region by region to the output ({})", why);
          r.staged = streamed_replay_stage(r.mesh, *r.decimation, r.grid(), r.workdir, r.stray_points, r.config, r.report,
-                                          *r.resume, r.denoised ? nullptr : &r.stream);  // and the exact positions
+                                          *r.resume, r.denoised ? nullptr : &r.stream,  // and the exact positions
+                                          written_on_ranks(r.config, r.mesh_output.target()) ? &r.on_ranks : nullptr);
+         if (r.on_ranks) r.staged.reset();  // nothing on rank 0 to keep: the replay runs again
          r.mesh = {};
        } else {
          StageTimer stage(r.report, StageId::replay);
@@ -300,7 +303,7 @@ constexpr RunStep kRunSteps[] = {
        r.preprocessed.reset();
        r.input_grid.reset(), r.grid_part.reset();
      }},
-    {"input_positions", [](const RunContext& r) { return !r.denoised && !r.staged; },  // a streamed replay's: in it
+    {"input_positions", [](const RunContext& r) { return !r.denoised && !r.staged && !r.on_ranks; },  // streamed: in it
      [](RunContext& r) {
        StageTimer stage(r.report, StageId::input_positions);
        stage.count("vertices", static_cast<double>(restore_input_positions(r.mesh, r.stream)));
@@ -309,7 +312,9 @@ constexpr RunStep kRunSteps[] = {
      [](RunContext& r) { translate_back(r.mesh, r.stream, r.report); }},
     {"write", [](const RunContext&) { return true; },
      [](RunContext& r) {
-       if (r.staged) {
+       if (r.on_ranks) {
+         write_on_ranks_stage(r.mesh_output, *r.on_ranks, r.config, r.report);
+       } else if (r.staged) {
          write_staged_stage(r.mesh_output, *r.staged, r.workdir, r.config, r.report, *r.resume);
        } else {
          write_stage(r.mesh_output, r.mesh, r.inspect, r.config, r.report);
@@ -319,7 +324,9 @@ constexpr RunStep kRunSteps[] = {
      }},
     {"inspect", [](const RunContext& r) { return r.inspect; },  // after the peaks: they describe the result
      [](RunContext& r) {
-       if (r.staged) {
+       if (r.on_ranks) {
+         inspect_on_ranks_stage(r.mesh_output, *r.on_ranks, r.stream, r.config, r.report);
+       } else if (r.staged) {
          inspect_staged_stage(*r.staged, r.stream, r.config, r.report);
        } else {
          inspect_stage(r.mesh, r.stream, r.report);
@@ -379,19 +386,6 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   // Test hook (tests/pipeline/test_data_safety.cpp): hold the finished run to interrupt it here.
   if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_AFTER_COMMIT_MS"))
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(pause)));
-}
-
-void build_grid_file(const std::filesystem::path& input, const std::filesystem::path& workdir, const Config& config,
-                     Report& report, std::size_t knn_k) {
-  PrivateMemorySampler sampler;
-  report.input = input.string();
-  report.output = workdir.string();
-  PointStream stream(input);
-  const WorkDirectory work(workdir, true);  // kept: the grid is what `crust grid` is for
-  const DiskGrid grid = grid_stage(stream, workdir, config, report);
-  if (knn_k > 0) knn_stage(grid, knn_k, config, report);
-  report.peak_rss_bytes = peak_rss_bytes();
-  report.peak_private_bytes = sampler.peak();
 }
 
 }  // namespace crust

@@ -17,6 +17,7 @@
 #include "crust/io/tileset.hpp"
 #include "crust/pipeline/config.hpp"
 #include "crust/preprocess/preprocess.hpp"
+#include "crust/replay/streamed_replay.hpp"
 #include "crust/pipeline/report.hpp"
 #include "crust/pipeline/resume.hpp"
 #include "crust/util/atomic_file.hpp"
@@ -73,6 +74,8 @@ inline constexpr const char* kSharedDecimation = "decimate";
 inline constexpr const char* kSharedTiles = "tiles";
 inline constexpr const char* kSharedDenoise = "denoise";
 inline constexpr const char* kSharedReplay = "replay";
+inline constexpr const char* kSharedPositions = "positions";
+inline constexpr const char* kSharedPly = "ply";
 
 /// Every rank's figures of a step over the ranks into `stage` (ranks, rankN_<points>,
 /// rankN_seconds, rankN_peak_private_bytes, rankN_bytes_sent) and the log.
@@ -153,9 +156,45 @@ std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, b
 /// checkpoint through `resume` after each region (replay_checkpoints.hpp); then, with
 /// `exact_from`, stage input_positions: the vertices put back on their input points (into a
 /// new file renamed over the first, so that the last checkpoint stays valid until then).
+/// With `kept` (rank 0 of a shared job whose output the ranks can write, a .ply) and the
+/// replay over the ranks, the parts stay on the ranks (StagedOnRanks, into `kept`), their
+/// exact positions restored there (restore_positions_on_ranks), and the result is empty.
 StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
-                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from);
+                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from,
+                                 std::optional<StagedOnRanks>* kept = nullptr);
+
+/// Whether a shared job's ranks write the output themselves (output.write_on_ranks, a .ply).
+bool written_on_ranks(const Config& config, const std::filesystem::path& output);
+
+/// The exact input positions of a mesh whose parts stay on the ranks (shared_positions.cpp):
+/// every rank reads its share of `input` once into a table in `dir` and answers the other
+/// ranks' requests for their vertices' records, window by window (`window_bytes` of requests
+/// on a rank at most). Returns the vertices set over all ranks (rank 0), `figures` (rank 0):
+/// every rank's (points: the vertices it set). An index that is no longer a finite record
+/// fails on rank 0 naming the input, as restore_staged_positions. Collective.
+std::uint64_t restore_positions_on_ranks(StagedOnRanks& mesh, const std::filesystem::path& input,
+                                         const std::filesystem::path& dir, std::uint64_t window_bytes,
+                                         std::vector<RankFigures>* figures);
+
+/// The binary PLY of a mesh whose parts stay on the ranks (shared_ply.cpp) into `path` (rank
+/// 0's; the others pass any): write_staged_ply's bytes of the whole mesh, every rank's
+/// records written by that rank (MPI-IO) when every rank sees the file, else by rank 0 from
+/// pieces sent to it. `ranks` (rank 0): every rank's figures (points: its records' bytes).
+/// Collective.
+struct PlyOnRanks {
+  bool by_ranks = false;
+  std::uint64_t bytes = 0;
+  std::vector<RankFigures> ranks;
+};
+PlyOnRanks write_ply_on_ranks(const std::filesystem::path& path, const StagedOnRanks& mesh, const OutputParams& params);
+
+/// Stages write and inspect of a mesh on the ranks (rank 0; shared_ply.cpp): the other ranks
+/// called in for write_ply_on_ranks; the written file inspected in memory when it fits the
+/// budget (else skipped, logged).
+void write_on_ranks_stage(AtomicOutput& output, const StagedOnRanks& mesh, const Config& config, Report& report);
+void inspect_on_ranks_stage(const AtomicOutput& output, const StagedOnRanks& mesh, PointStream& stream,
+                            const Config& config, Report& report);
 
 /// Stage write of a staged mesh: .ply streamed; .drc as a tileset when it would not fit the
 /// budget (or output.tiles), else one file; other formats assembled in memory.
@@ -163,6 +202,12 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
 /// after each batch of tiles), then moved into the output's temporary.
 void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const std::filesystem::path& workdir,
                         const Config& config, Report& report, ResumeState& resume);
+
+/// The written mesh's counts into the write stage and the report's summary; account_points.
+void count_written_mesh(StageTimer& stage, Report& report, std::uint64_t vertices, std::uint64_t faces);
+
+/// Whether crust inspect of a mesh of `vertices` fits the budget in memory (logged if not).
+bool inspection_fits(std::uint64_t vertices, const Config& config);
 
 /// Stage inspect of a staged mesh when it fits the budget in memory; else skipped (logged).
 void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report);

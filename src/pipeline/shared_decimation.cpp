@@ -1,7 +1,8 @@
 // One input over the ranks of an MPI job (`mpirun -n K crust reconstruct`): rank 0 runs the
 // pipeline; the grid (grid_on_ranks.cpp), the denoising iterations (shared_preprocess.cpp), the decimation
-// (decimate_on_ranks), the replay (replay_on_ranks) and the tiles (shared_tiles.cpp) are the
-// steps all ranks share. The other ranks wait for them here, each with its own work directory.
+// (decimate_on_ranks), the replay (replay_on_ranks), the exact positions of a mesh left on the
+// ranks (shared_positions.cpp), its .ply (shared_ply.cpp) and the tiles (shared_tiles.cpp) are
+// the steps all ranks share. The other ranks wait for them here, each with its own work directory.
 #include <spdlog/spdlog.h>
 
 #include "crust/decimate/grid_on_ranks.hpp"
@@ -48,6 +49,7 @@ void record_rank_figures(StageTimer& stage, const std::vector<RankFigures>& rank
 int serve_shared_job(const std::filesystem::path& input, const std::filesystem::path& output, const Config& config) {
   std::optional<WorkDirectory> workdir;  // made for the first step that needs it, removed at the end
   std::optional<GridPart> part;          // this rank's part of the grid, for the decimation
+  std::optional<StagedOnRanks> mesh;     // this rank's part of the replayed mesh, when it stays here
   for (;;) {
     const std::string work = dist::await_work();
     if (work.empty()) return 0;  // rank 0's run is over (or it needed none of them, or failed)
@@ -69,7 +71,14 @@ int serve_shared_job(const std::filesystem::path& input, const std::filesystem::
       pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr,
                     part ? &*part : nullptr);
     } else if (work == kSharedReplay) {
-      replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, {}, {});
+      mesh.emplace();
+      replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, {}, {}, nullptr, nullptr, nullptr, nullptr, &*mesh);
+    } else if (work == kSharedPositions) {
+      if (!mesh) throw std::logic_error("rank 0 asked for the mesh's positions: this rank has no part of it");
+      restore_positions_on_ranks(*mesh, input, dir, resolve_memory_budget(config.grid.memory_budget) / 4, nullptr);
+    } else if (work == kSharedPly) {
+      if (!mesh) throw std::logic_error("rank 0 asked for the mesh's output: this rank has no part of it");
+      write_ply_on_ranks({}, *mesh, config.output);
     } else if (work == kSharedDecimation) {
       const DecimationResult d =
           decimate_on_ranks(nullptr, dir, 0, config.decimate, config.grid, part ? &*part : nullptr);

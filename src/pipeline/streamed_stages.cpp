@@ -71,8 +71,10 @@ std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, b
 
 StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
-                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from) {
+                                 const Config& config, Report& report, ResumeState& resume, PointStream* exact_from,
+                                 std::optional<StagedOnRanks>* kept) {
   StagedMesh staged;
+  if (kept && !replay_over_ranks(config)) kept = nullptr;
   const StreamedReplayCheckpoints checkpoints = detail::replay_checkpoints(resume, workdir, config);
   {
     StageTimer stage(report, StageId::replay);
@@ -92,8 +94,9 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
       spdlog::info("replay in parts over {} ranks (not resumable inside: a killed job replays again)", k);
       dist::announce_work(kSharedReplay);
       std::vector<RankFigures> ranks;
+      if (kept) kept->emplace();
       staged = replay_on_ranks(&reduced, &decimation, &grid, workdir, vertices, faces, params, &stats, &streamed, &stray,
-                               &ranks);
+                               &ranks, kept ? &**kept : nullptr);
       record_rank_figures(stage, ranks, "replay", "vertices");
       for (std::size_t r = 0; r < streamed.part_seconds.size(); ++r)
         stage.count("rank" + std::to_string(r) + "_part_seconds", streamed.part_seconds[r]);
@@ -112,9 +115,18 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     stage.count("walled_splits", static_cast<double>(streamed.walled_splits));
     stage.count("peak_vertices_in_memory", static_cast<double>(streamed.peak_vertices_in_memory));
     spdlog::info("replay: {} regions of at most {} points, at most {} of {} vertices in memory at once",
-                 streamed.regions, params.region_points, streamed.peak_vertices_in_memory, staged.vertex_count);
+                 streamed.regions, params.region_points, streamed.peak_vertices_in_memory,
+                 kept ? (*kept)->vertices : staged.vertex_count);
   }
-  if (exact_from) {
+  if (exact_from && kept) {
+    StageTimer stage(report, StageId::input_positions);
+    dist::announce_work(kSharedPositions);
+    std::vector<RankFigures> ranks;
+    const std::uint64_t set =
+        restore_positions_on_ranks(**kept, exact_from->path(), workdir, budget_of(config) / 4, &ranks);
+    record_rank_figures(stage, ranks, "input positions", "vertices");
+    stage.count("vertices", static_cast<double>(set));
+  } else if (exact_from) {
     StageTimer stage(report, StageId::input_positions);
     const std::uint64_t window = budget_of(config) / 4;  // of the staged vertices
     stage.count("vertices", static_cast<double>(restore_staged_positions(staged, *exact_from, workdir, window)));
@@ -210,24 +222,33 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const st
       spdlog::warn("{}: {} output is assembled in memory; .ply and tiled .drc stream", file.string(), ext);
     write_mesh(output, read_staged_mesh(staged), config.output);
   }
-  stage.count("vertices", static_cast<double>(staged.vertex_count));
-  stage.count("triangles", faces);
+  count_written_mesh(stage, report, staged.vertex_count, staged.face_count);
+}
+
+void count_written_mesh(StageTimer& stage, Report& report, std::uint64_t vertices, std::uint64_t faces) {
+  stage.count("vertices", static_cast<double>(vertices));
+  stage.count("triangles", static_cast<double>(faces));
   for (auto& [key, value] : report.summary) {
-    if (key == "vertices") value = static_cast<double>(staged.vertex_count);
-    if (key == "triangles") value = faces;
+    if (key == "vertices") value = static_cast<double>(vertices);
+    if (key == "triangles") value = static_cast<double>(faces);
   }
   account_points(report);
 }
 
+bool written_on_ranks(const Config& config, const std::filesystem::path& output) {
+  return config.output.write_on_ranks && io::lowercase_extension(output) == ".ply";
+}
+
+bool inspection_fits(std::uint64_t vertices, const Config& config) {
+  const double needed = kInspectBytesPerVertex * static_cast<double>(vertices);
+  if (needed <= static_cast<double>(budget_of(config))) return true;
+  spdlog::info("inspect: skipped, the mesh of {} vertices would need about {} in memory (grid.memory_budget {})",
+               vertices, format_byte_size(static_cast<std::uint64_t>(needed)), format_byte_size(budget_of(config)));
+  return false;
+}
+
 void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report) {
-  const double needed = kInspectBytesPerVertex * static_cast<double>(staged.vertex_count);
-  if (needed > static_cast<double>(budget_of(config))) {
-    spdlog::info("inspect: skipped, the mesh of {} vertices would need about {} in memory (grid.memory_budget {})",
-                 staged.vertex_count, format_byte_size(static_cast<std::uint64_t>(needed)),
-                 format_byte_size(budget_of(config)));
-    return;
-  }
-  inspect_stage(read_staged_mesh(staged), stream, report);
+  if (inspection_fits(staged.vertex_count, config)) inspect_stage(read_staged_mesh(staged), stream, report);
 }
 
 }  // namespace crust

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <array>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -38,6 +40,7 @@ struct Header {
   std::uint64_t leaves = 0, node_count = 0;
   double origin[3] = {0, 0, 0};
   StreamedReplayParams params;
+  bool keep_parts = false;  // the parts stay on the ranks (StagedOnRanks)
 };
 
 /// A node of a rank's share: its merge (a = kNone for a leaf), position and weight, and for
@@ -218,7 +221,7 @@ struct Parts {
   std::vector<replay::Remainder> remainders;
   std::vector<replay::RunTotals> totals;
 };
-Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
+Parts gather_parts(const replay::PartResult& part, const fs::path& workdir, bool files) {
   const bool root = dist::ranks().rank == 0;
   const int size = root ? dist::ranks().size : 0;
   Parts g;
@@ -229,8 +232,10 @@ Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
     g.vertex_files[r] = workdir / ("rank" + std::to_string(r) + "_vertices.bin");
     g.face_files[r] = workdir / ("rank" + std::to_string(r) + "_faces.bin");
   }
-  gather_file(part.staged.vertices, part.staged.vertex_count * sizeof(StagedVertex), g.vertex_files);
-  gather_file(part.staged.faces, part.staged.face_count * sizeof(StagedFace), g.face_files);
+  if (files) {
+    gather_file(part.staged.vertices, part.staged.vertex_count * sizeof(StagedVertex), g.vertex_files);
+    gather_file(part.staged.faces, part.staged.face_count * sizeof(StagedFace), g.face_files);
+  }
   g.remainders.resize(size);
   const fs::path mine = workdir / "remainder.bin";
   std::string bytes;
@@ -250,17 +255,36 @@ Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
   return g;
 }
 
-/// Rank 0: the parts' staged meshes in rank order, then the border replay; the figures.
-StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
+/// Rank 0: the border replay after the parts' `offsets` into `out`, and the figures of the
+/// whole mesh `whole` (its counts).
+void border_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
+                    const std::vector<std::uint64_t>& offsets, StagedMeshWriter& out, const DecimationResult& decimation,
+                    const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out, StreamedReplayStats* streamed,
+                    StreamedReplayStats& timing, const std::function<StagedMesh(const StagedMesh&)>& whole) {
+  g.remainders[0] = std::move(part.remainder);
+  replay::RunTotals sum;
+  for (const replay::RunTotals& totals : g.totals) sum += totals;
+  const auto t = std::chrono::steady_clock::now();
+  const auto regions = static_cast<std::uint32_t>(c.starts.size() - 1);
+  const replay::RunTotals border = replay::replay_border(in, regions, g.remainders, offsets, out);
+  timing.border_seconds = seconds_since(t);
+  sum += border;
+  replay::report_replay(whole(out.finish()), *c.setup, sum, decimation, left_out, stats_out);
+  if (streamed) {
+    replay::record_parts(timing, regions, static_cast<std::uint64_t>(dist::ranks().size), sum, border);
+    *streamed = std::move(timing);
+  }
+}
+
+/// Rank 0: the parts' staged meshes in rank order, then the border replay.
+StagedMesh gather_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
                           const fs::path& vertices_file, const fs::path& faces_file, const DecimationResult& decimation,
                           const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out,
                           StreamedReplayStats* streamed, StreamedReplayStats& timing) {
-  const int size = dist::ranks().size;
-  g.remainders[0] = std::move(part.remainder);
-  auto t = std::chrono::steady_clock::now();
+  const auto t = std::chrono::steady_clock::now();
   StagedMeshWriter out(vertices_file, faces_file);
   std::vector<std::uint64_t> offsets;
-  for (int r = 0; r < size; ++r) {
+  for (int r = 0; r < dist::ranks().size; ++r) {
     StagedMesh staged = part.staged;
     if (r > 0) staged = {g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces, {}, false};
     offsets.push_back(out.vertices());
@@ -269,20 +293,41 @@ StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartR
     fs::remove(staged.faces);
   }
   timing.concatenate_seconds = seconds_since(t);
-  replay::RunTotals sum;
-  for (const replay::RunTotals& totals : g.totals) sum += totals;
-  t = std::chrono::steady_clock::now();
-  const auto regions = static_cast<std::uint32_t>(c.starts.size() - 1);
-  const replay::RunTotals border = replay::replay_border(in, regions, g.remainders, offsets, out);
-  timing.border_seconds = seconds_since(t);
-  sum += border;
-  StagedMesh staged = out.finish();
-  replay::report_replay(staged, *c.setup, sum, decimation, left_out, stats_out);
-  if (streamed) {
-    replay::record_parts(timing, regions, static_cast<std::uint64_t>(size), sum, border);
-    *streamed = std::move(timing);
-  }
+  StagedMesh staged;
+  border_on_root(c, in, part, g, offsets, out, decimation, left_out, stats_out, streamed, timing,
+                 [&](const StagedMesh& s) { return staged = s; });
   return staged;
+}
+
+/// Every rank: its part's place in the whole mesh; rank 0 writes the border replay's records
+/// into `vertices_file` and `faces_file`, numbered after every part's vertices.
+void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
+                   const fs::path& vertices_file, const fs::path& faces_file, const DecimationResult* decimation,
+                   const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out, StreamedReplayStats* streamed,
+                   StreamedReplayStats& timing, StagedOnRanks& kept) {
+  kept = {};
+  kept.part = part.staged;
+  kept.first_vertex = dist::sum_before(part.staged.vertex_count);
+  kept.first_face = dist::sum_before(part.staged.face_count);
+  std::array<std::uint64_t, 3> whole{part.staged.vertex_count, part.staged.face_count, part.staged.wide_index ? 1u : 0u};
+  dist::sum_over_ranks(whole);
+  if (dist::ranks().rank == 0) {
+    std::vector<std::uint64_t> offsets{0};
+    for (const Parts::Counts& s : g.sizes) offsets.push_back(offsets.back() + s.vertices);
+    StagedMeshWriter out(vertices_file, faces_file, nullptr, whole[0]);
+    border_on_root(c, in, part, g, offsets, out, *decimation, left_out, stats_out, streamed, timing,
+                   [&](const StagedMesh& border) {
+                     kept.border = border;
+                     StagedMesh all = border;
+                     all.vertex_count += whole[0], all.face_count += whole[1];
+                     return all;
+                   });
+  }
+  std::array<std::uint64_t, 3> border{kept.border.vertex_count, kept.border.face_count, kept.border.wide_index ? 1u : 0u};
+  dist::broadcast_value(border);
+  kept.vertices = whole[0] + border[0];
+  kept.faces = whole[1] + border[1];
+  kept.wide_index = whole[2] + border[2] > 0;
 }
 
 }  // namespace
@@ -290,14 +335,17 @@ StagedMesh finish_on_root(Common& c, const replay::PartsInput& in, replay::PartR
 StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
                            const fs::path& workdir, const fs::path& vertices_file, const fs::path& faces_file,
                            const StreamedReplayParams& params, ReplayStats* stats_out, StreamedReplayStats* streamed,
-                           const std::vector<std::uint64_t>* left_out, std::vector<RankFigures>* ranks) {
+                           const std::vector<std::uint64_t>* left_out, std::vector<RankFigures>* ranks,
+                           StagedOnRanks* kept) {
   const dist::CollectivePhase phase;
   const auto t0 = std::chrono::steady_clock::now();
   const PrivateMemorySampler memory(20);
   const std::uint64_t sent_before = dist::bytes_sent();
   const int rank = dist::ranks().rank, size = dist::ranks().size;
   Common c;
+  c.h.keep_parts = kept != nullptr;  // rank 0's choice counts
   share_table(c, reduced, decimation, grid, params, left_out);
+  if (c.h.keep_parts && !kept) throw std::logic_error("rank 0 keeps the replay's parts on the ranks: this rank cannot");
   replay::CornerMesh& m0 = c.m0();
   // Every other rank's share of the merge graph.
   Share share;
@@ -330,16 +378,20 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
                part.totals.deferred, part_seconds);
   t = std::chrono::steady_clock::now();
   timing.part_seconds = dist::gather_values_to_root(part_seconds);
-  Parts g = gather_parts(part, workdir);
+  Parts g = gather_parts(part, workdir, !c.h.keep_parts);
   timing.gather_seconds = seconds_since(t);
   RankFigures figures{part.staged.vertex_count, 0, 0, 0};
   figures.seconds = seconds_since(t0);
   figures.peak_private_bytes = memory.peak();
   figures.bytes_sent = dist::bytes_sent() - sent_before;
   const std::vector<RankFigures> all_figures = dist::gather_values_to_root(figures);
+  if (ranks && rank == 0) *ranks = all_figures;
+  if (c.h.keep_parts) {
+    keep_on_ranks(c, in, part, g, vertices_file, faces_file, decimation, left_out, stats_out, streamed, timing, *kept);
+    return {};
+  }
   if (rank != 0) return {};
-  if (ranks) *ranks = all_figures;
-  return finish_on_root(c, in, part, g, vertices_file, faces_file, *decimation, left_out, stats_out, streamed, timing);
+  return gather_on_root(c, in, part, g, vertices_file, faces_file, *decimation, left_out, stats_out, streamed, timing);
 }
 
 }  // namespace crust

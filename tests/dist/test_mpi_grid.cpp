@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "crust/grid/disk_grid.hpp"
+#include "dist/mpi_inputs.hpp"
 #include "dist/mpi_support.hpp"
 #include "support/cli.hpp"
 #include "support/las_file.hpp"
@@ -29,66 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class T>
-void put(std::string& out, T v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-
-/// Binary PLY (little endian): double x, y, z and a float property; every 53rd record NaN.
-std::string binary_ply(const std::vector<Vec3>& pts) {
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(pts.size()) +
-                  "\nproperty double x\nproperty double y\nproperty double z\nproperty float intensity\nend_header\n";
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    put(s, i % 53 == 9 ? std::numeric_limits<double>::quiet_NaN() : pts[i].x);
-    put(s, pts[i].y), put(s, pts[i].z), put(s, 1.0f);
-  }
-  return s;
-}
-
-/// Text: a header comment, comment lines, blank lines and CRLF line ends among the points.
-std::string messy_text(const std::vector<Vec3>& pts) {
-  std::string s = "# x y z\n";
-  char line[128];
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (i % 40 == 3) s += "# more\n\n";
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g%s", pts[i].x, pts[i].y, pts[i].z, i % 3 ? "\n" : "\r\n");
-    s += line;
-  }
-  return s;
-}
-
-std::string las_file(const std::vector<Vec3>& pts) {
-  test::LasSpec spec;
-  spec.offset = {400000, 5000000, 100};
-  for (const Vec3& p : pts)
-    spec.records.push_back({static_cast<std::int32_t>(std::lround(p.x * 1e5)), static_cast<std::int32_t>(std::lround(p.y * 1e5)),
-                            static_cast<std::int32_t>(std::lround(p.z * 1e5))});
-  spec.scale = {1e-5, 1e-5, 1e-5};
-  return test::las_bytes(spec);
-}
-
-/// ASCII PLY with faces after the vertices (cut at its vertex lines).
-std::string ascii_ply(const std::vector<Vec3>& pts) {
-  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(pts.size()) +
-                  "\nproperty double x\nproperty double y\nproperty double z\nelement face 0\n"
-                  "property list uchar int vertex_indices\nend_header\n";
-  char line[128];
-  for (const Vec3& p : pts) {
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
-    s += line;
-  }
-  return s;
-}
-
-std::string off_file(const std::vector<Vec3>& pts) {
-  std::string s = "OFF\n" + std::to_string(pts.size()) + " 0 0\n";
-  char line[128];
-  for (const Vec3& p : pts) {
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
-    s += line;
-  }
-  return s;
-}
+using test::ascii_ply;
+using test::binary_ply;
+using test::las_file;
+using test::messy_text;
+using test::off_file;
 
 /// A reconstruction decimated to a quarter that keeps its work directory (the grid's files
 /// stay in it); rank 0 replays alone, so that the mesh is the single process's bytes.

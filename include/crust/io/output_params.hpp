@@ -16,6 +16,9 @@ struct OutputParams {
   /// extension) instead of one file; also done when one file would not fit the memory budget.
   bool tiles = false;
   std::size_t tile_max_faces = 1000000;  // triangles per tile at most
+  /// .ply under mpirun with the replay over the ranks: every rank writes its own part of the
+  /// file (MPI-IO; rank 0 writes all of it when a rank does not see the output directory).
+  bool write_on_ranks = true;
 
 };
 

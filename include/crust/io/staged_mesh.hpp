@@ -42,9 +42,11 @@ struct StagedMesh {
 class StagedMeshWriter {
  public:
   /// New files; or, with `so_far` (counts, bounds and wide index of a checkpoint), the existing
-  /// files continued after its records, anything after them cut off.
+  /// files continued after its records, anything after them cut off. `numbered_from`: the
+  /// number of the first vertex written (vertices() counts from it; the files and so_far()
+  /// hold only what is written), for records that follow other files' vertices in one mesh.
   StagedMeshWriter(const std::filesystem::path& vertices, const std::filesystem::path& faces,
-                   const StagedMesh* so_far = nullptr);
+                   const StagedMesh* so_far = nullptr, std::uint64_t numbered_from = 0);
   ~StagedMeshWriter();
   StagedMeshWriter(const StagedMeshWriter&) = delete;
   StagedMeshWriter& operator=(const StagedMeshWriter&) = delete;

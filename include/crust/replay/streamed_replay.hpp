@@ -93,11 +93,24 @@ StagedMesh replay_streamed_in_parts(const Mesh& reduced, const DecimationResult&
 /// rank's regions, which the rank keeps in `workdir` (its own work directory; the others
 /// pass null pointers and get an empty result). `ranks` (rank 0): every rank's figures
 /// over its part (points: the vertices it wrote).
+///
+/// With `kept` on rank 0 (every other rank passes one too, rank 0's choice counts) the parts
+/// stay where they were replayed: nothing is gathered, rank 0 writes only the border
+/// replay's records (`kept->border`, numbered after every part's vertices) and returns an
+/// empty mesh; every rank's `kept` then says where its part goes in the whole mesh, which is
+/// the one rank 0 would have gathered (parts in rank order, then the border).
+struct StagedOnRanks {
+  StagedMesh part;                                 // this rank's, its faces numbered from 0
+  std::uint64_t first_vertex = 0, first_face = 0;  // the part's place in the whole mesh
+  StagedMesh border;                               // rank 0: faces numbered in the whole mesh
+  std::uint64_t vertices = 0, faces = 0;           // the whole mesh's
+  bool wide_index = false;                         // the whole mesh's
+};
 StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
                            const std::filesystem::path& workdir, const std::filesystem::path& vertices_file,
                            const std::filesystem::path& faces_file, const StreamedReplayParams& params,
                            ReplayStats* stats = nullptr, StreamedReplayStats* streamed = nullptr,
                            const std::vector<std::uint64_t>* left_out = nullptr,
-                           std::vector<RankFigures>* ranks = nullptr);
+                           std::vector<RankFigures>* ranks = nullptr, StagedOnRanks* kept = nullptr);
 
 }  // namespace crust
