@@ -113,3 +113,60 @@ def mpi_table(sizes, budget):
             print(rows[-1], file=sys.stderr)
             sys.stderr.flush()
     return "\n".join(rows)
+
+
+def ply_run(path, n, ranks, budget, on_ranks):
+    """One run writing a .ply: under mpirun with output.write_on_ranks = on_ranks."""
+    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}_{'ranks' if on_ranks else 'root'}.ply")
+    report = out + ".json"
+    cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
+           "--set", f"grid.memory_budget={budget}", "--set", f"output.write_on_ranks={str(on_ranks).lower()}",
+           "-t", "2"]
+    if ranks > 0:
+        cmd = ["mpirun", "-n", str(ranks), "--bind-to", "none"] + cmd
+    start = time.monotonic()
+    subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
+    wall = time.monotonic() - start
+    with open(report) as f:
+        r = json.load(f)
+    sha = digest(out)
+    os.remove(out)  # gigabytes each
+    return wall, r, sha
+
+
+def ply_table(sizes, budget):
+    """tools/bench --mpi-ply: the .ply output written by every rank (output.write_on_ranks, the
+    default) against the parts gathered on rank 0 (false), on 2 and 4 ranks, and one process."""
+    rows = ["| points | ranks | .ply written by | end to end (s) | replay (s) | rank 0: shares, gather, concatenation, "
+            "border s | input positions (s) | per rank: its positions s | per rank: MiB sent in it | write (s) | "
+            "per rank: write s | per rank: MiB of records | per rank: MiB sent in it | rank 0 peak private MiB | "
+            "rank 0 work directory peak MiB | vertices | same bytes as rank 0 writing |",
+            "|---:|---:|---|---:|---:|---|---:|---|---|---:|---|---|---|---:|---:|---:|---|"]
+    for n in sizes:
+        path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
+                               os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
+        for ranks in RANKS:
+            gathered = None
+            for on_ranks in ((False, True) if ranks else (True,)):
+                wall, r, sha = ply_run(path, n, ranks, budget, on_ranks)
+                gathered = gathered or sha
+                st = {s["name"]: s for s in r["stages"]}
+                replay, positions, write = st["replay"], st["input_positions"], st["write"]
+
+                def per(s, key):
+                    if "ranks" not in s:
+                        return "-"
+                    return " / ".join((f"{s[f'rank{i}_{key}']:.1f}" if key.endswith("seconds")
+                                       else mib(s[f"rank{i}_{key}"])) for i in range(int(s["ranks"])))
+                rank0 = " / ".join(f"{replay[k]:.1f}" for k in ("share_seconds", "gather_seconds", "concatenate_seconds",
+                                                                 "border_seconds")) if "ranks" in replay else "-"
+                by = "one process" if not ranks else ("every rank" if write.get("written_by_ranks") else "rank 0")
+                rows.append(f"| {n:,} | {ranks if ranks else 1} | {by} | {wall:.1f} | {replay['seconds']:.1f} | {rank0} | "
+                            f"{positions['seconds']:.1f} | {per(positions, 'seconds')} | {per(positions, 'bytes_sent')} | "
+                            f"{write['seconds']:.1f} | {per(write, 'seconds')} | {per(write, 'bytes')} | "
+                            f"{per(write, 'bytes_sent')} | {mib(r['peak_private_bytes'])} | "
+                            f"{mib(r['workdir_peak_bytes'])} | {write['vertices']:,.0f} | "
+                            f"{('yes' if sha == gathered else 'no') if ranks else '-'} |")
+                print(rows[-1], file=sys.stderr)
+                sys.stderr.flush()
+    return "\n".join(rows)
