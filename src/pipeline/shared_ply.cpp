@@ -117,8 +117,8 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
   PlyOnRanks result;
   std::uint64_t written = 0;
   dist::SharedFile file;
-  if (blind[0] == 0 && dist::ranks().size > 1 && file.open(where)) {
-    result.by_ranks = true;
+  result.by_ranks = blind[0] == 0 && dist::ranks().size > 1 && file.open(where);
+  if (result.by_ranks) {
     const bool ok = dist::agree_on_errors([&] {
       if (const char* fail = std::getenv("CRUST_DEBUG_FAIL_WRITE_ON_RANK"))  // test hook: a failing disk
         if (std::atoi(fail) == dist::ranks().rank) throw resource_error(where + ": writing failed (test hook)");
@@ -131,9 +131,13 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
     file.close();
     if (!ok) return {};
   } else {
+    const std::string directory = fs::absolute(where).parent_path().string();
     if (root && blind[0] > 0)
       spdlog::warn("{}: {} of {} ranks do not see this directory (not shared with rank 0): rank 0 writes the output "
-                   "from every rank's part", fs::absolute(where).parent_path().string(), blind[0], dist::ranks().size);
+                   "from every rank's part", directory, blind[0], dist::ranks().size);
+    else if (root && dist::ranks().size > 1)
+      spdlog::warn("{}: MPI-IO cannot open the output here on every rank: rank 0 writes it from every rank's part",
+                   directory);
     // Every rank's sections' places on rank 0, then their pieces.
     std::array<std::uint64_t, kSections> at{};
     for (std::size_t k = 0; k < kSections; ++k) at[k] = sections[k].at;

@@ -4,13 +4,14 @@
 // vertices, with their leaves' input indices), which the rank keeps as sparse copies of
 // nodes.bin and merges.bin in its own work directory; each rank writes its part's staged
 // mesh there; rank 0 takes the parts' staged meshes and remainders back in rank order and
-// writes the whole staged mesh as replay_streamed_in_parts does in one process.
+// writes the whole staged mesh as replay_streamed_in_parts does in one process. Or, when the
+// parts stay on the ranks (StagedOnRanks: a .ply every rank writes), only the remainders come
+// back, and rank 0 writes the border replay's records numbered after every part's vertices.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
-#include <array>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -256,11 +257,13 @@ Parts gather_parts(const replay::PartResult& part, const fs::path& workdir, bool
 }
 
 /// Rank 0: the border replay after the parts' `offsets` into `out`, and the figures of the
-/// whole mesh `whole` (its counts).
-void border_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
-                    const std::vector<std::uint64_t>& offsets, StagedMeshWriter& out, const DecimationResult& decimation,
-                    const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out, StreamedReplayStats* streamed,
-                    StreamedReplayStats& timing, const std::function<StagedMesh(const StagedMesh&)>& whole) {
+/// whole mesh: what `out` holds after `before_vertices` and `before_faces` in other files.
+/// Returns what `out` holds.
+StagedMesh border_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
+                          const std::vector<std::uint64_t>& offsets, StagedMeshWriter& out,
+                          const DecimationResult& decimation, const std::vector<std::uint64_t>* left_out,
+                          ReplayStats* stats_out, StreamedReplayStats* streamed, StreamedReplayStats& timing,
+                          std::uint64_t before_vertices, std::uint64_t before_faces) {
   g.remainders[0] = std::move(part.remainder);
   replay::RunTotals sum;
   for (const replay::RunTotals& totals : g.totals) sum += totals;
@@ -269,11 +272,15 @@ void border_on_root(Common& c, const replay::PartsInput& in, replay::PartResult&
   const replay::RunTotals border = replay::replay_border(in, regions, g.remainders, offsets, out);
   timing.border_seconds = seconds_since(t);
   sum += border;
-  replay::report_replay(whole(out.finish()), *c.setup, sum, decimation, left_out, stats_out);
+  const StagedMesh written = out.finish();
+  StagedMesh whole = written;
+  whole.vertex_count += before_vertices, whole.face_count += before_faces;
+  replay::report_replay(whole, *c.setup, sum, decimation, left_out, stats_out);
   if (streamed) {
     replay::record_parts(timing, regions, static_cast<std::uint64_t>(dist::ranks().size), sum, border);
     *streamed = std::move(timing);
   }
+  return written;
 }
 
 /// Rank 0: the parts' staged meshes in rank order, then the border replay.
@@ -293,10 +300,7 @@ StagedMesh gather_on_root(Common& c, const replay::PartsInput& in, replay::PartR
     fs::remove(staged.faces);
   }
   timing.concatenate_seconds = seconds_since(t);
-  StagedMesh staged;
-  border_on_root(c, in, part, g, offsets, out, decimation, left_out, stats_out, streamed, timing,
-                 [&](const StagedMesh& s) { return staged = s; });
-  return staged;
+  return border_on_root(c, in, part, g, offsets, out, decimation, left_out, stats_out, streamed, timing, 0, 0);
 }
 
 /// Every rank: its part's place in the whole mesh; rank 0 writes the border replay's records
@@ -315,13 +319,8 @@ void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& 
     std::vector<std::uint64_t> offsets{0};
     for (const Parts::Counts& s : g.sizes) offsets.push_back(offsets.back() + s.vertices);
     StagedMeshWriter out(vertices_file, faces_file, nullptr, whole[0]);
-    border_on_root(c, in, part, g, offsets, out, *decimation, left_out, stats_out, streamed, timing,
-                   [&](const StagedMesh& border) {
-                     kept.border = border;
-                     StagedMesh all = border;
-                     all.vertex_count += whole[0], all.face_count += whole[1];
-                     return all;
-                   });
+    kept.border = border_on_root(c, in, part, g, offsets, out, *decimation, left_out, stats_out, streamed, timing,
+                                 whole[0], whole[1]);
   }
   std::array<std::uint64_t, 3> border{kept.border.vertex_count, kept.border.face_count, kept.border.wide_index ? 1u : 0u};
   dist::broadcast_value(border);
