@@ -69,6 +69,20 @@ def one_run(path, n, ranks, budget):
     return wall, stage, write, r, digest(out), threads
 
 
+def rank0_replay(report):
+    """Rank 0's seconds in the replay over the ranks: sending the shares, the parts' remainders
+    back, gathering and concatenating the parts (after the exact positions since 12-24: in
+    the input_positions stage; 0 when the ranks write the output), the border replay."""
+    st = {s["name"]: s for s in report["stages"]}
+    replay = st["replay"]
+    if "ranks" not in replay:
+        return "-"
+    later = {**replay, **st.get("input_positions", {})}
+    gather = later.get("gather_seconds", 0) + replay.get("remainders_seconds", 0)
+    return " / ".join(f"{v:.1f}" for v in (replay["share_seconds"], gather, later.get("concatenate_seconds", 0),
+                                             replay["border_seconds"]))
+
+
 def mib(b):
     return f"{b / 2**20:,.0f}"
 
@@ -97,8 +111,7 @@ def mpi_table(sizes, budget):
                     return "-"
                 return " / ".join((f"{st[f'rank{i}_{key}']:.1f}" if key.endswith("seconds") else mib(st[f"rank{i}_{key}"]))
                                   for i in range(int(st["ranks"])))
-            rank0 = " / ".join(f"{replay[k]:.1f}" for k in ("share_seconds", "gather_seconds", "concatenate_seconds",
-                                                             "border_seconds")) if "ranks" in replay else "-"
+            rank0 = rank0_replay(report)
             tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
                                for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
@@ -158,8 +171,7 @@ def ply_table(sizes, budget):
                         return "-"
                     return " / ".join((f"{s[f'rank{i}_{key}']:.1f}" if key.endswith("seconds")
                                        else mib(s[f"rank{i}_{key}"])) for i in range(int(s["ranks"])))
-                rank0 = " / ".join(f"{replay[k]:.1f}" for k in ("share_seconds", "gather_seconds", "concatenate_seconds",
-                                                                 "border_seconds")) if "ranks" in replay else "-"
+                rank0 = rank0_replay(r)
                 by = "one process" if not ranks else ("every rank" if write.get("written_by_ranks") else "rank 0")
                 rows.append(f"| {n:,} | {ranks if ranks else 1} | {by} | {wall:.1f} | {replay['seconds']:.1f} | {rank0} | "
                             f"{positions['seconds']:.1f} | {per(positions, 'seconds')} | {per(positions, 'bytes_sent')} | "

@@ -104,9 +104,10 @@ StagedMesh StagedMeshWriter::finish() {
   return impl_->staged;
 }
 
-void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part) {
-  const std::uint64_t offset = out.vertices();
-  if (offset + part.vertex_count >= 0xffffffffu) throw resource_error("a staged mesh of too many vertices for 32-bit numbers");
+void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part, bool as_numbered) {
+  const std::uint64_t before = out.vertices(), offset = as_numbered ? 0 : before;
+  const std::uint64_t named = as_numbered ? before + part.vertex_count : part.vertex_count;  // vertices it may name
+  if (before + part.vertex_count >= 0xffffffffu) throw resource_error("a staged mesh of too many vertices for 32-bit numbers");
   if (part.vertex_count > 0) {
     const io::MappedFile vmap(part.vertices);
     for (const StagedVertex& v : records<StagedVertex>(vmap, part.vertex_count, part.vertices)) out.vertex(v);
@@ -115,7 +116,7 @@ void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part) {
     const io::MappedFile fmap(part.faces);
     for (const StagedFace& f : records<StagedFace>(fmap, part.face_count, part.faces)) {
       for (const std::uint32_t i : f.v)
-        if (i >= part.vertex_count) throw input_error(part.faces.string(), "a staged triangle names a missing vertex");
+        if (i >= named) throw input_error(part.faces.string(), "a staged triangle names a missing vertex");
       out.face({{static_cast<std::uint32_t>(f.v[0] + offset), static_cast<std::uint32_t>(f.v[1] + offset),
                  static_cast<std::uint32_t>(f.v[2] + offset)}});
     }

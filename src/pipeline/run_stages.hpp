@@ -76,6 +76,7 @@ inline constexpr const char* kSharedDenoise = "denoise";
 inline constexpr const char* kSharedReplay = "replay";
 inline constexpr const char* kSharedPositions = "positions";
 inline constexpr const char* kSharedPly = "ply";
+inline constexpr const char* kSharedGather = "gather";
 
 /// Every rank's figures of a step over the ranks into `stage` (ranks, rankN_<points>,
 /// rankN_seconds, rankN_peak_private_bytes, rankN_bytes_sent) and the log.
@@ -156,13 +157,27 @@ std::string streamed_replay_reason(const Config& config, std::uint64_t leaves, b
 /// checkpoint through `resume` after each region (replay_checkpoints.hpp); then, with
 /// `exact_from`, stage input_positions: the vertices put back on their input points (into a
 /// new file renamed over the first, so that the last checkpoint stays valid until then).
-/// With `kept` (rank 0 of a shared job whose output the ranks can write, a .ply) and the
-/// replay over the ranks, the parts stay on the ranks (StagedOnRanks, into `kept`), their
-/// exact positions restored there (restore_positions_on_ranks), and the result is empty.
+/// With the replay over the ranks the parts stay on the ranks and their exact positions are
+/// restored there (restore_positions_on_ranks); then, with `kept` (rank 0 of a shared job
+/// whose output the ranks write, a .ply), they stay (into `kept`; the result is empty), else
+/// they are gathered on rank 0 (the result, after the positions).
 StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
                                  const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
                                  const Config& config, Report& report, ResumeState& resume, PointStream* exact_from,
                                  std::optional<StagedOnRanks>* kept = nullptr);
+
+/// The replay over the ranks in the replay stage `stage` (shared_replay.cpp): the other
+/// ranks called in for replay_on_ranks, its figures into `stage`; the parts stay on the ranks.
+StagedOnRanks replay_parts_on_ranks(const Mesh& reduced, const DecimationResult& decimation, const DiskGrid& grid,
+                                    const std::filesystem::path& workdir, const std::vector<std::uint64_t>& stray,
+                                    const StreamedReplayParams& params, StageTimer& stage, ReplayStats& stats,
+                                    StreamedReplayStats& streamed);
+/// Their exact positions restored on the ranks (restore_positions_on_ranks), into `stage`.
+void positions_on_ranks_stage(StagedOnRanks& mesh, const std::filesystem::path& input,
+                              const std::filesystem::path& workdir, std::uint64_t window_bytes, StageTimer& stage);
+/// The parts gathered on rank 0 into the staged files of `workdir` (gather_on_root), for an
+/// output rank 0 writes; the seconds into `stage`.
+StagedMesh gather_parts_stage(const StagedOnRanks& mesh, const std::filesystem::path& workdir, StageTimer& stage);
 
 /// Whether a shared job's ranks write the output themselves (output.write_on_ranks, a .ply).
 bool written_on_ranks(const Config& config, const std::filesystem::path& output);

@@ -71,8 +71,11 @@ int serve_shared_job(const std::filesystem::path& input, const std::filesystem::
       pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr,
                     part ? &*part : nullptr);
     } else if (work == kSharedReplay) {
-      mesh.emplace();
-      replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, {}, {}, nullptr, nullptr, nullptr, nullptr, &*mesh);
+      replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, mesh.emplace());
+    } else if (work == kSharedGather) {
+      if (!mesh) throw std::logic_error("rank 0 asked for the mesh's parts: this rank has none");
+      gather_on_root(*mesh, dir, {}, {});
+      mesh.reset();
     } else if (work == kSharedPositions) {
       if (!mesh) throw std::logic_error("rank 0 asked for the mesh's positions: this rank has no part of it");
       restore_positions_on_ranks(*mesh, input, dir, resolve_memory_budget(config.grid.memory_budget) / 4, nullptr);

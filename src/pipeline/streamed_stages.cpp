@@ -74,6 +74,7 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
                                  const Config& config, Report& report, ResumeState& resume, PointStream* exact_from,
                                  std::optional<StagedOnRanks>* kept) {
   StagedMesh staged;
+  std::optional<StagedOnRanks> mesh;  // the replay over the ranks: its parts on the ranks
   if (kept && !replay_over_ranks(config)) kept = nullptr;
   const StreamedReplayCheckpoints checkpoints = detail::replay_checkpoints(resume, workdir, config);
   {
@@ -91,21 +92,8 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
                                         &stats, &streamed, &stray);
       stage.count("deferred_splits", static_cast<double>(streamed.deferred_splits));
     } else if (k > 0) {
-      spdlog::info("replay in parts over {} ranks (not resumable inside: a killed job replays again)", k);
-      dist::announce_work(kSharedReplay);
-      std::vector<RankFigures> ranks;
-      if (kept) kept->emplace();
-      staged = replay_on_ranks(&reduced, &decimation, &grid, workdir, vertices, faces, params, &stats, &streamed, &stray,
-                               &ranks, kept ? &**kept : nullptr);
-      record_rank_figures(stage, ranks, "replay", "vertices");
-      for (std::size_t r = 0; r < streamed.part_seconds.size(); ++r)
-        stage.count("rank" + std::to_string(r) + "_part_seconds", streamed.part_seconds[r]);
-      stage.count("share_seconds", streamed.share_seconds);
-      stage.count("gather_seconds", streamed.gather_seconds);
-      stage.count("concatenate_seconds", streamed.concatenate_seconds);
-      stage.count("border_seconds", streamed.border_seconds);
-      stage.count("border_vertices", static_cast<double>(streamed.border_vertices));
-      stage.count("deferred_splits", static_cast<double>(streamed.deferred_splits));
+      mesh = replay_parts_on_ranks(reduced, decimation, grid, workdir, stray, params, stage, stats, streamed);
+      if (!exact_from && !kept) staged = gather_parts_stage(*mesh, workdir, stage);
     } else {
       staged = replay_streamed(reduced, decimation, grid, vertices, faces, params, &stats, &streamed, &stray, checkpoints);
     }
@@ -116,21 +104,18 @@ StagedMesh streamed_replay_stage(const Mesh& reduced, const DecimationResult& de
     stage.count("peak_vertices_in_memory", static_cast<double>(streamed.peak_vertices_in_memory));
     spdlog::info("replay: {} regions of at most {} points, at most {} of {} vertices in memory at once",
                  streamed.regions, params.region_points, streamed.peak_vertices_in_memory,
-                 kept ? (*kept)->vertices : staged.vertex_count);
+                 mesh ? mesh->vertices : staged.vertex_count);
   }
-  if (exact_from && kept) {
+  if (exact_from && mesh) {
     StageTimer stage(report, StageId::input_positions);
-    dist::announce_work(kSharedPositions);
-    std::vector<RankFigures> ranks;
-    const std::uint64_t set =
-        restore_positions_on_ranks(**kept, exact_from->path(), workdir, budget_of(config) / 4, &ranks);
-    record_rank_figures(stage, ranks, "input positions", "vertices");
-    stage.count("vertices", static_cast<double>(set));
+    positions_on_ranks_stage(*mesh, exact_from->path(), workdir, budget_of(config) / 4, stage);
+    if (!kept) staged = gather_parts_stage(*mesh, workdir, stage);
   } else if (exact_from) {
     StageTimer stage(report, StageId::input_positions);
     const std::uint64_t window = budget_of(config) / 4;  // of the staged vertices
     stage.count("vertices", static_cast<double>(restore_staged_positions(staged, *exact_from, workdir, window)));
   }
+  if (kept && mesh) *kept = std::move(mesh);
   std::error_code ec;  // the step is complete: its checkpoints are history
   for (const auto& f : checkpoints.state_files) std::filesystem::remove(f, ec);
   return staged;

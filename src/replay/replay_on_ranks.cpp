@@ -3,10 +3,10 @@
 // the reduced mesh's table and its share of the merge graph (the subtrees of its regions'
 // vertices, with their leaves' input indices), which the rank keeps as sparse copies of
 // nodes.bin and merges.bin in its own work directory; each rank writes its part's staged
-// mesh there; rank 0 takes the parts' staged meshes and remainders back in rank order and
-// writes the whole staged mesh as replay_streamed_in_parts does in one process. Or, when the
-// parts stay on the ranks (StagedOnRanks: a .ply every rank writes), only the remainders come
-// back, and rank 0 writes the border replay's records numbered after every part's vertices.
+// mesh there, and keeps it (StagedOnRanks); rank 0 takes the parts' remainders back in rank
+// order and writes the border replay's records, numbered after every part's vertices. When
+// rank 0 writes the output, gather_on_root then brings it the parts' staged meshes: the whole
+// staged mesh as replay_streamed_in_parts writes it in one process.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -41,7 +41,6 @@ struct Header {
   std::uint64_t leaves = 0, node_count = 0;
   double origin[3] = {0, 0, 0};
   StreamedReplayParams params;
-  bool keep_parts = false;  // the parts stay on the ranks (StagedOnRanks)
 };
 
 /// A node of a rank's share: its merge (a = kNone for a leaf), position and weight, and for
@@ -212,31 +211,18 @@ void share_table(Common& c, const Mesh* reduced, const DecimationResult* decimat
   dist::broadcast_items(c.cuts);
 }
 
-/// The parts on rank 0: the other ranks' staged files (in `workdir`) and remainders.
+/// What rank 0 takes of the parts for the border replay: their vertex counts, remainders
+/// and totals.
 struct Parts {
-  struct Counts {
-    std::uint64_t vertices, faces;
-  };
-  std::vector<Counts> sizes;
-  std::vector<fs::path> vertex_files, face_files;
+  std::vector<std::uint64_t> vertices;
   std::vector<replay::Remainder> remainders;
   std::vector<replay::RunTotals> totals;
 };
-Parts gather_parts(const replay::PartResult& part, const fs::path& workdir, bool files) {
+Parts gather_parts(const replay::PartResult& part, const fs::path& workdir) {
   const bool root = dist::ranks().rank == 0;
   const int size = root ? dist::ranks().size : 0;
   Parts g;
-  g.sizes = dist::gather_values_to_root(Parts::Counts{part.staged.vertex_count, part.staged.face_count});
-  g.vertex_files.resize(size);
-  g.face_files.resize(size);
-  for (int r = 1; r < size; ++r) {
-    g.vertex_files[r] = workdir / ("rank" + std::to_string(r) + "_vertices.bin");
-    g.face_files[r] = workdir / ("rank" + std::to_string(r) + "_faces.bin");
-  }
-  if (files) {
-    gather_file(part.staged.vertices, part.staged.vertex_count * sizeof(StagedVertex), g.vertex_files);
-    gather_file(part.staged.faces, part.staged.face_count * sizeof(StagedFace), g.face_files);
-  }
+  g.vertices = dist::gather_values_to_root(part.staged.vertex_count);
   g.remainders.resize(size);
   const fs::path mine = workdir / "remainder.bin";
   std::string bytes;
@@ -283,32 +269,12 @@ StagedMesh border_on_root(Common& c, const replay::PartsInput& in, replay::PartR
   return written;
 }
 
-/// Rank 0: the parts' staged meshes in rank order, then the border replay.
-StagedMesh gather_on_root(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
-                          const fs::path& vertices_file, const fs::path& faces_file, const DecimationResult& decimation,
-                          const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out,
-                          StreamedReplayStats* streamed, StreamedReplayStats& timing) {
-  const auto t = std::chrono::steady_clock::now();
-  StagedMeshWriter out(vertices_file, faces_file);
-  std::vector<std::uint64_t> offsets;
-  for (int r = 0; r < dist::ranks().size; ++r) {
-    StagedMesh staged = part.staged;
-    if (r > 0) staged = {g.vertex_files[r], g.face_files[r], g.sizes[r].vertices, g.sizes[r].faces, {}, false};
-    offsets.push_back(out.vertices());
-    append_staged_mesh(out, staged);
-    fs::remove(staged.vertices);
-    fs::remove(staged.faces);
-  }
-  timing.concatenate_seconds = seconds_since(t);
-  return border_on_root(c, in, part, g, offsets, out, decimation, left_out, stats_out, streamed, timing, 0, 0);
-}
-
 /// Every rank: its part's place in the whole mesh; rank 0 writes the border replay's records
-/// into `vertices_file` and `faces_file`, numbered after every part's vertices.
-void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g,
-                   const fs::path& vertices_file, const fs::path& faces_file, const DecimationResult* decimation,
-                   const std::vector<std::uint64_t>* left_out, ReplayStats* stats_out, StreamedReplayStats* streamed,
-                   StreamedReplayStats& timing, StagedOnRanks& kept) {
+/// into `workdir`, numbered after every part's vertices.
+void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& part, Parts& g, const fs::path& workdir,
+                   const DecimationResult* decimation, const std::vector<std::uint64_t>* left_out,
+                   ReplayStats* stats_out, StreamedReplayStats* streamed, StreamedReplayStats& timing,
+                   StagedOnRanks& kept) {
   kept = {};
   kept.part = part.staged;
   kept.first_vertex = dist::sum_before(part.staged.vertex_count);
@@ -317,8 +283,8 @@ void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& 
   dist::sum_over_ranks(whole);
   if (dist::ranks().rank == 0) {
     std::vector<std::uint64_t> offsets{0};
-    for (const Parts::Counts& s : g.sizes) offsets.push_back(offsets.back() + s.vertices);
-    StagedMeshWriter out(vertices_file, faces_file, nullptr, whole[0]);
+    for (const std::uint64_t n : g.vertices) offsets.push_back(offsets.back() + n);
+    StagedMeshWriter out(workdir / "border_vertices.bin", workdir / "border_faces.bin", nullptr, whole[0]);
     kept.border = border_on_root(c, in, part, g, offsets, out, *decimation, left_out, stats_out, streamed, timing,
                                  whole[0], whole[1]);
   }
@@ -331,20 +297,17 @@ void keep_on_ranks(Common& c, const replay::PartsInput& in, replay::PartResult& 
 
 }  // namespace
 
-StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
-                           const fs::path& workdir, const fs::path& vertices_file, const fs::path& faces_file,
-                           const StreamedReplayParams& params, ReplayStats* stats_out, StreamedReplayStats* streamed,
-                           const std::vector<std::uint64_t>* left_out, std::vector<RankFigures>* ranks,
-                           StagedOnRanks* kept) {
+void replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
+                     const fs::path& workdir, const StreamedReplayParams& params, StagedOnRanks& kept,
+                     ReplayStats* stats_out, StreamedReplayStats* streamed, const std::vector<std::uint64_t>* left_out,
+                     std::vector<RankFigures>* ranks) {
   const dist::CollectivePhase phase;
   const auto t0 = std::chrono::steady_clock::now();
   const PrivateMemorySampler memory(20);
   const std::uint64_t sent_before = dist::bytes_sent();
   const int rank = dist::ranks().rank, size = dist::ranks().size;
   Common c;
-  c.h.keep_parts = kept != nullptr;  // rank 0's choice counts
   share_table(c, reduced, decimation, grid, params, left_out);
-  if (c.h.keep_parts && !kept) throw std::logic_error("rank 0 keeps the replay's parts on the ranks: this rank cannot");
   replay::CornerMesh& m0 = c.m0();
   // Every other rank's share of the merge graph.
   Share share;
@@ -377,7 +340,7 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
                part.totals.deferred, part_seconds);
   t = std::chrono::steady_clock::now();
   timing.part_seconds = dist::gather_values_to_root(part_seconds);
-  Parts g = gather_parts(part, workdir, !c.h.keep_parts);
+  Parts g = gather_parts(part, workdir);
   timing.gather_seconds = seconds_since(t);
   RankFigures figures{part.staged.vertex_count, 0, 0, 0};
   figures.seconds = seconds_since(t0);
@@ -385,12 +348,41 @@ StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimati
   figures.bytes_sent = dist::bytes_sent() - sent_before;
   const std::vector<RankFigures> all_figures = dist::gather_values_to_root(figures);
   if (ranks && rank == 0) *ranks = all_figures;
-  if (c.h.keep_parts) {
-    keep_on_ranks(c, in, part, g, vertices_file, faces_file, decimation, left_out, stats_out, streamed, timing, *kept);
-    return {};
+  keep_on_ranks(c, in, part, g, workdir, decimation, left_out, stats_out, streamed, timing, kept);
+}
+
+StagedMesh gather_on_root(const StagedOnRanks& kept, const fs::path& workdir, const fs::path& vertices_file,
+                          const fs::path& faces_file, double* gather_seconds, double* concatenate_seconds) {
+  const dist::CollectivePhase phase;
+  auto t = std::chrono::steady_clock::now();
+  const bool root = dist::ranks().rank == 0;
+  const int size = root ? dist::ranks().size : 0;
+  std::vector<fs::path> vertex_files(size), face_files(size);
+  for (int r = 1; r < size; ++r) {
+    vertex_files[r] = workdir / ("rank" + std::to_string(r) + "_vertices.bin");
+    face_files[r] = workdir / ("rank" + std::to_string(r) + "_faces.bin");
   }
-  if (rank != 0) return {};
-  return gather_on_root(c, in, part, g, vertices_file, faces_file, *decimation, left_out, stats_out, streamed, timing);
+  const std::vector<std::uint64_t> faces = dist::gather_values_to_root(kept.part.face_count);
+  gather_file(kept.part.vertices, kept.part.vertex_count * sizeof(StagedVertex), vertex_files);
+  gather_file(kept.part.faces, kept.part.face_count * sizeof(StagedFace), face_files);
+  const std::vector<std::uint64_t> vertices = dist::gather_values_to_root(kept.part.vertex_count);
+  if (gather_seconds) *gather_seconds = seconds_since(t);
+  if (!root) return {};
+  t = std::chrono::steady_clock::now();
+  StagedMeshWriter out(vertices_file, faces_file);
+  for (int r = 0; r < dist::ranks().size; ++r) {
+    const auto at = static_cast<std::size_t>(r);
+    const StagedMesh part = r == 0 ? kept.part : StagedMesh{vertex_files[at], face_files[at], vertices[at], faces[at], {}, false};
+    append_staged_mesh(out, part);
+    fs::remove(part.vertices);
+    fs::remove(part.faces);
+  }
+  append_staged_mesh(out, kept.border, true);  // numbered after the parts' vertices already
+  fs::remove(kept.border.vertices);
+  fs::remove(kept.border.faces);
+  StagedMesh staged = out.finish();
+  if (concatenate_seconds) *concatenate_seconds = seconds_since(t);
+  return staged;
 }
 
 }  // namespace crust

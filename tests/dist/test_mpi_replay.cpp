@@ -3,7 +3,8 @@
 // one after another (run.debug_replay_parts), so the ranks' copies of the merge graph and the
 // gathering lose nothing; and it has the single process's vertex set and topology (every
 // input point a vertex, genus, boundary loops, the triangle count of a closed surface), its
-// triangles differing only near the parts' borders. Every rank wrote a share.
+// triangles differing only near the parts' borders. Every rank wrote a share. A tileset's
+// exact positions are restored on the ranks before the parts come to rank 0.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -128,6 +129,13 @@ TEST(MpiReplay, ATilesetFromThePartsIsTheOneProcessPartsTilesetFileForFile) {
   const Mesh mesh = read_tileset(dir / "ranks");
   EXPECT_EQ(mesh.vertices.size(), points.size()) << "every point is a vertex";
   EXPECT_EQ(analyze_topology(mesh).genus(), 1);
+  // The exact positions were restored on both ranks, then the parts came to rank 0.
+  const nlohmann::json report = nlohmann::json::parse(test::read_text(dir / "ranks.drc.json"));
+  const nlohmann::json& positions = stage_of(report, "input_positions");
+  ASSERT_EQ(positions["ranks"].get<double>(), 2) << positions;
+  EXPECT_GT(positions["rank1_vertices"].get<double>(), 0.3 * static_cast<double>(points.size()) / 2) << positions;
+  EXPECT_EQ(positions["vertices"].get<double>(), static_cast<double>(points.size())) << positions;
+  EXPECT_TRUE(positions.contains("gather_seconds")) << positions;
 }
 
 TEST(MpiReplay, ARankKilledInTheReplayStopsTheJobAndARerunGivesTheSameMesh) {

@@ -96,7 +96,9 @@ TEST(Resume, AKilledStreamedReplayContinuesAfterItsLastCompleteRegion) {
       std::ofstream(s.work / "staged_vertices.bin", std::ios::app | std::ios::binary) << std::string(320, '\x55');
     });
     EXPECT_EQ(has(again, "replay: continuing after region 3"), !corrupt) << again;
-    if (corrupt) EXPECT_TRUE(has(again, "staged_faces.bin has other contents")) << again;
+    if (corrupt) {
+      EXPECT_TRUE(has(again, "staged_faces.bin has other contents")) << again;
+    }
     EXPECT_EQ(tree(scan.tiles), expected) << (corrupt ? "corrupted" : "appended to");
   }
 

@@ -68,9 +68,11 @@ class StagedMeshWriter {
 };
 
 /// Appends `part`'s vertices and triangles to `out`, the triangles renumbered after the
-/// vertices `out` had (a replay in parts, border_replay.hpp). Throws crust::Error (input)
-/// naming a part file that is shorter than its counts.
-void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part);
+/// vertices `out` had (a replay in parts, border_replay.hpp); with `as_numbered`, the
+/// triangles as they are (a part numbered after `out`'s vertices already, which it may name
+/// too: the border replay's). Throws crust::Error (input) naming a part file that is shorter
+/// than its counts or a triangle naming a vertex that is not there.
+void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part, bool as_numbered = false);
 
 /// The staged mesh as one mesh in memory (origin 0).
 Mesh read_staged_mesh(const StagedMesh& staged);

@@ -46,8 +46,8 @@ struct StreamedReplayStats {
   std::uint64_t parts = 1, deferred_splits = 0;  // in parts: the splits a part left to the border replay
   std::uint64_t border_vertices = 0;             // in the border replay's memory
   // Over the ranks (replay_on_ranks), rank 0's seconds: sending the shares of the merge graph,
-  // taking the parts back, concatenating them, the border replay; and each rank's part alone.
-  double share_seconds = 0, gather_seconds = 0, concatenate_seconds = 0, border_seconds = 0;
+  // taking the parts' remainders back, the border replay; and each rank's part alone.
+  double share_seconds = 0, gather_seconds = 0, border_seconds = 0;
   std::vector<double> part_seconds;
 };
 
@@ -87,18 +87,13 @@ StagedMesh replay_streamed_in_parts(const Mesh& reduced, const DecimationResult&
                                     const std::vector<std::uint64_t>* left_out = nullptr);
 
 /// replay_streamed_in_parts with one part per rank of an MPI job, the parts at once (issue
-/// 19); every rank calls it. Rank 0 passes the reduced mesh, the decimation, the grid and
-/// the staged files to write (the same bytes as replay_streamed_in_parts with ranks().size
-/// parts); it sends every other rank the reduced mesh and the merge graph's subtrees of that
-/// rank's regions, which the rank keeps in `workdir` (its own work directory; the others
-/// pass null pointers and get an empty result). `ranks` (rank 0): every rank's figures
-/// over its part (points: the vertices it wrote).
-///
-/// With `kept` on rank 0 (every other rank passes one too, rank 0's choice counts) the parts
-/// stay where they were replayed: nothing is gathered, rank 0 writes only the border
-/// replay's records (`kept->border`, numbered after every part's vertices) and returns an
-/// empty mesh; every rank's `kept` then says where its part goes in the whole mesh, which is
-/// the one rank 0 would have gathered (parts in rank order, then the border).
+/// 19); every rank calls it. Rank 0 passes the reduced mesh, the decimation and the grid; it
+/// sends every other rank the reduced mesh and the merge graph's subtrees of that rank's
+/// regions, which the rank keeps in `workdir` (its own work directory; the others pass null
+/// pointers). The parts stay where they were replayed: every rank's `kept` holds its part
+/// and where it goes in the whole mesh (parts in rank order, then the border), and rank 0's
+/// the border replay's records (numbered after every part's vertices), in `workdir`. `ranks`
+/// (rank 0): every rank's figures over its part (points: the vertices it wrote).
 struct StagedOnRanks {
   StagedMesh part;                                 // this rank's, its faces numbered from 0
   std::uint64_t first_vertex = 0, first_face = 0;  // the part's place in the whole mesh
@@ -106,11 +101,17 @@ struct StagedOnRanks {
   std::uint64_t vertices = 0, faces = 0;           // the whole mesh's
   bool wide_index = false;                         // the whole mesh's
 };
-StagedMesh replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
-                           const std::filesystem::path& workdir, const std::filesystem::path& vertices_file,
-                           const std::filesystem::path& faces_file, const StreamedReplayParams& params,
-                           ReplayStats* stats = nullptr, StreamedReplayStats* streamed = nullptr,
-                           const std::vector<std::uint64_t>* left_out = nullptr,
-                           std::vector<RankFigures>* ranks = nullptr, StagedOnRanks* kept = nullptr);
+void replay_on_ranks(const Mesh* reduced, const DecimationResult* decimation, const DiskGrid* grid,
+                     const std::filesystem::path& workdir, const StreamedReplayParams& params, StagedOnRanks& kept,
+                     ReplayStats* stats = nullptr, StreamedReplayStats* streamed = nullptr,
+                     const std::vector<std::uint64_t>* left_out = nullptr, std::vector<RankFigures>* ranks = nullptr);
+
+/// The parts of `kept` gathered on rank 0 (every rank calls it): the whole staged mesh in
+/// `vertices_file` and `faces_file`, the bytes replay_streamed_in_parts writes with as many
+/// parts; the parts' files are removed. The others get an empty result. The seconds of the
+/// gathering and of the concatenation (rank 0) into the pointers given.
+StagedMesh gather_on_root(const StagedOnRanks& kept, const std::filesystem::path& workdir,
+                          const std::filesystem::path& vertices_file, const std::filesystem::path& faces_file,
+                          double* gather_seconds = nullptr, double* concatenate_seconds = nullptr);
 
 }  // namespace crust
