@@ -79,6 +79,7 @@ void SharedFile::write_at(std::uint64_t offset, std::string_view bytes) {
 void SharedFile::close() {
 #if CRUST_HAVE_MPI
   if (handle_) {
+    MPI_File_sync(*static_cast<MPI_File*>(handle_));  // every rank's writes on the storage, not in its cache
     MPI_File_close(static_cast<MPI_File*>(handle_));
     delete static_cast<MPI_File*>(handle_);
     handle_ = nullptr;

@@ -100,7 +100,7 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
   const std::uint64_t sent_before = dist::bytes_sent();
   const bool root = dist::ranks().rank == 0;
   const io::StagedPlyLayout layout = io::staged_ply_layout(mesh.vertices, mesh.faces, mesh.wide_index, params);
-  std::string where = path.string();
+  std::string where = root ? fs::absolute(path).string() : std::string();  // the others' working directory may differ
   dist::broadcast(where);
   std::array<Section, kSections> sections;
   const bool ready = dist::agree_on_errors([&] {
@@ -131,7 +131,7 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
     file.close();
     if (!ok) return {};
   } else {
-    const std::string directory = fs::absolute(where).parent_path().string();
+    const std::string directory = fs::path(where).parent_path().string();
     if (root && blind[0] > 0)
       spdlog::warn("{}: {} of {} ranks do not see this directory (not shared with rank 0): rank 0 writes the output "
                    "from every rank's part", directory, blind[0], dist::ranks().size);
@@ -155,7 +155,10 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
             out->write_at(bytes.data(), bytes.size(), places[static_cast<std::size_t>(rank)][k] + offset);
           });
     }
-    if (root) out->close();
+    if (!dist::agree_on_errors([&] {
+          if (root) out->close();
+        }))
+      return {};
   }
   for (const Section& s : sections) written += s.bytes();
   const RankFigures mine{written, seconds_since(t0), memory.peak(), dist::bytes_sent() - sent_before};

@@ -19,7 +19,7 @@ class SharedFile {
   /// Writes `bytes` at `offset` (this rank's own range: ranges do not overlap). Throws
   /// crust::Error (resource) naming the file when the write fails.
   void write_at(std::uint64_t offset, std::string_view bytes);
-  /// Collective: closes the file on every rank, its writes on the file system after it.
+  /// Collective: syncs and closes the file on every rank, its writes on the storage after it.
   void close();
   SharedFile() = default;
   ~SharedFile();
