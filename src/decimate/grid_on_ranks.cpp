@@ -4,6 +4,7 @@
 #include "crust/decimate/grid_on_ranks.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <chrono>
 #include <stdexcept>
@@ -39,6 +40,7 @@ struct Share {
   fs::path file;
   std::uint64_t points = 0, records = 0, dropped = 0;
   Bounds bounds;
+  std::optional<std::uint64_t> announced;  // a .pts count line in this share
 };
 
 Share stage_share(PointStream& stream, const ReadShare& read, const fs::path& file) {
@@ -59,6 +61,7 @@ Share stage_share(PointStream& stream, const ReadShare& read, const fs::path& fi
   out.close();
   s.records = stream.points_in_file();
   s.dropped = stream.dropped_nonfinite();
+  s.announced = stream.announced_count();
   return s;
 }
 
@@ -68,12 +71,16 @@ struct Whole {
   Bounds bounds;
 };
 
-Whole whole_file(const Share& s) {
+Whole whole_file(const Share& s, const fs::path& path) {
   Whole w;
   std::array<std::uint64_t, 3> sums{s.points, s.records, s.dropped};
   dist::sum_over_ranks(sums);
   w.points = sums[0], w.records = sums[1], w.dropped = sums[2];
   w.first_record = dist::sum_before(s.records);
+  // A .pts count line (one share holds it) against the whole file, as a single read warns.
+  const std::uint64_t announced = dist::max_over_ranks(s.announced ? *s.announced + 1 : 0);
+  if (dist::ranks().rank == 0 && announced > 0 && announced - 1 != w.records)
+    spdlog::warn("{}: the count line announces {} points, the file holds {}", path.string(), announced - 1, w.records);
   std::array<double, 3> lo{s.bounds.min.x, s.bounds.min.y, s.bounds.min.z};
   std::array<double, 3> hi{s.bounds.max.x, s.bounds.max.y, s.bounds.max.z};
   dist::min_over_ranks(lo);
@@ -166,7 +173,7 @@ GridOnRanks build_grid_on_ranks(PointStream& stream, const fs::path& workdir, co
   Share share;
   const ReadShare read{static_cast<std::size_t>(ranks.rank), static_cast<std::size_t>(ranks.size)};
   if (!dist::agree_on_errors([&] { share = stage_share(stream, read, part_dir / "share.bin"); })) return {};
-  const Whole whole = whole_file(share);
+  const Whole whole = whole_file(share, stream.path());
   const Vec3 origin = whole.bounds.centre();
   const io::MappedFile staged = share.points > 0 ? io::MappedFile(share.file) : io::MappedFile();
   const DiskGrid::Scan scan = grid::level_scan(staged, whole.first_record);

@@ -309,17 +309,34 @@ std::optional<AsciiRange> ascii_vertex_range(std::string_view data, const PlyHea
 
 }  // namespace
 
+namespace {
+
+/// The last element with records (read_elements' `last`), or null.
+const PlyElement* last_with_records(const PlyHeader& header) {
+  const PlyElement* last = nullptr;
+  for (const PlyElement& e : header.elements)
+    if (e.count > 0) last = &e;
+  return last;
+}
+
+}  // namespace
+
 bool read_ply_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& vertices) {
   const PlyHeader header = parse_ply_header(file, data);
   const PlyPlan plan = make_plan(file, header, false);
   const PlyElement& e = *plan.vertex;
   const std::uint64_t first = share_begin(e.count, share, share.part);
   const std::uint64_t last = share_begin(e.count, share, share.part + 1);
+  // What follows the vertex records is the last share's to warn of, when they are the last
+  // records of the file, as read_elements does (the header's count may be too small).
+  const bool warn_after = share.part + 1 == share.parts && last_with_records(header) == &e;
   if (header.format == PlyFormat::ascii) {
     const std::optional<AsciiRange> r = ascii_vertex_range(data, header, e, first, last);
     if (!r) return false;
-    ElementReader<AsciiSource> reader(file, AsciiSource(file, data.substr(r->begin, r->end - r->begin), r->lines_before));
+    const std::size_t end = warn_after ? data.size() : r->end;
+    ElementReader<AsciiSource> reader(file, AsciiSource(file, data.substr(r->begin, end - r->begin), r->lines_before));
     reader.read_vertices(plan, vertices, first, last);
+    if (warn_after) reader.warn_trailing(e, vertices);
     return true;
   }
   if (e.has_lists()) return false;
@@ -336,6 +353,10 @@ bool read_ply_share(const std::string& file, std::string_view data, const ReadSh
   const BinarySource src(data, 0, header.format == PlyFormat::binary_big_endian);
   vertices.expect(last - first);
   for (std::uint64_t k = first; k < last; ++k) vertices.add(v.point(src, data.data() + offset + k * v.size));
+  if (warn_after) {
+    const bool big = header.format == PlyFormat::binary_big_endian;
+    ElementReader<BinarySource>(file, BinarySource(data, offset + e.count * v.size, big)).warn_trailing(e, vertices);
+  }
   return true;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -48,6 +49,10 @@ class PointSink {
     if (warnings_) spdlog::warn("{}", message);
   }
   void set_warnings(bool on) { warnings_ = on; }
+  /// A share's count line (a .pts file read in shares): the whole file's count is known only
+  /// when every share's records are summed, so the share hands it on instead of warning.
+  void announce(std::uint64_t count) { announced_ = count; }
+  std::optional<std::uint64_t> announced() const { return announced_; }
   std::vector<Vec3> take() { return std::move(buffer_); }
 
  private:
@@ -63,6 +68,7 @@ class PointSink {
   std::vector<Vec3> buffer_;
   std::uint64_t flushed_ = 0;
   bool warnings_ = true;
+  std::optional<std::uint64_t> announced_;
 };
 
 }  // namespace crust::io

@@ -2,6 +2,7 @@
 // handed on in batches with their file indices, non-finite ones dropped and counted.
 #include "crust/io/point_stream.hpp"
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <string_view>
@@ -103,6 +104,7 @@ struct PointStream::Impl {
   std::uint64_t records = 0;
   std::uint64_t dropped = 0;
   std::uint64_t scans = 0;  // the readers' warnings are logged on the first scan only
+  std::optional<std::uint64_t> announced;  // a share's .pts count line
 };
 
 PointStream::PointStream(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
@@ -143,20 +145,19 @@ void PointStream::scan_share(const ReadShare& share, std::uint64_t first_index, 
       },
       kBatchSize);
   const std::string file = impl_->path.string();
+  // The readers' warnings on the first pass only: a share warns of what it alone can see
+  // (the last share of a PLY, data after the records); a .pts share's count line is handed on.
+  sink.set_warnings(impl_->scans++ == 0);
   if (share.parts <= 1) {
-    sink.set_warnings(impl_->scans++ == 0);
     impl_->read(file, impl_->file.view(), sink);
   } else {
-    sink.set_warnings(false);
     const bool cut = impl_->read_share && impl_->read_share(file, impl_->file.view(), share, sink);
-    if (!cut && share.part == 0) {
-      sink.set_warnings(impl_->scans++ == 0);
-      impl_->read(file, impl_->file.view(), sink);
-    }
+    if (!cut && share.part == 0) impl_->read(file, impl_->file.view(), sink);
   }
   sink.finish();
   impl_->records = record - first_index;
   impl_->dropped = dropped;
+  impl_->announced = sink.announced();
 }
 
 void PointStream::note_counts(std::uint64_t points_in_file, std::uint64_t dropped_nonfinite) {
@@ -168,5 +169,7 @@ const std::filesystem::path& PointStream::path() const { return impl_->path; }
 std::uint64_t PointStream::file_bytes() const { return impl_->file.map.size(); }
 std::uint64_t PointStream::points_in_file() const { return impl_->records; }
 std::uint64_t PointStream::dropped_nonfinite() const { return impl_->dropped; }
+std::optional<std::uint64_t> PointStream::announced_count() const { return impl_->announced; }
+void PointStream::quiet() { impl_->scans = std::max<std::uint64_t>(impl_->scans, 1); }
 
 }  // namespace crust

@@ -6,7 +6,6 @@
 #include <string>
 #include <utility>
 
-#include <spdlog/spdlog.h>
 
 #include "crust/util/error.hpp"
 #include "io/readers.hpp"
@@ -81,10 +80,10 @@ void TextPointParser::run(PointSink& points) {
     if (pts_ && pts_tag(token)) continue;
     points.add(point(fields, token));
   }
-  if (whole_file_ && announced_ && *announced_ != points.count()) {
-    spdlog::warn("{}: the count line announces {} points, the file holds {}", file_, *announced_,
-                 points.count());
-  }
+  if (whole_file_ && announced_ && *announced_ != points.count())  // on the stream's first pass only
+    points.warn(file_ + ": the count line announces " + std::to_string(*announced_) + " points, the file holds " +
+                std::to_string(points.count()));
+  if (!whole_file_ && announced_) points.announce(*announced_);
 }
 
 /// A .pts file may start with a line holding only the number of points.

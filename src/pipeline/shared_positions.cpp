@@ -50,6 +50,7 @@ struct ShareTable {
 
 ShareTable read_share(const fs::path& input, const fs::path& file) {
   PointStream stream(input);
+  stream.quiet();  // the grid step's read gave its warnings
   std::uint64_t read = 0;
   {
     io::PositionedFile out(file);

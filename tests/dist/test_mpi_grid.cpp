@@ -182,5 +182,44 @@ TEST(MpiGrid, AMalformedLineInAnotherRanksShareFailsOnRankZeroWithTheSingleProce
   EXPECT_EQ(test::dir_entries(dir.path()), (std::vector<std::string>{"bad.xyz"}));
 }
 
+/// The lines of `log` that hold `text`.
+std::size_t lines_with(const std::string& log, const std::string& text) {
+  std::size_t n = 0;
+  for (std::size_t at = log.find(text); at != std::string::npos; at = log.find(text, at + 1)) ++n;
+  return n;
+}
+
+TEST(MpiGrid, TheWholeFilesWarningsAreGivenOnceAsOneProcessGivesThem) {
+  // What only the whole file shows: data after the records a PLY header declares (the last
+  // share sees it), and a .pts count line against the file's count (the shares' records
+  // summed on rank 0). One process and 3 ranks give the same warning, once.
+  test::TempDir dir("mpi-grid-warnings");
+  const std::vector<Vec3> pts = test::sphere_uniform(12000, 1.0, {}, 61);
+  std::string binary = test::binary_ply(pts);
+  const std::string declared = "element vertex " + std::to_string(pts.size());
+  binary.replace(binary.find(declared), declared.size(), "element vertex " + std::to_string(pts.size() - 50));
+  std::string ascii = test::ascii_ply(pts);
+  ascii.replace(ascii.find(declared), declared.size(), "element vertex " + std::to_string(pts.size() - 50));
+  std::string counted = "# a scan\n11000\n";
+  for (const Vec3& p : pts) counted += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+  const std::vector<std::pair<std::string, std::string>> inputs = {
+      {"binary.ply", binary}, {"ascii.ply", ascii}, {"counted.pts", counted}};
+  for (const auto& [name, bytes] : inputs) {
+    SCOPED_TRACE(name);
+    test::write_text(dir / name, bytes);
+    const std::vector<std::string> a{"reconstruct", (dir / name).string(), (dir / (name + ".out.ply")).string(), "-t",
+                                     "1", "--set", "decimate.target_points=3000"};
+    const auto one = test::run_cli(a);
+    ASSERT_EQ(one.status, 0) << one.err;
+    const std::size_t at = one.err.find(name + ": the ");
+    ASSERT_NE(at, std::string::npos) << "one process warns: " << one.err;
+    const std::string warning = one.err.substr(at, one.err.find('\n', at) - at);
+    EXPECT_EQ(lines_with(one.err, warning), 1u) << one.err;
+    const auto r = run_mpi(3, a);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(lines_with(r.err, warning), 1u) << warning << "\n" << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace crust

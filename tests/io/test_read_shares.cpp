@@ -233,5 +233,30 @@ TEST(ReadShares, ATruncatedBinaryFileIsPartZerosWholeWithItsError) {
   }
 }
 
+TEST(ReadShares, APtsCountLineIsHandedOnByTheShareHoldingIt) {
+  // The whole file's count is the shares' records summed: the share with the count line
+  // hands it on (the grid over the ranks compares and warns), a whole read warns itself.
+  test::TempDir dir("read_shares_count");
+  std::string pts_file = "# a scan\n\n1000\n";
+  for (int i = 0; i < 1200; ++i) pts_file += std::to_string(i) + " 1 2\n";
+  write_file(dir / "miscounted.pts", pts_file);
+  PointStream stream(dir / "miscounted.pts");
+  stream.scan([](const PointBatch&) {});
+  EXPECT_FALSE(stream.announced_count().has_value()) << "a whole read warns itself";
+  for (const std::size_t parts : {2, 3, 7}) {
+    std::size_t holding = 0;
+    std::uint64_t records = 0;
+    for (std::size_t part = 0; part < parts; ++part) {
+      stream.scan_share(ReadShare{part, parts}, 0, [](const PointBatch&) {});
+      records += stream.points_in_file();
+      if (!stream.announced_count()) continue;
+      ++holding;
+      EXPECT_EQ(*stream.announced_count(), 1000u) << parts;
+    }
+    EXPECT_EQ(holding, 1u) << parts;
+    EXPECT_EQ(records, 1200u) << parts;
+  }
+}
+
 }  // namespace
 }  // namespace crust

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <functional>
 #include <memory>
 #include <span>
@@ -52,11 +53,20 @@ class PointStream {
   /// One pass over `share`'s records in file order, their indices counted from `first_index`
   /// (the records of the shares before it: the pass's records_in_share(), summed). Records
   /// dropped and records read by the pass are its own: points_in_file() and
-  /// dropped_nonfinite() after it are the share's. The readers' warnings about the whole file
-  /// (a count line, trailing data) are not given.
+  /// dropped_nonfinite() after it are the share's. Of the readers' warnings about the whole
+  /// file, the last share of a PLY gives the one of data after the declared records (as the
+  /// whole read does, on the stream's first pass), and a .pts share hands its count line on
+  /// (announced_count) for the caller to compare with the shares' records summed.
   void scan_share(const ReadShare& share, std::uint64_t first_index, const Visitor& visit);
   /// The counts of the whole file when the ranks read it in shares (rank 0 reports them).
   void note_counts(std::uint64_t points_in_file, std::uint64_t dropped_nonfinite);
+  /// After scan_share of a .pts file cut in shares: the count line the share held (the share
+  /// with the first record), which the whole file's record count (every share's, summed)
+  /// should match; nothing otherwise (a whole read warns itself).
+  std::optional<std::uint64_t> announced_count() const;
+  /// No reader's warning from this stream's passes: a second stream of a file another one
+  /// has read (they were given then).
+  void quiet();
 
   const std::filesystem::path& path() const;
   std::uint64_t file_bytes() const;
