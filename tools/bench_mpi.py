@@ -49,24 +49,45 @@ def digest(path):
     return h.hexdigest()
 
 
-def one_run(path, n, ranks, budget):
-    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}.drc")  # a tileset beyond the budget
+def run_crust(path, out, ranks, budget, settings=()):
+    """crust reconstruct PATH OUT with 2 threads (under mpirun -n RANKS when RANKS > 0, without
+    core binding: threads per rank), `settings` as --set: the wall time and the report."""
     report = out + ".json"
-    threads = 2
     cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
-           "--set", f"grid.memory_budget={budget}", "-t", str(threads)]
+           "--set", f"grid.memory_budget={budget}", "-t", "2"]
+    for setting in settings:
+        cmd += ["--set", setting]
     if ranks > 0:
-        cmd = ["mpirun", "-n", str(ranks), "--bind-to", "none"] + cmd  # threads per rank: no core binding
+        cmd = ["mpirun", "-n", str(ranks), "--bind-to", "none"] + cmd
     start = time.monotonic()
     subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
     wall = time.monotonic() - start
+    with open(report) as f:
+        return wall, json.load(f)
+
+
+def bunny(n):
+    """N points sampled on the Stanford bunny (seed 7), made once."""
+    return crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
+                           os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
+
+
+def per_rank(stage, key):
+    """Every rank's `key` of a stage over the ranks (seconds, or bytes in MiB); - without ranks."""
+    if "ranks" not in stage:
+        return "-"
+    return " / ".join((f"{stage[f'rank{i}_{key}']:.1f}" if key.endswith("seconds") else mib(stage[f"rank{i}_{key}"]))
+                      for i in range(int(stage["ranks"])))
+
+
+def one_run(path, n, ranks, budget):
+    out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}.drc")  # a tileset beyond the budget
+    wall, r = run_crust(path, out, ranks, budget)
     tileset = os.path.splitext(out)[0]
     out = tileset if os.path.isdir(tileset) else out
-    with open(report) as f:
-        r = json.load(f)
     stage = next(s for s in r["stages"] if s["name"] == "decimate")
     write = next(s for s in r["stages"] if s["name"] == "write")
-    return wall, stage, write, r, digest(out), threads
+    return wall, stage, write, r, digest(out), 2
 
 
 def rank0_replay(report):
@@ -96,8 +117,7 @@ def mpi_table(sizes, budget):
             "per rank: tiles, encoding s | rank 0 peak private MiB | vertices | same bytes as one process |",
             "|---:|---:|---:|---:|---:|---|---|---|---:|---|---:|---|---|---|---:|---|---|---|---|---:|---:|---|---:|---:|---|"]
     for n in sizes:
-        path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
-                               os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
+        path = bunny(n)
         reference = None
         for ranks in RANKS:
             wall, stage, write, report, sha, threads = one_run(path, n, ranks, budget)
@@ -106,20 +126,15 @@ def mpi_table(sizes, budget):
             outliers = next(s for s in report["stages"] if s["name"] == "outliers")
             reference = reference or sha
 
-            def per(st, key):
-                if "ranks" not in st:
-                    return "-"
-                return " / ".join((f"{st[f'rank{i}_{key}']:.1f}" if key.endswith("seconds") else mib(st[f"rank{i}_{key}"]))
-                                  for i in range(int(st["ranks"])))
             rank0 = rank0_replay(report)
             tiles = " / ".join(f"{write[f'rank{i}_tiles']:.0f}, {write[f'rank{i}_encode_seconds']:.1f}"
                                for i in range(int(write["ranks"]))) if "ranks" in write else "-"
             rows.append(f"| {n:,} | {ranks if ranks else '1 (no mpirun)'} | {threads} | {wall:.1f} | "
-                        f"{grid['seconds']:.1f} | {per(grid, 'seconds')} | {per(grid, 'peak_private_bytes')} | "
-                        f"{per(grid, 'bytes_sent')} | {outliers['seconds']:.1f} | {per(outliers, 'seconds')} | "
-                        f"{stage['seconds']:.1f} | {per(stage, 'seconds')} | {per(stage, 'peak_private_bytes')} | "
-                        f"{per(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per(replay, 'part_seconds')} | {rank0} | "
-                        f"{per(replay, 'peak_private_bytes')} | {per(replay, 'bytes_sent')} | "
+                        f"{grid['seconds']:.1f} | {per_rank(grid, 'seconds')} | {per_rank(grid, 'peak_private_bytes')} | "
+                        f"{per_rank(grid, 'bytes_sent')} | {outliers['seconds']:.1f} | {per_rank(outliers, 'seconds')} | "
+                        f"{stage['seconds']:.1f} | {per_rank(stage, 'seconds')} | {per_rank(stage, 'peak_private_bytes')} | "
+                        f"{per_rank(stage, 'bytes_sent')} | {replay['seconds']:.1f} | {per_rank(replay, 'part_seconds')} | {rank0} | "
+                        f"{per_rank(replay, 'peak_private_bytes')} | {per_rank(replay, 'bytes_sent')} | "
                         f"{replay.get('deferred_splits', 0):,.0f} | {write['seconds']:.1f} | {tiles} | "
                         f"{mib(report['peak_private_bytes'])} | {write['vertices']:,.0f} | "
                         f"{'yes' if sha == reference else 'no'} |")
@@ -131,17 +146,7 @@ def mpi_table(sizes, budget):
 def ply_run(path, n, ranks, budget, on_ranks):
     """One run writing a .ply: under mpirun with output.write_on_ranks = on_ranks."""
     out = os.path.join(BUILD, "bench", f"mpi_{n}_{ranks}_{'ranks' if on_ranks else 'root'}.ply")
-    report = out + ".json"
-    cmd = [CRUST, "-q", "reconstruct", path, out, "--report", report, "--no-inspect",
-           "--set", f"grid.memory_budget={budget}", "--set", f"output.write_on_ranks={str(on_ranks).lower()}",
-           "-t", "2"]
-    if ranks > 0:
-        cmd = ["mpirun", "-n", str(ranks), "--bind-to", "none"] + cmd
-    start = time.monotonic()
-    subprocess.run(cmd, check=True, env={**os.environ, **MPI_ENV})
-    wall = time.monotonic() - start
-    with open(report) as f:
-        r = json.load(f)
+    wall, r = run_crust(path, out, ranks, budget, [f"output.write_on_ranks={str(on_ranks).lower()}"])
     sha = digest(out)
     os.remove(out)  # gigabytes each
     return wall, r, sha
@@ -156,8 +161,7 @@ def ply_table(sizes, budget):
             "rank 0 work directory peak MiB | vertices | same bytes as rank 0 writing |",
             "|---:|---:|---|---:|---:|---|---:|---|---|---:|---|---|---|---:|---:|---:|---|"]
     for n in sizes:
-        path = crustlib.sample(crustlib.shared_file("stanford_bunny/bun_zipper.ply"),
-                               os.path.join(BUILD, "bench", f"bun_zipper_{n}.ply"), n, 7)
+        path = bunny(n)
         for ranks in RANKS:
             gathered = None
             for on_ranks in ((False, True) if ranks else (True,)):
@@ -165,18 +169,12 @@ def ply_table(sizes, budget):
                 gathered = gathered or sha
                 st = {s["name"]: s for s in r["stages"]}
                 replay, positions, write = st["replay"], st["input_positions"], st["write"]
-
-                def per(s, key):
-                    if "ranks" not in s:
-                        return "-"
-                    return " / ".join((f"{s[f'rank{i}_{key}']:.1f}" if key.endswith("seconds")
-                                       else mib(s[f"rank{i}_{key}"])) for i in range(int(s["ranks"])))
                 rank0 = rank0_replay(r)
                 by = "one process" if not ranks else ("every rank" if write.get("written_by_ranks") else "rank 0")
                 rows.append(f"| {n:,} | {ranks if ranks else 1} | {by} | {wall:.1f} | {replay['seconds']:.1f} | {rank0} | "
-                            f"{positions['seconds']:.1f} | {per(positions, 'seconds')} | {per(positions, 'bytes_sent')} | "
-                            f"{write['seconds']:.1f} | {per(write, 'seconds')} | {per(write, 'bytes')} | "
-                            f"{per(write, 'bytes_sent')} | {mib(r['peak_private_bytes'])} | "
+                            f"{positions['seconds']:.1f} | {per_rank(positions, 'seconds')} | {per_rank(positions, 'bytes_sent')} | "
+                            f"{write['seconds']:.1f} | {per_rank(write, 'seconds')} | {per_rank(write, 'bytes')} | "
+                            f"{per_rank(write, 'bytes_sent')} | {mib(r['peak_private_bytes'])} | "
                             f"{mib(r['workdir_peak_bytes'])} | {write['vertices']:,.0f} | "
                             f"{('yes' if sha == gathered else 'no') if ranks else '-'} |")
                 print(rows[-1], file=sys.stderr)
