@@ -13,6 +13,7 @@
 #include "crust/util/error.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
+#include "io/staged_records.hpp"
 
 namespace crust {
 
@@ -48,12 +49,6 @@ class Appender {
   std::vector<char> buffer_;
   std::uint64_t offset_ = 0;
 };
-
-template <class T>
-std::span<const T> records(const io::MappedFile& map, std::uint64_t count, const std::filesystem::path& path) {
-  if (map.size() < count * sizeof(T)) throw input_error(path.string(), "the staged mesh file is truncated");
-  return {static_cast<const T*>(map.data()), static_cast<std::size_t>(count)};
-}
 
 }  // namespace
 
@@ -110,11 +105,11 @@ void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part, bool as_n
   if (before + part.vertex_count >= 0xffffffffu) throw resource_error("a staged mesh of too many vertices for 32-bit numbers");
   if (part.vertex_count > 0) {
     const io::MappedFile vmap(part.vertices);
-    for (const StagedVertex& v : records<StagedVertex>(vmap, part.vertex_count, part.vertices)) out.vertex(v);
+    for (const StagedVertex& v : io::staged_records<StagedVertex>(vmap, part.vertex_count, part.vertices)) out.vertex(v);
   }
   if (part.face_count > 0) {
     const io::MappedFile fmap(part.faces);
-    for (const StagedFace& f : records<StagedFace>(fmap, part.face_count, part.faces)) {
+    for (const StagedFace& f : io::staged_records<StagedFace>(fmap, part.face_count, part.faces)) {
       for (const std::uint32_t i : f.v)
         if (i >= named) throw input_error(part.faces.string(), "a staged triangle names a missing vertex");
       out.face({{static_cast<std::uint32_t>(f.v[0] + offset), static_cast<std::uint32_t>(f.v[1] + offset),
@@ -126,8 +121,8 @@ void append_staged_mesh(StagedMeshWriter& out, const StagedMesh& part, bool as_n
 Mesh read_staged_mesh(const StagedMesh& staged) {
   Mesh mesh;
   const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
-  const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
-  const auto faces = records<StagedFace>(fmap, staged.face_count, staged.faces);
+  const auto vertices = io::staged_records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+  const auto faces = io::staged_records<StagedFace>(fmap, staged.face_count, staged.faces);
   mesh.vertices.reserve(vertices.size());
   mesh.vertex_input_index.reserve(vertices.size());
   for (const StagedVertex& v : vertices) {
@@ -151,7 +146,7 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
   std::uint64_t end = 0;  // one past the largest input index
   {
     const io::MappedFile vmap(staged.vertices);
-    for (const StagedVertex& v : records<StagedVertex>(vmap, staged.vertex_count, staged.vertices))
+    for (const StagedVertex& v : io::staged_records<StagedVertex>(vmap, staged.vertex_count, staged.vertices))
       if (v.input_index != kNoInputIndex) end = std::max(end, v.input_index + 1);
   }
   if (end == 0) return 0;
@@ -162,7 +157,7 @@ std::uint64_t restore_staged_positions(StagedMesh& staged, PointStream& stream, 
   std::uint64_t wanted = 0;
   {
     const io::MappedFile vmap(staged.vertices);
-    const auto vertices = records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+    const auto vertices = io::staged_records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
     for (std::uint64_t v = 0; v < vertices.size(); ++v) {
       if (vertices[v].input_index == kNoInputIndex) continue;
       index[vertices[v].input_index] = static_cast<std::uint32_t>(v + 1);

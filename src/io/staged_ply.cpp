@@ -12,6 +12,7 @@
 #include "crust/util/error.hpp"
 #include "crust/util/types.hpp"
 #include "io/mapped_file.hpp"
+#include "io/staged_records.hpp"
 
 namespace crust::io {
 
@@ -109,11 +110,8 @@ namespace crust {
 
 void write_staged_ply(const std::filesystem::path& path, const StagedMesh& staged, const OutputParams& params) {
   const io::MappedFile vmap(staged.vertices), fmap(staged.faces);
-  if (vmap.size() < staged.vertex_count * sizeof(StagedVertex) || fmap.size() < staged.face_count * sizeof(StagedFace))
-    throw input_error((vmap.size() < staged.vertex_count * sizeof(StagedVertex) ? staged.vertices : staged.faces).string(),
-                      "the staged mesh file is truncated");
-  const std::span vertices(static_cast<const StagedVertex*>(vmap.data()), staged.vertex_count);
-  const std::span faces(static_cast<const StagedFace*>(fmap.data()), staged.face_count);
+  const auto vertices = io::staged_records<StagedVertex>(vmap, staged.vertex_count, staged.vertices);
+  const auto faces = io::staged_records<StagedFace>(fmap, staged.face_count, staged.faces);
   vmap.advise(io::MappedFile::Advice::sequential);
   fmap.advise(io::MappedFile::Advice::sequential);
   const io::StagedPlyLayout layout = io::staged_ply_layout(staged.vertex_count, staged.face_count, staged.wide_index, params);

@@ -25,6 +25,7 @@
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
 #include "io/staged_ply.hpp"
+#include "io/staged_records.hpp"
 #include "pipeline/run_stages.hpp"
 
 namespace crust {
@@ -50,9 +51,8 @@ std::array<Section, kSections> sections_of(const StagedOnRanks& mesh, const io::
                         std::uint64_t first_face, std::uint64_t numbered_from) {
     if (m.vertex_count > 0) v.map = io::MappedFile(m.vertices);
     if (m.face_count > 0) f.map = io::MappedFile(m.faces);
-    if (v.map.size() < m.vertex_count * sizeof(StagedVertex) || f.map.size() < m.face_count * sizeof(StagedFace))
-      throw input_error((v.map.size() < m.vertex_count * sizeof(StagedVertex) ? m.vertices : m.faces).string(),
-                        "the staged mesh file is truncated");
+    io::staged_records<StagedVertex>(v.map, m.vertex_count, m.vertices);
+    io::staged_records<StagedFace>(f.map, m.face_count, m.faces);
     v.count = m.vertex_count, v.record_bytes = layout.vertex_bytes, v.at = layout.vertex_at(first_vertex);
     f.count = m.face_count, f.record_bytes = io::StagedPlyLayout::kFaceBytes, f.at = layout.face_at(first_face);
     f.faces = true, f.first_vertex = numbered_from;
@@ -115,7 +115,6 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
   std::array<std::uint64_t, 1> blind{sees(where, layout.header) ? 0u : 1u};
   dist::sum_over_ranks(blind);
   PlyOnRanks result;
-  std::uint64_t written = 0;
   dist::SharedFile file;
   result.by_ranks = blind[0] == 0 && dist::ranks().size > 1 && file.open(where);
   if (result.by_ranks) {
@@ -160,6 +159,7 @@ PlyOnRanks write_ply_on_ranks(const fs::path& path, const StagedOnRanks& mesh, c
         }))
       return {};
   }
+  std::uint64_t written = 0;  // this rank's records, whoever wrote them
   for (const Section& s : sections) written += s.bytes();
   const RankFigures mine{written, seconds_since(t0), memory.peak(), dist::bytes_sent() - sent_before};
   result.ranks = dist::gather_values_to_root(mine);

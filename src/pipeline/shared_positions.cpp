@@ -22,6 +22,7 @@
 #include "crust/util/memory.hpp"
 #include "io/mapped_file.hpp"
 #include "io/positioned_file.hpp"
+#include "io/staged_records.hpp"
 #include "pipeline/run_stages.hpp"
 
 namespace crust {
@@ -96,8 +97,7 @@ VertexFiles vertex_files(const StagedOnRanks& mesh) {
   for (const StagedMesh* s : {&mesh.part, &mesh.border}) {
     if (s->vertex_count == 0) continue;
     files.maps.push_back(io::MappedFile::writable(s->vertices));
-    if (files.maps.back().size() < s->vertex_count * sizeof(StagedVertex))
-      throw input_error(s->vertices.string(), "the staged mesh file is truncated");
+    io::staged_records<StagedVertex>(files.maps.back(), s->vertex_count, s->vertices);  // long enough
     files.starts.push_back(files.starts.back() + s->vertex_count);
   }
   return files;
