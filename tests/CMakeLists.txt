@@ -14,6 +14,10 @@ set(CRUST_CLI_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_cli_inspect.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_data_safety.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_planted_links.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_hostile_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_changed_input.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_georeferenced_outputs.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_html_report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_resume.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_disk_full.cpp

@@ -120,7 +120,8 @@ std::unique_ptr<draco::Mesh> to_draco(const Mesh& mesh, bool normals, const Vec3
 
 /// Where absolute float32 positions would lose more than a tenth of the quantization step
 /// (a scan far from its coordinate origin: 6,000 km away, float32 keeps about 0.5 m), the
-/// positions are stored relative to the mesh's origin instead; zero otherwise.
+/// positions are stored relative to the centre of their bounding box instead (whatever
+/// mesh.origin is: zero once the exact positions are absolute); zero otherwise.
 Vec3 precision_offset(const Mesh& mesh, int position_bits) {
   Bounds b;
   for (const Vec3& v : mesh.vertices) b.extend(mesh.origin + v);
@@ -132,7 +133,11 @@ Vec3 precision_offset(const Mesh& mesh, int position_bits) {
   }
   const double step = extent / static_cast<double>((std::uint64_t{1} << position_bits) - 1);
   const double float_spacing = std::ldexp(1.0, std::ilogb(std::max(largest, 1e-300)) - 23);
-  return float_spacing > 0.1 * step ? mesh.origin : Vec3{};
+  if (float_spacing <= 0.1 * step) return {};
+  // The centre rounded to a whole float32 step of the scan's own size: a short offset to print.
+  const double unit = std::ldexp(1.0, std::ilogb(std::max(extent, 1e-300)) - 23);
+  const auto middle = [&](int i) { return std::round(0.5 * (b.min[i] + b.max[i]) / unit) * unit; };
+  return {middle(0), middle(1), middle(2)};
 }
 
 void check_params(const std::string& file, const OutputParams& params) {

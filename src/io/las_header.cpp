@@ -135,6 +135,17 @@ LasHeader parse_las_header(const std::string& file, std::string_view data) {
   h.count = get<std::uint32_t>(data, kLegacyCount);
   if (h.version_minor >= 4 && h.header_size >= kCount64 + 8 && data.size() >= kCount64 + 8) {
     const std::uint64_t count64 = get<std::uint64_t>(data, kCount64);
+    if (h.count != 0 && count64 != 0 && count64 != h.count) {
+      const std::uint64_t held = h.point_offset < data.size() && h.record_length > 0
+                                     ? (data.size() - h.point_offset) / h.record_length
+                                     : 0;
+      h.count_warning = file + ": the LAS 1.4 header's point counts disagree: the legacy count says " +
+                        std::to_string(h.count) + ", the 64-bit count " + std::to_string(count64) +
+                        "; the file holds " + std::to_string(held) + " records: reading the " +
+                        std::to_string(count64) + " of the 64-bit count (the LAS 1.4 one), " +
+                        (held > count64 ? std::to_string(held - count64) + " records after them are left out"
+                                        : std::string("every record"));
+    }
     if (count64 != 0 || h.count == 0) h.count = count64;
   }
   check_sizes(file, h, data.size());

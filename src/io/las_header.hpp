@@ -18,6 +18,7 @@ struct LasHeader {
   std::size_t record_length = 0;  // bytes per point record
   std::uint64_t count = 0;        // point records (the 64-bit count from LAS 1.4 on)
   Vec3 scale, offset;             // X = record.x * scale.x + offset.x, ...
+  std::string count_warning;      // LAS 1.4: the legacy and 64-bit counts disagree (both named)
 };
 
 /// Reads the public header at the start of `data` and checks every field the reader relies

@@ -42,11 +42,13 @@ void read_las_records(const LasHeader& h, std::string_view data, std::uint64_t f
 
 void read_las(const std::string& file, std::string_view data, PointSink& points) {
   const LasHeader h = parse_las_header(file, data);
+  if (!h.count_warning.empty()) points.warn(h.count_warning);
   read_las_records(h, data, 0, h.count, points);
 }
 
 void read_las_share(const std::string& file, std::string_view data, const ReadShare& share, PointSink& points) {
   const LasHeader h = parse_las_header(file, data);  // checks that the file holds every record
+  if (share.part + 1 == share.parts && !h.count_warning.empty()) points.warn(h.count_warning);  // once
   read_las_records(h, data, share_begin(h.count, share, share.part), share_begin(h.count, share, share.part + 1),
                    points);
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "crust/util/error.hpp"
+#include "crust/util/interrupt.hpp"
 
 namespace crust::io {
 
@@ -51,12 +52,16 @@ MappedFile::MappedFile(const std::filesystem::path& path, bool writable, std::op
       throw e;
     }
     data_ = p;
+    slot_ = register_mapping(data_, size_, path);
   }
   ::close(fd);  // the mapping keeps the file
 }
 
 MappedFile::MappedFile(MappedFile&& o) noexcept
-    : path_(std::move(o.path_)), data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)) {}
+    : path_(std::move(o.path_)),
+      data_(std::exchange(o.data_, nullptr)),
+      size_(std::exchange(o.size_, 0)),
+      slot_(std::exchange(o.slot_, -1)) {}
 
 MappedFile& MappedFile::operator=(MappedFile&& o) noexcept {
   if (this != &o) {
@@ -64,6 +69,7 @@ MappedFile& MappedFile::operator=(MappedFile&& o) noexcept {
     path_ = std::move(o.path_);
     data_ = std::exchange(o.data_, nullptr);
     size_ = std::exchange(o.size_, 0);
+    slot_ = std::exchange(o.slot_, -1);
   }
   return *this;
 }
@@ -71,6 +77,7 @@ MappedFile& MappedFile::operator=(MappedFile&& o) noexcept {
 MappedFile::~MappedFile() { reset(); }
 
 void MappedFile::reset() noexcept {
+  release_mapping(std::exchange(slot_, -1));
   if (data_ != nullptr) ::munmap(data_, size_);
   data_ = nullptr;
   size_ = 0;

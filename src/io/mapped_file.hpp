@@ -33,6 +33,7 @@ class MappedFile {
   std::filesystem::path path_;
   void* data_ = nullptr;
   std::size_t size_ = 0;
+  int slot_ = -1;  // register_mapping's: a SIGBUS in it names the file
 };
 
 }  // namespace crust::io

@@ -62,7 +62,9 @@ void stream_binary_ply(const std::filesystem::path& path, const io::PlyHeader& h
           const int p = vertex_element->find(std::string(1, static_cast<char>('x' + c)));
           xyz[c] = src.decode(r + offset[c], props[static_cast<std::size_t>(p)].type);
         }
-        return Vec3{xyz[0], xyz[1], xyz[2]};
+        const Vec3 at{xyz[0], xyz[1], xyz[2]};
+        if (!is_finite(at)) throw input_error(file, "vertex " + std::to_string(v) + " is not finite");
+        return at;
       };
       std::vector<std::uint64_t> polygon;
       for (std::uint64_t f = 0; f < e.count; ++f) {
@@ -74,6 +76,9 @@ void stream_binary_ply(const std::filesystem::path& path, const io::PlyHeader& h
             continue;
           }
           if (!src.value(prop.count_type, n)) throw input_error(file, "truncated at face " + std::to_string(f));
+          if (static_cast<int>(p) == list && n < 3)  // as the reading in memory says it
+            throw input_error(file, "face " + std::to_string(f) + " has " + std::to_string(static_cast<long long>(n)) +
+                                        " vertices (at least 3 needed)");
           polygon.clear();
           for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(n); ++k) {
             double index = 0;

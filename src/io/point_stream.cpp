@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "crust/util/checksum.hpp"
 #include "crust/util/error.hpp"
 #include "io/file_buffer.hpp"
 #include "io/readers.hpp"
@@ -105,6 +106,24 @@ struct PointStream::Impl {
   std::uint64_t dropped = 0;
   std::uint64_t scans = 0;  // the readers' warnings are logged on the first scan only
   std::optional<std::uint64_t> announced;  // a share's .pts count line
+  std::optional<std::uint64_t> checksum;   // of the whole file, from the first whole pass
+
+  /// Throws crust::Error (input) naming the file when it is no longer the file first read.
+  void check_unchanged(const char* when) const {
+    if (const std::string change = io::identity_change(path, file.identity); !change.empty())
+      throw changed(when, change);
+  }
+  Error changed(const char* when, const std::string& change) const {
+    return input_error(path.string(), "the input changed while crust ran (" + change + ", found " + when +
+                                          "): its points would no longer be the ones the mesh was made of; run "
+                                          "again on the finished file");
+  }
+  /// After a whole pass: the checksum of what was read, the first one kept, later ones compared.
+  void check_contents() {
+    const std::uint64_t now = bytes_checksum(file.view());
+    if (checksum && *checksum != now) throw changed("after a later pass over it", "its contents differ");
+    checksum = now;
+  }
 };
 
 PointStream::PointStream(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
@@ -148,16 +167,27 @@ void PointStream::scan_share(const ReadShare& share, std::uint64_t first_index, 
   // The readers' warnings on the first pass only: a share warns of what it alone can see
   // (the last share of a PLY, data after the records); a .pts share's count line is handed on.
   sink.set_warnings(impl_->scans++ == 0);
+  impl_->check_unchanged("before a pass over it");
   if (share.parts <= 1) {
     impl_->read(file, impl_->file.view(), sink);
+    impl_->check_contents();
   } else {
     const bool cut = impl_->read_share && impl_->read_share(file, impl_->file.view(), share, sink);
     if (!cut && share.part == 0) impl_->read(file, impl_->file.view(), sink);
   }
   sink.finish();
+  impl_->check_unchanged("after a pass over it");
   impl_->records = record - first_index;
   impl_->dropped = dropped;
   impl_->announced = sink.announced();
+}
+
+std::uint64_t PointStream::content_checksum() {
+  if (!impl_->checksum) {
+    impl_->check_unchanged("before its checksum");
+    impl_->checksum = bytes_checksum(impl_->file.view());
+  }
+  return *impl_->checksum;
 }
 
 void PointStream::note_counts(std::uint64_t points_in_file, std::uint64_t dropped_nonfinite) {

@@ -19,6 +19,23 @@ constexpr std::string_view kSeparators = " \t\v\f,;";
 
 bool is_comment(std::string_view line) { return line.starts_with('#') || line.starts_with("//"); }
 
+/// Whether the numbers of `line` are separated both by whitespace alone and by ',' or ';'
+/// ("94,886 91,554 98,416": decimal commas, which would read as (94, 886, 91)).
+bool mixes_separators(std::string_view line) {
+  bool spaces = false, delimiters = false;
+  for (std::size_t i = 0; i < line.size();) {
+    if (kSeparators.find(line[i]) == std::string_view::npos) {
+      ++i;
+      continue;
+    }
+    bool delimiter = false;
+    for (; i < line.size() && kSeparators.find(line[i]) != std::string_view::npos; ++i)
+      delimiter = delimiter || line[i] == ',' || line[i] == ';';
+    (delimiter ? delimiters : spaces) = true;
+  }
+  return spaces && delimiters;
+}
+
 /// Whether `text` holds a line that is neither blank nor a comment (the first such line of a
 /// .pts file may be its count line: a share after blank and comment lines alone starts there).
 bool has_record(std::string_view text) {
@@ -56,6 +73,7 @@ class TextPointParser {
   bool count_header(std::string_view line);
   bool pts_tag(std::string_view first);
   Vec3 point(Fields& fields, std::string_view first);
+  std::string_view line_;  // the line point() parses
 
   const std::string& file_;
   std::string_view whole_;
@@ -75,6 +93,7 @@ void TextPointParser::run(PointSink& points) {
     const bool first = std::exchange(first_record_, false);
     if (first && pts_ && count_header(line)) continue;
     Fields fields(line, kSeparators);
+    line_ = line;
     std::string_view token;
     fields.next(token);
     if (pts_ && pts_tag(token)) continue;
@@ -106,6 +125,11 @@ bool TextPointParser::pts_tag(std::string_view first) {
 Vec3 TextPointParser::point(Fields& fields, std::string_view token) {
   if (pts_ && token == "p" && !fields.next(token)) {
     fail("expected three numbers (x y z), found none");
+  }
+  if (mixes_separators(line_)) {
+    fail("'" + std::string(line_.substr(0, 60)) +
+         "' separates its numbers both by spaces and by ',' or ';': decimal commas? crust reads '.' as the decimal "
+         "point and ',' or ';' as separators; write the numbers with '.' (e.g. tr ',' '.'), or separate them one way");
   }
   std::array<double, 3> c{};
   for (std::size_t i = 0; i < 3; ++i) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "crust/pipeline/path_checks.hpp"
 #include "crust/pipeline/work_directory.hpp"
 #include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
@@ -73,10 +74,14 @@ std::filesystem::path locate(const std::string& path, const std::filesystem::pat
   return base / p;
 }
 
-/// JSON inside <script>: "</" would end the element early.
-std::string script_safe(std::string json) {
-  for (auto pos = json.find("</"); pos != std::string::npos; pos = json.find("</", pos + 3)) json.replace(pos, 2, "<\\/");
-  return json;
+/// JSON inside <script>: every "<" as the JSON escape \u003c ("</script>" would end the
+/// element early, "<!--" would open an HTML comment that hides the rest of the page); outside
+/// strings JSON has no "<".
+std::string script_safe(const std::string& json) {
+  std::string safe;
+  safe.reserve(json.size());
+  for (const char c : json) safe += c == '<' ? std::string("\\u003c") : std::string(1, c);
+  return safe;
 }
 
 std::string page(const Json& run, const Json& files, const std::filesystem::path& bundle) {
@@ -98,6 +103,26 @@ Json figure(double v) {
   return v;
 }
 
+/// What `crust report` reads (the JSON, each item's input and output, which the page
+/// embeds) and writes (the page).
+RunPaths report_paths(const std::filesystem::path& json, const Json& run, const std::filesystem::path& html) {
+  RunPaths paths;
+  paths.reads.push_back({"report", json});
+  paths.writes.push_back({"page", html});
+  const std::filesystem::path base = json.parent_path();
+  const auto add = [&](const Json& object) {
+    if (!object.is_object()) return;
+    if (const std::string input = text(object, "input"); !input.empty()) paths.reads.push_back({"input", locate(input, base)});
+    if (const std::string output = text(object, "output"); !output.empty())
+      paths.reads.push_back({"output", locate(output, base)});
+  };
+  if (!run.is_object()) return paths;
+  add(run);
+  if (run.contains("items") && run["items"].is_array())
+    for (const Json& item : run["items"]) add(item);
+  return paths;
+}
+
 }  // namespace
 
 namespace {
@@ -107,7 +132,7 @@ Json item_json(const RunItemRecord& r) {
   return {{"input", r.input}, {"output", r.output}, {"status", r.status}, {"error", r.error},
           {"points", figure(r.points)}, {"triangles", figure(r.triangles)}, {"seconds", r.seconds},
           {"peak_rss_bytes", figure(r.peak_rss_bytes)}, {"output_bytes", figure(r.output_bytes)},
-          {"stages_reused", r.stages_reused}, {"rank", r.rank}, {"report", std::move(report)}};
+          {"stages_reused", r.stages_reused}, {"rank", r.rank}, {"settings", r.settings}, {"report", std::move(report)}};
 }
 
 }  // namespace
@@ -122,6 +147,7 @@ RunItemRecord run_item_from_json(const std::string& json) {
   r.peak_rss_bytes = number(j, "peak_rss_bytes"), r.output_bytes = number(j, "output_bytes");
   for (const Json& s : j.value("stages_reused", Json::array())) r.stages_reused.push_back(s.get<std::string>());
   r.rank = static_cast<int>(number(j, "rank"));
+  r.settings = text(j, "settings");
   if (j.contains("report") && j["report"].is_object()) r.report_json = j["report"].dump();
   return r;
 }
@@ -155,6 +181,11 @@ std::filesystem::path viewer_bundle_path() {
 }
 
 void write_html_report(const std::filesystem::path& html, const std::string& json_text, const std::string& source) {
+  write_file_atomically(html, html_report_page(html, json_text, source), "HTML report");
+}
+
+std::string html_report_page(const std::filesystem::path& html, const std::string& json_text, const std::string& source,
+                             const std::filesystem::path& mesh_file) {
   Json run = parse(json_text, source);
   if (!run.is_object() || (!run.contains("crust_run") && !(run.contains("stages") && run.contains("input"))))
     throw input_error(source, "not a crust report (neither a run's crust-run JSON nor one input's --report JSON)");
@@ -166,12 +197,12 @@ void write_html_report(const std::filesystem::path& html, const std::string& jso
     const Json& item = run["items"][i];
     const Json& report = item.contains("report") && item["report"].is_object() ? item["report"] : Json::object();
     const std::string output = text(item, "output").empty() ? text(report, "output") : text(item, "output");
-    detail::embed_item_files(files, i, locate(output, base), locate(text(item, "input"), base),
+    detail::embed_item_files(files, i, mesh_file.empty() ? locate(output, base) : mesh_file, locate(text(item, "input"), base),
                              static_cast<std::uint64_t>(number(report, "points_in_file")));
   }
   const std::filesystem::path bundle = viewer_bundle_path();
   if (bundle.empty()) spdlog::warn("{}: the report viewer is not built: the page shows no figures", html.string());
-  write_file_atomically(html, page(run, files, bundle), "HTML report");
+  return page(run, files, bundle);
 }
 
 std::filesystem::path regenerate_html_report(const std::filesystem::path& path, const std::filesystem::path& out) {
@@ -187,8 +218,9 @@ std::filesystem::path regenerate_html_report(const std::filesystem::path& path, 
   if (html.empty())
     html = json.filename() == kRunJsonName ? json.parent_path() / "report.html"
                                            : std::filesystem::path(json).replace_extension(".html");
-  if (html == json) throw Error(Error::Kind::usage, html.string() + ": the page would replace its JSON");
-  write_html_report(html, read_file_bytes(json, "report"), json.string());
+  const std::string text = read_file_bytes(json, "report");
+  check_run_paths(report_paths(json, parse(text, json.string()), html));  // -o onto what it reads: refused
+  write_html_report(html, text, json.string());
   return html;
 }
 

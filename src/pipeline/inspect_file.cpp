@@ -2,7 +2,6 @@
 #include "crust/pipeline/inspect_file.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include "crust/io/mesh_io.hpp"
 #include "crust/io/mesh_stream.hpp"
@@ -11,6 +10,7 @@
 #include "crust/mesh/streamed_inspect.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
+#include "crust/util/safe_directory.hpp"
 #include "io/file_buffer.hpp"
 
 namespace crust {
@@ -40,26 +40,13 @@ void load_reference(const std::filesystem::path& path, Reference& ref, InspectOp
   options.reference_points = &ref.points;
 }
 
-/// A scratch directory for the sort runs, removed with it.
-struct Scratch {
-  Scratch() {
-    path = std::filesystem::temp_directory_path() / ("crust-inspect-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(path);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::filesystem::path path;
-};
-
 Inspection streamed(const std::filesystem::path& mesh, const MeshStreamInfo& info, const InspectFileOptions& o,
                     InspectOptions& options, std::uint64_t budget) {
-  const Scratch scratch;
+  const ScratchDirectory scratch("crust-inspect");  // for the sort runs: private, fresh (mkdtemp)
   // The union-find takes 5 bytes per triangle; the sorts and the distance batches share most of the rest.
   const double rest = static_cast<double>(budget) - kStreamedBytesPerTriangle * static_cast<double>(info.triangles);
   const auto sorts = static_cast<std::size_t>(std::max(64.0 * (1 << 20), 0.6 * rest));
-  StreamedInspector inspector(scratch.path, sorts, options, info.vertices, info.triangles);
+  StreamedInspector inspector(scratch.path(), sorts, options, info.vertices, info.triangles);
   if (!o.points.empty()) inspector.match_inputs();
   stream_mesh_triangles(mesh, [&](const std::array<std::uint64_t, 3>& k, const std::array<Vec3, 3>& p) {
     inspector.add(k, p);

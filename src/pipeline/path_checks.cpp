@@ -60,6 +60,14 @@ void check_run_paths(const RunPaths& paths) {
                              dir.string() + ", which is emptied at the end: nothing was done; choose another " +
                              "work directory");
   }
+  for (const fs::path& dir : paths.replaced_directories) {
+    if (dir.empty()) continue;
+    for (const auto* list : {&paths.reads, &paths.writes})
+      for (const RunPath& p : *list)
+        if (!p.path.empty() && inside(p.path, dir))
+          throw config_error("the " + p.role + " " + p.path.string() + " lies inside " + dir.string() +
+                             ", the directory a tileset output replaces: nothing was done; put it elsewhere");
+  }
 }
 
 }  // namespace crust

@@ -37,7 +37,9 @@
 #include "pipeline/decimation_checkpoints.hpp"
 #include "pipeline/resumable_step.hpp"
 #include "pipeline/run_stages.hpp"
+#include "crust/pipeline/html_report.hpp"
 #include "crust/pipeline/resume.hpp"
+#include "io/file_buffer.hpp"
 
 namespace crust {
 namespace {
@@ -346,10 +348,50 @@ void run_step(const RunStep& step, RunContext& r) {
                         *r.resume, r.config, r.report);
 }
 
+/// Creates the missing directories above an output (as `crust run` always did).
+void create_parent_directory(const std::filesystem::path& path) {
+  if (path.empty() || path.parent_path().empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw resource_error(path.string() + ": cannot create its directory " + path.parent_path().string() + " (" +
+                               ec.message() + ")");
+}
+
+/// Test hook (tests/pipeline/test_changed_input.cpp): CRUST_DEBUG_PAUSE_BEFORE=STAGE:MS holds
+/// the run for MS milliseconds before the step whose stages begin with STAGE, announced in
+/// the log, so that a test can change the input then.
+void debug_pause_before(std::string_view stages) {
+  const char* hook = std::getenv("CRUST_DEBUG_PAUSE_BEFORE");
+  if (!hook) return;
+  const std::string_view spec(hook);
+  const std::size_t colon = spec.find(':');
+  const std::string_view stage = spec.substr(0, colon);
+  if (colon == std::string_view::npos || stage.empty() || stages.substr(0, stages.find(' ')) != stage) return;
+  spdlog::info("test hook: pausing before {}", stage);
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(hook + colon + 1)));
+}
+
+/// A .drc output that may become a tileset (output.tiles, or a mesh too large for one .drc)
+/// takes the directory named after it: one that is not a tileset of crust's is refused now,
+/// before any work, when the output is a tileset for sure; otherwise a warning says that it
+/// would be refused then.
+void check_tileset_directory(const std::filesystem::path& output, const Config& config) {
+  if (io::lowercase_extension(output) != ".drc") return;
+  const std::filesystem::path dir = output.parent_path() / output.stem();
+  if (config.output.tiles) return check_tileset_target(dir);
+  if (std::error_code ec; !std::filesystem::exists(dir, ec)) return;
+  if (const std::filesystem::path foreign = foreign_tileset_entry(dir); !foreign.empty())
+    spdlog::warn("{}: should this output become a tileset (a mesh too large for one .drc), {} is in the way and "
+                 "the run would fail then: it is not a tileset of crust's",
+                 output.string(), dir.string());
+}
+
 }  // namespace
 
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
-                      const Config& config, Report& report, bool inspect, const std::filesystem::path& report_path) {
+                      const Config& config, Report& report, bool inspect, const std::filesystem::path& report_path,
+                      const std::filesystem::path& html_path) {
+  reset_peak_rss();  // this input's peak, not an earlier one's of the same process (a job)
   PrivateMemorySampler sampler(20, report.started);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,  // every stage, not only the core
                             static_cast<std::size_t>(effective_threads(config)));
@@ -358,22 +400,23 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   if (!is_supported_mesh_format(output))
     throw Error(Error::Kind::usage,
                 output.string() + ": unsupported output format (supported: " + supported_mesh_formats() + ")");
-  const std::filesystem::path output_dir = output.parent_path();
-  if (!output_dir.empty() && !std::filesystem::is_directory(output_dir))  // fail before the work, not after
-    throw resource_error(output.string() + ": the output directory " + output_dir.string() + " does not exist");
   PointStream stream(input);  // input errors before anything is created
+  for (const std::filesystem::path& path : {output, report_path, html_path}) create_parent_directory(path);
+  check_tileset_directory(output, config);
   // Every output gets its temporary now: one that cannot be written fails before the work;
   // all of them are renamed into place together at the end, or none.
   OutputSet outputs;
   AtomicOutput& mesh_output = outputs.add(output);
   const AtomicOutput* report_output = report_path.empty() ? nullptr : &outputs.add(report_path);
+  const AtomicOutput* html_output = html_path.empty() ? nullptr : &outputs.add(html_path);
   WorkDirectory work(work_directory_for(output, config), config.run.keep_workdir, config.run.resume);
   RunContext run{config, report, stream, work.path(), input.string(), mesh_output, inspect, sampler};
-  ResumeState resume(work.path(), input, config.run.resume);
+  ResumeState resume(work.path(), input, config.run.resume, [&stream] { return stream.content_checksum(); });
   run.resume = &resume;
   std::uint64_t workdir_peak = 0;  // after each step (files are written and removed within steps too)
   for (const RunStep& step : kRunSteps) {
     if (!step.applies(run)) continue;
+    debug_pause_before(step.stages);
     run_step(step, run);
     release_free_memory();  // what the step freed, before the next one allocates
     workdir_peak = std::max(workdir_peak, directory_bytes(work.path()));
@@ -382,6 +425,11 @@ void reconstruct_file(const std::filesystem::path& input, const std::filesystem:
   report.memory_budget_bytes = resolve_memory_budget(config.grid.memory_budget);
   report.memory = sampler.series();
   if (report_output) report.write_json(*report_output);
+  if (html_output) {  // the page embeds the mesh from its temporary: every output goes in together
+    const std::string page =
+        html_report_page(html_path, report.to_json(), html_path.string(), mesh_output.temp_path());
+    write_bytes(html_output->temp_path(), page, html_path, "HTML report");
+  }
   outputs.commit(0);  // from here an interrupt changes nothing: exit 0
   // Test hook (tests/pipeline/test_data_safety.cpp): hold the finished run to interrupt it here.
   if (const char* pause = std::getenv("CRUST_DEBUG_PAUSE_AFTER_COMMIT_MS"))

@@ -2,7 +2,6 @@
 #include "pipeline/report_files.hpp"
 
 #include <algorithm>
-#include <unistd.h>
 #include <vector>
 
 #include "crust/io/mesh_io.hpp"
@@ -10,6 +9,7 @@
 #include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/memory.hpp"
+#include "crust/util/safe_directory.hpp"
 #include "io/file_buffer.hpp"
 
 namespace crust::detail {
@@ -48,12 +48,10 @@ void embed_tileset(nlohmann::ordered_json& files, std::size_t item, const std::f
 
 /// .off and .obj, which the viewer does not read, go in as binary PLY.
 std::string as_ply(const std::filesystem::path& mesh_file) {
-  const std::filesystem::path temp =
-      std::filesystem::temp_directory_path() / ("crust-report-" + std::to_string(::getpid()) + ".ply");
+  const ScratchDirectory scratch("crust-report");
+  const std::filesystem::path temp = scratch.path() / "mesh.ply";
   write_mesh(temp, read_mesh(mesh_file));
-  std::string bytes = read_bytes(temp);
-  std::filesystem::remove(temp);
-  return bytes;
+  return read_bytes(temp);
 }
 
 void embed_mesh(nlohmann::ordered_json& files, std::size_t item, const std::filesystem::path& output) {

@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sys/stat.h>
@@ -20,8 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr int kManifestVersion = 1;
-constexpr std::size_t kHeaderBytes = 64 << 10;  // the input's identity checksums its first 64 KiB
+constexpr int kManifestVersion = 2;  // 2: the input's identity holds the checksum of its whole contents
 constexpr const char* kManifestDir = "stages";
 
 std::string hex(std::uint64_t v) {
@@ -30,16 +30,13 @@ std::string hex(std::uint64_t v) {
   return text;
 }
 
-/// The input file as the manifests know it: size, modification time, its first bytes.
+/// The input file as the key chain knows it: size and modification time (its contents'
+/// checksum is added when first needed: Impl::identity).
 Json input_identity(const fs::path& input) {
   struct stat st{};
   if (::stat(input.c_str(), &st) != 0) return Json{{"path", input.string()}};
-  std::ifstream in(input, std::ios::binary);
-  std::string head(kHeaderBytes, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
   const auto mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-  return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}, {"head", hex(bytes_checksum(head))}};
+  return Json{{"size", static_cast<long long>(st.st_size)}, {"mtime_ns", mtime_ns}};
 }
 
 Json record_json(const StageRecord& r) {
@@ -87,6 +84,12 @@ struct ResumeState::Impl {
   std::map<std::string, AppendLog> appended;  // the checkpointed step's append-only files
   std::set<std::string> kept_files;      // named by the manifests reused so far
   std::set<std::string> kept_manifests;  // their file names in stages/
+  std::function<std::uint64_t()> contents;  // the input's checksum (the grid pass's, or read when asked)
+  /// The input's identity with the checksum of its whole contents.
+  const Json& identity() {
+    if (!input.contains("contents")) input["contents"] = hex(contents());
+    return input;
+  }
   fs::path manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".json"); }
   fs::path partial_manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".partial.json"); }
   /// Why the files of manifest `m` cannot be taken, or empty when they can.
@@ -125,9 +128,12 @@ std::optional<Json> read_manifest(const fs::path& path) {
 
 }  // namespace
 
-ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume) : impl_(std::make_unique<Impl>()) {
+ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume,
+                         std::function<std::uint64_t()> input_checksum)
+    : impl_(std::make_unique<Impl>()) {
   impl_->workdir = std::move(workdir);
   impl_->input = input_identity(input);
+  impl_->contents = std::move(input_checksum);
   impl_->reusing = resume;
   impl_->previous = hex(bytes_checksum("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
   std::error_code ec;
@@ -153,7 +159,8 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
   const auto stop = [&](const std::string& why) -> std::optional<nlohmann::json> {
     // A checkpoint of the step's progress with the same key: its files stay, the step goes on from it.
     const std::optional<Json> p = read_manifest(impl_->partial_manifest(step));
-    if (p && p->value("key", std::string()) == key && p->contains("files") && impl_->files_differ(*p).empty()) {
+    if (p && p->value("key", std::string()) == key && p->value("input", Json()) == impl_->identity() &&
+        p->contains("files") && impl_->files_differ(*p).empty()) {
       for (const Json& f : (*p)["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
       for (const Json& f : p->value("appended", Json::array())) {
         impl_->kept_files.insert(f["name"].get<std::string>());
@@ -181,10 +188,8 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
   } catch (const Json::exception&) {
     return stop(path.string() + " is not valid JSON");
   }
-  if (m.value("key", std::string()) != key) {
-    return stop(m.value("input", Json()) != impl_->input ? "the input file changed"
-                                                         : "the configuration it depends on changed");
-  }
+  if (m.value("input", Json()) != impl_->identity()) return stop("the input file changed");
+  if (m.value("key", std::string()) != key) return stop("the configuration it depends on changed");
   if (const std::string why = impl_->files_differ(m); !why.empty()) return stop(why);
   for (const Json& f : m["files"]) impl_->kept_files.insert(f["name"].get<std::string>());
   impl_->kept_manifests.insert(path.filename().string());
@@ -204,7 +209,7 @@ std::optional<nlohmann::json> ResumeState::reuse(const std::string& step, const 
 void ResumeState::complete(const std::string& step, const std::string& key, const std::vector<std::string>& files,
                            const Report& report, std::size_t first_record, const nlohmann::json& state) {
   impl_->reusing = false;  // a step ran: the later ones depend on it
-  Json m{{"version", kManifestVersion}, {"step", step}, {"key", key}, {"input", impl_->input},
+  Json m{{"version", kManifestVersion}, {"step", step}, {"key", key}, {"input", impl_->identity()},
          {"files", Json::array()}, {"records", Json::array()}, {"state", Json(state)}};
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
@@ -218,7 +223,7 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
 
 void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohmann::json& state,
                              const std::vector<std::string>& appended, const std::vector<KnownFile>& known) {
-  Json m{{"version", kManifestVersion}, {"step", impl_->step}, {"key", impl_->previous}, {"input", impl_->input},
+  Json m{{"version", kManifestVersion}, {"step", impl_->step}, {"key", impl_->previous}, {"input", impl_->identity()},
          {"files", Json::array()}, {"appended", Json::array()}, {"state", Json(state)}};
   for (const std::string& name : appended) {
     const fs::path file = impl_->workdir / name;

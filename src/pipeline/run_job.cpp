@@ -5,10 +5,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "crust/pipeline/html_report.hpp"
+#include "crust/pipeline/resume.hpp"
 #include "crust/util/atomic_file.hpp"
+#include "crust/util/checksum.hpp"
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
 #include "crust/util/memory.hpp"
@@ -51,6 +55,7 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
     paths.writes.push_back({"output", item.output});
     paths.writes.push_back({"report", item.report});
     paths.work_directories.push_back(item_work_directory(item, config, job_file.parent_path(), items.size()));
+    if (item.output.extension() == ".drc") paths.replaced_directories.push_back(item.output.parent_path() / item.output.stem());
   }
   if (!config.job.log.empty()) paths.writes.push_back({"log", resolve_job_path(job_file.parent_path(), config.job.log)});
   if (const std::filesystem::path html = html_report_path(job_file, config, items); !html.empty()) {
@@ -117,29 +122,59 @@ void write_run_reports(const std::filesystem::path& html, const std::filesystem:
   spdlog::info("report: {}", html.string());
 }
 
+/// The key of the settings an item's output depends on: every key but the run's own
+/// (threads, work directory, resume) and the job's reports.
+std::string settings_key(const Config& config) {
+  const std::string values = config_values(
+      config, {"grid.", "outliers.", "preprocess.", "denoise.", "decimate.", "crust.", "repair.", "output."});
+  return std::to_string(bytes_checksum(values));
+}
+
+/// The items of the job's earlier crust-run.json by output (none when there is none).
+std::map<std::string, RunItemRecord> earlier_items(const std::filesystem::path& html) {
+  std::map<std::string, RunItemRecord> items;
+  std::error_code ec;
+  if (html.empty() || !std::filesystem::exists(run_json_path(html), ec)) return items;
+  try {
+    const nlohmann::json run = nlohmann::json::parse(read_file_bytes(run_json_path(html), "run's JSON"));
+    for (const auto& item : run.value("items", nlohmann::json::array())) {
+      RunItemRecord r = run_item_from_json(item.dump());
+      items.emplace(r.output, std::move(r));
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: cannot read the earlier run's figures ({})", run_json_path(html).string(), e.what());
+  }
+  return items;
+}
+
 bool failed(const RunItemRecord& row) { return row.status == "FAILED" || row.status == "busy"; }
 
 /// One input of the job: skipped when up to date, else reconstructed; a failure is its row's.
 RunItemRecord run_item(const JobItem& item, std::size_t items, const std::filesystem::path& job_file,
-                       const Config& config, const std::filesystem::path& html, bool force, Progress* progress) {
+                       const Config& config, const std::filesystem::path& html, bool force, Progress* progress,
+                       const std::map<std::string, RunItemRecord>& earlier) {
   RunItemRecord row;
   row.input = std::filesystem::absolute(item.input).string();  // crust report works from anywhere
   row.output = std::filesystem::absolute(written_output(item)).string();
   row.status = "ok";
-  if (!force && up_to_date(item)) {
+  row.settings = settings_key(config);
+  const auto before = earlier.find(row.output);
+  const RunItemRecord* last = before == earlier.end() ? nullptr : &before->second;
+  if (!force && up_to_date(item) && last && !last->settings.empty() && last->settings != row.settings) {
+    spdlog::info("{}: {} was made with other settings: made again", item.input.string(),
+                 written_output(item).string());
+  } else if (!force && up_to_date(item)) {
     spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
+    if (last && last->status == "ok") row = *last;  // its figures from the run that made it
     row.status = "skipped";
-    row.report_json = earlier_report(item);
+    row.settings = settings_key(config);
+    if (row.report_json.empty()) row.report_json = earlier_report(item);
+    row.stages_reused.clear();
     return row;
   }
   const auto start = std::chrono::steady_clock::now();
   set_interrupt_exit_status(-1);  // an interrupt from here on stops an unfinished item
   try {
-    for (const auto* path : {&item.output, &item.report}) {
-      std::error_code ec;
-      if (!path->empty()) std::filesystem::create_directories(path->parent_path(), ec);
-      if (ec) throw resource_error(path->string() + ": cannot create its directory (" + ec.message() + ")");
-    }
     Report report;
     report.progress = progress;
     Config item_config = config;
@@ -193,7 +228,7 @@ void run_shared_item(const std::vector<JobItem>& all, std::size_t index, const s
   const std::size_t items = all.size();
   dist::set_shared_job(true);
   if (part.figures.rank == 0) {
-    RunItemRecord row = run_item(item, items, job_file, config, html, force, progress);
+    RunItemRecord row = run_item(item, items, job_file, config, html, force, progress, earlier_items(html));
     dist::release_waiting_ranks();  // when it was skipped, failed or not decimated
     if (dist::out_of_step()) throw std::runtime_error(item.input.string() + ": " + row.error);
     part.figures.items += 1;
@@ -224,6 +259,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
                    "each, all ranks decimate it)",
                    shared, shared_above);
   }
+  const std::map<std::string, RunItemRecord> earlier = earlier_items(html);
   detail::RankPart part;
   part.figures.rank = ranks.rank;
   part.figures.host = dist::host_name();
@@ -235,7 +271,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (owners[i] != ranks.rank) continue;
-      RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress);
+      RunItemRecord row = run_item(items[i], items.size(), job_file, config, html, force, progress, earlier);
       row.rank = ranks.rank;
       part.figures.items += 1;
       part.figures.points += row.points;

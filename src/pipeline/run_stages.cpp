@@ -250,13 +250,7 @@ void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config&
   } else {
     write_mesh(output, std::move(mesh), config.output);  // freed early: a lower peak
   }
-  stage.count("vertices", vertices);
-  stage.count("triangles", triangles);
-  for (auto& [key, value] : report.summary) {
-    if (key == "vertices") value = vertices;
-    if (key == "triangles") value = triangles;
-  }
-  account_points(report);
+  count_written_mesh(stage, report, static_cast<std::uint64_t>(vertices), static_cast<std::uint64_t>(triangles));
 }
 
 /// crust inspect's figures of the result, with the exact input points.

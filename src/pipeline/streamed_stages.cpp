@@ -213,10 +213,16 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const st
 void count_written_mesh(StageTimer& stage, Report& report, std::uint64_t vertices, std::uint64_t faces) {
   stage.count("vertices", static_cast<double>(vertices));
   stage.count("triangles", static_cast<double>(faces));
-  for (auto& [key, value] : report.summary) {
-    if (key == "vertices") value = static_cast<double>(vertices);
-    if (key == "triangles") value = static_cast<double>(faces);
-  }
+  // Set here, not only by the in-memory stages: a resumed run may have taken those from its work directory.
+  const auto set = [&](const std::string& key, double v) {
+    for (auto& [k, value] : report.summary)
+      if (k == key) return void(value = v);
+    report.summary.emplace_back(key, v);
+  };
+  set("points_in_file", report.count("grid", "points_in_file", 0));
+  set("points", report.count("prepare", "points", 0));
+  set("vertices", static_cast<double>(vertices));
+  set("triangles", static_cast<double>(faces));
   account_points(report);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 
 #include "crust/util/error.hpp"
 #include "crust/util/interrupt.hpp"
+#include "crust/util/safe_directory.hpp"
 
 namespace crust {
 
@@ -64,13 +66,9 @@ fs::path default_work_directory(const fs::path& output) {
 
 WorkDirectory::WorkDirectory(fs::path path, bool keep, bool resume) : path_(std::move(path)), keep_(keep) {
   std::error_code ec;
-  if (fs::exists(path_, ec) && !fs::is_directory(path_, ec))
-    throw resource_error(path_.string() + ": the work directory is not a directory");
-  if (!fs::exists(path_, ec)) {
-    created_ = fs::create_directories(path_, ec);
-    if (ec) throw resource_error(path_.string() + ": cannot create the work directory (" + ec.message() + ")");
-  }
-  const bool had_lock_file = fs::exists(path_ / kWorkLockFile, ec);
+  created_ = create_private_directory(path_, "work directory");
+  if (!created_) check_own_directory(path_);  // a directory someone else made: not a link, ours alone
+  const bool had_lock_file = fs::symlink_status(path_ / kWorkLockFile, ec).type() != fs::file_type::not_found;
   if (!had_lock_file && !created_) {  // refused before anything is written into it
     const fs::path foreign = first_foreign_entry(path_);
     if (!foreign.empty())
@@ -83,9 +81,19 @@ WorkDirectory::WorkDirectory(fs::path path, bool keep, bool resume) : path_(std:
 
 void WorkDirectory::lock_or_throw(bool had_lock_file, bool resume) {
   const fs::path lock_path = path_ / kWorkLockFile;
-  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a link: a new lock is created exclusively, an old one opened without following one.
+  lock_fd_ = had_lock_file ? ::open(lock_path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC) : create_exclusive(lock_path);
   if (lock_fd_ < 0)
-    throw resource_error(path_.string() + ": cannot create the work directory's lock (" + std::strerror(errno) + ")");
+    throw resource_error(lock_path.string() + ": cannot " + (had_lock_file ? "open" : "create") +
+                         " the work directory's lock (" + std::strerror(errno) +
+                         (errno == ELOOP ? ": it is a symbolic link" : "") + ")");
+  struct stat st {};
+  if (::fstat(lock_fd_, &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != ::geteuid() || st.st_nlink != 1) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw resource_error(lock_path.string() + ": the work directory's lock is not a plain file of this user's; "
+                                              "remove it, or give this run another --workdir");
+  }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     const std::string owner = lock_owner(lock_fd_);
     ::close(lock_fd_);

@@ -35,6 +35,13 @@ std::uint64_t status_kib(const char* field) {
 
 }  // namespace
 
+void reset_peak_rss() {
+  if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+    std::fputs("5", f);
+    std::fclose(f);
+  }
+}
+
 std::uint64_t peak_rss_bytes() { return status_kib("VmHWM"); }
 std::uint64_t current_rss_bytes() { return status_kib("VmRSS"); }
 std::uint64_t current_private_bytes() { return status_kib("RssAnon"); }

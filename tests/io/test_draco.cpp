@@ -169,6 +169,27 @@ TEST_F(DracoTest, AScanWithUtmSizedCoordinatesKeepsItsPrecision) {
   EXPECT_LE(expect_same_mesh(near, near_back, bits), error_bound(near, bits));
 }
 
+TEST_F(DracoTest, AbsolutePositionsFarFromTheOriginAreRecentredToo) {
+  // After the exact-position pass a mesh's vertices are absolute (origin zero): the offset
+  // is then the vertices' own centre, not the zero origin (issue 36: 0.24 m off before).
+  const Mesh relative = far_torus({512345.0, 5412345.0, 250.0});
+  Mesh mesh = relative;
+  mesh.vertices = absolute(relative);
+  mesh.origin = {};
+  const int bits = OutputParams{}.draco_position_bits;
+  const Mesh back = round_trip(dir_ / "absolute.drc", mesh);
+  EXPECT_GT(mesh_position_offset(dir_ / "absolute.drc").y, 5e6) << "stored relative to its centre";
+  const double step = mesh_position_step(dir_ / "absolute.drc");
+  ASSERT_GT(step, 0);
+  EXPECT_LT(step, 0.01);
+  const double ulp = std::nextafter(32.0f, 64.0f) - 32.0f;  // float32 at the torus's 25 units from its centre
+  ASSERT_EQ(back.vertices.size(), mesh.vertices.size());
+  EXPECT_EQ(back.triangles.size(), mesh.triangles.size());
+  const std::vector<PointId> match = match_vertices(mesh, back, 0.5 * step + 2 * ulp);  // exactly one each
+  EXPECT_EQ(match.size(), back.vertices.size()) << "half a step, not float32's 0.5 m";
+  (void)bits;
+}
+
 TEST_F(DracoTest, AVertexEdgebreakerSplitsIsWeldedBackOnReading) {
   // Two closed tetrahedra sharing one vertex: a non-manifold vertex, which Edgebreaker
   // encodes as two points at one position.

@@ -6,6 +6,10 @@
 #include <cstring>
 #include <limits>
 
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+#include <sstream>
+
 #include "crust/io/point_io.hpp"
 #include "io_test_support.hpp"
 #include "support/las_file.hpp"
@@ -68,6 +72,26 @@ TEST(LasReader, Las14Uses64BitCount) {
   // Format byte with the compression bits (6, 7) set: only the low 6 bits count.
   spec.format = 6 | 0x40;
   expect_cloud(read_spec(dir, spec), spec);
+}
+
+TEST(LasReader, Las14CountsThatDisagreeWarnWithBothNumbers) {
+  // issue 36: a legacy count of 2,000, a 64-bit count of 1,000 and 2,000 records dropped the
+  // trailing 1,000 without a word
+  TempDir dir("las");
+  std::vector<Record> records;
+  for (int i = 0; i < 2000; ++i) records.push_back({i, 2 * i, 3 * i});
+  LasSpec spec{.minor = 4, .format = 6, .record_length = 36, .records = records, .legacy_count = 2000,
+               .count64 = 1000};
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log)));
+  const PointCloud cloud = read_spec(dir, spec);
+  spdlog::set_default_logger(previous);
+  EXPECT_EQ(cloud.positions.size(), 1000u) << "the 64-bit count is the LAS 1.4 one";
+  for (const char* part : {"legacy count says 2000", "the 64-bit count 1000", "the file holds 2000 records",
+                           "1000 records after them are left out"})
+    EXPECT_TRUE(contains(log.str(), part)) << part << "\n" << log.str();
 }
 
 TEST(LasReader, EmptyPointData) {

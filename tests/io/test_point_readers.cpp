@@ -358,6 +358,17 @@ TEST_F(TextReader, SeparatorsExtraColumnsCommentsAndBlankLines) {
   EXPECT_EQ(cloud.input_index, (Indices{0, 1, 2, 3, 4, 5}));
 }
 
+TEST_F(TextReader, DecimalCommasAreAnErrorNamingTheLineNotThreeOtherNumbers) {
+  // issue 36: "94,886 91,554 98,416" was read as (94, 886, 91)
+  write_file(dir_ / "comma.xyz", "94,886 91,554 98,416\n");
+  const std::string msg = error_message([&] { read_points(dir_ / "comma.xyz"); });
+  EXPECT_TRUE(test::io::contains(msg, "comma.xyz: line 1: '94,886 91,554 98,416' separates its numbers both by spaces and by ','"))
+      << msg;
+  EXPECT_TRUE(test::io::contains(msg, "decimal commas?")) << msg;
+  write_file(dir_ / "later.xyz", "1 2 3\n4;5 6\n");
+  EXPECT_TRUE(test::io::contains(message_for("later.xyz", "1 2 3\n4;5 6\n"), "later.xyz: line 2:"));
+}
+
 TEST_F(TextReader, CsvTxtAndUpperCaseExtensions) {
   EXPECT_EQ(read("a.csv", "1,2,3\n4,5,6\n").positions, (Points{Vec3{1, 2, 3}, Vec3{4, 5, 6}}));
   EXPECT_EQ(read("b.txt", "1 2 3\n").positions, (Points{Vec3{1, 2, 3}}));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,46 @@ TEST(CliInspect, UsageErrorsExitTwo) {
   EXPECT_EQ(run_cli({"inspect"}).status, 2);
   EXPECT_EQ(run_cli({"inspect", "mesh.ply", "--samples", "0"}).status, 2);
   EXPECT_EQ(run_cli({"inspect", "mesh.ply", "--bogus"}).status, 2);
+}
+
+}  // namespace
+}  // namespace crust
+
+namespace crust {
+namespace {
+
+/// A binary little-endian PLY of float vertices and one uchar-count face list.
+std::string binary_ply(const std::vector<Vec3>& vertices, const std::vector<std::vector<int>>& faces) {
+  std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertices.size()) +
+                      "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                      std::to_string(faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto put = [&](const auto& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (const Vec3& p : vertices) {
+    put(static_cast<float>(p.x)), put(static_cast<float>(p.y)), put(static_cast<float>(p.z));
+  }
+  for (const auto& f : faces) {
+    put(static_cast<unsigned char>(f.size()));
+    for (const int i : f) put(i);
+  }
+  return bytes;
+}
+
+TEST(CliInspect, StreamedRejectsWhatInMemoryRejects) {
+  // issue 36: the streamed inspection accepted 2-vertex faces and NaN vertices
+  const Files files;
+  const std::vector<Vec3> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  write_text(files.path("two.ply"), binary_ply(v, {{0, 1, 2}, {0, 1}}));
+  std::vector<Vec3> nan = v;
+  nan[3].x = std::numeric_limits<double>::quiet_NaN();
+  write_text(files.path("nan.ply"), binary_ply(nan, {{0, 1, 2}, {0, 2, 3}}));
+  for (const std::string mode : {"--streamed", "--json"}) {
+    const auto two = run_cli({"inspect", files.path("two.ply"), mode});
+    EXPECT_EQ(two.status, 1) << mode << two.err;
+    EXPECT_TRUE(has(two.err, "face 1 has 2 vertices (at least 3 needed)")) << mode << two.err;
+    const auto bad = run_cli({"inspect", files.path("nan.ply"), mode});
+    EXPECT_EQ(bad.status, 1) << mode << bad.err;
+    EXPECT_TRUE(has(bad.err, "vertex 3 is not finite")) << mode << bad.err;
+  }
 }
 
 }  // namespace

@@ -78,6 +78,34 @@ TEST(CliTiles, ARerunReplacesTheTilesetAndAFailedRunLeavesTheOldOne) {
   EXPECT_EQ(test::dir_entries(files.dir / "a" / "tiles").size(), second);
 }
 
+TEST(CliTiles, ADirectoryThatIsNotCrustsTilesetIsRefusedBeforeAnyWorkAndKeptWhole) {
+  // issue 36: a tileset.json of someone else's, the input and an index.html in the way
+  const Files files;
+  const std::filesystem::path out = files.dir / "out";
+  std::filesystem::create_directory(out);
+  test::write_text(out / "tileset.json", "{}");
+  test::write_xyz(out / "scan.xyz", test::sphere_uniform(2000, 1.0, {}, 3));
+  test::write_text(out / "index.html", "x\n");
+  const std::string scan = test::read_text(out / "scan.xyz");
+  const auto r = run_cli({"reconstruct", (out / "scan.xyz").string(), files.path("out.drc"), "--set", "output.tiles=true"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(has(r.err, out.string() + ": the tileset's directory is in the way")) << r.err;
+  EXPECT_FALSE(has(r.err, "[grid]")) << "refused before any work\n" << r.err;
+  EXPECT_EQ(test::dir_entries(out), (std::vector<std::string>{"index.html", "scan.xyz", "tileset.json"}));
+  EXPECT_EQ(test::read_text(out / "scan.xyz"), scan);
+  // crust's own tileset with a file of the user's added to it is not replaced either
+  test::write_xyz(files.path("a.xyz"), test::sphere_uniform(2000, 1.0, {}, 5));
+  const std::vector<std::string> tiled{"reconstruct", files.path("a.xyz"), files.path("a.drc"), "--set",
+                                       "output.tiles=true"};
+  ASSERT_EQ(run_cli(tiled).status, 0);
+  test::write_text(files.dir / "a" / "index.html", "mine\n");
+  const auto again = run_cli(tiled);
+  EXPECT_EQ(again.status, 1) << again.err;
+  EXPECT_TRUE(has(again.err, "index.html, which crust did not write")) << again.err;
+  EXPECT_EQ(test::read_text(files.dir / "a" / "index.html"), "mine\n");
+  EXPECT_TRUE(std::filesystem::exists(files.dir / "a" / "tileset.json")) << "the old tileset stays whole";
+}
+
 TEST(CliTiles, AMeshBeyondTheMemoryBudgetIsTiledWithoutAsking) {
   const Files files;
   test::write_xyz(files.path("b.xyz"), test::sphere_uniform(6000, 1.0, {}, 9));

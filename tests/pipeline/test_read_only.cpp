@@ -37,7 +37,7 @@ struct ReadOnlyCase {
   ReadOnlyCase() {
     test::write_xyz(input, test::sphere_uniform(3000, 1.0, {0, 0, 0}, 4));
     fs::create_directory(locked);
-    fs::permissions(dir.path(), fs::perms::all);  // the others may write beside the input
+    fs::permissions(dir.path(), fs::perms::all | fs::perms::sticky_bit);  // the others may write beside the input (like /tmp)
     fs::permissions(input, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read);
     fs::permissions(locked, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                 fs::perms::others_read | fs::perms::others_exec);

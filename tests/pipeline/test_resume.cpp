@@ -225,3 +225,29 @@ TEST(Resume, AJobResumesByDefaultSaysWhatItReusedAndRestartStartsOver) {
 
 }  // namespace
 }  // namespace crust
+
+namespace crust {
+namespace {
+
+TEST(Resume, AKeptWorkDirectoryResumedForAnotherOutputAccountsForEveryPoint) {
+  // issue 36: every step taken from a kept work directory left the summary's vertices at 0 and
+  // reported every point as unaccounted
+  const test::TempDir dir{"resume-kept"};
+  const fs::path input = dir / "s.xyz", work = dir / "wd";
+  test::write_xyz(input, test::sphere_uniform(8000, 1.0, {}, 3));
+  const auto first = run_cli({"reconstruct", input.string(), (dir / "r1.ply").string(), "--workdir", work.string(),
+                              "--keep-workdir"});
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto second = run_cli({"reconstruct", input.string(), (dir / "r2.ply").string(), "--workdir", work.string(),
+                               "--resume", "--report", (dir / "r2.json").string()});
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_TRUE(has(second.err, "resume: step reconstruct taken from")) << second.err;
+  const nlohmann::json report = nlohmann::json::parse(read_file(dir / "r2.json"));
+  EXPECT_EQ(report["vertices"].get<double>(), 8000) << second.err;
+  EXPECT_EQ(report["not_vertex_unaccounted"].get<double>(), 0) << second.err;
+  EXPECT_EQ(read_file(dir / "r1.ply"), read_file(dir / "r2.ply"));
+  EXPECT_TRUE(has(second.err, "points: 8000 in the file, 8000 vertices")) << second.err;
+}
+
+}  // namespace
+}  // namespace crust

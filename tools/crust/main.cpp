@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sched.h>
@@ -62,6 +64,8 @@ void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& conf
   paths.reads = {{"input", a.input}, {"config", a.config_file}};
   paths.writes = {{"output", a.output}, {"report", a.report}, {"HTML report", a.html}, {"log", log_file}};
   paths.work_directories = {crust::work_directory_for(a.output, config)};
+  const std::filesystem::path out(a.output);
+  if (out.extension() == ".drc") paths.replaced_directories = {out.parent_path() / out.stem()};  // a tileset's
   crust::check_run_paths(paths);
 }
 
@@ -69,13 +73,10 @@ int run_reconstruct(const ReconstructArgs& a, const crust::Config& config, crust
   crust::Report report;
   report.progress = &progress;
   const bool inspect = (!a.report.empty() || !a.html.empty()) && !a.no_inspect;
-  crust::reconstruct_file(a.input, a.output, config, report, inspect, a.report);
+  crust::reconstruct_file(a.input, a.output, config, report, inspect, a.report, a.html);
   spdlog::info("wrote {} ({} vertices, {} triangles)\n{}", a.output, report.count("write", "vertices"),
                report.count("write", "triangles"), report.stage_table());
-  if (!a.html.empty()) {
-    crust::write_html_report(a.html, report.to_json(), a.html);
-    spdlog::info("report: {}", a.html);
-  }
+  if (!a.html.empty()) spdlog::info("report: {}", a.html);
   return 0;
 }
 
@@ -92,6 +93,13 @@ struct InspectArgs {
   unsigned seed = 0;
 };
 
+/// After printing to stdout: 0, or an error when it could not be written (`> /dev/full`).
+int checked_stdout() {
+  std::cout.flush();
+  if (!std::cout) throw crust::resource_error("cannot write to standard output (" + std::string(std::strerror(errno)) + ")");
+  return 0;
+}
+
 int run_inspect(const InspectArgs& a) {
   crust::InspectFileOptions options;
   options.reference = a.reference;
@@ -106,7 +114,7 @@ int run_inspect(const InspectArgs& a) {
   if (a.streamed) options.mode = crust::InspectFileOptions::Mode::streamed;
   const crust::Inspection inspection = crust::inspect_file(a.mesh, options);
   std::cout << (a.json ? crust::inspection_json(inspection) : crust::inspection_text(inspection));
-  return 0;
+  return checked_stdout();
 }
 
 // Big arrays (CGAL's cells, ours) are touched once each; with 4 KiB pages the page faults
@@ -288,14 +296,14 @@ int main(int argc, char** argv) {
         if (!stages_config.empty()) crust::load_config_file(stages_config, c);
         for (const auto& o : stages_overrides) crust::apply_override(o, c);
         std::cout << (stages_json ? crust::stages_as_json(c) : crust::stages_as_text(c));
-        return 0;
+        return checked_stdout();
       }
       if (!defaults) {
         std::cerr << "crust config: nothing to do (try --defaults or --stages)\n";
         return 2;
       }
       std::cout << crust::defaults_as_toml();
-      return 0;
+      return checked_stdout();
     }
     if (*inspect) return run_inspect(ins);
     if (*report_cmd) return run_report(report_path, report_out);

@@ -48,6 +48,11 @@ class PointStream {
   /// One pass over the whole file in file order, `visit` called once per batch (at most
   /// kBatchSize points). Repeatable: every pass yields the same points. A malformed or
   /// truncated file throws crust::Error (input) naming the file and the line or byte offset.
+  /// A file that changed since it was opened (its inode, size, modification or change time,
+  /// checked before and after every pass, or the checksum of its bytes after each whole pass
+  /// against the first's) throws crust::Error (input) naming it: the points must be the same
+  /// on every pass. A page of the mapped file that vanishes during a pass (the file truncated
+  /// meanwhile) ends the process with that error through interrupt.hpp's SIGBUS handler.
   void scan(const Visitor& visit);
 
   /// One pass over `share`'s records in file order, their indices counted from `first_index`
@@ -67,6 +72,10 @@ class PointStream {
   /// No reader's warning from this stream's passes: a second stream of a file another one
   /// has read (they were given then).
   void quiet();
+
+  /// The checksum (util/checksum.hpp) of the whole file's bytes: the first whole pass's, or
+  /// computed now by reading the file when no pass has been made (a resumed run).
+  std::uint64_t content_checksum();
 
   const std::filesystem::path& path() const;
   std::uint64_t file_bytes() const;

@@ -25,6 +25,7 @@ struct RunItemRecord {
   std::vector<std::string> stages_reused;
   std::string report_json;  // Report::to_json(), empty when the item has none (failed, skipped)
   int rank = 0;             // the MPI rank that ran it (0 in one process)
+  std::string settings;     // the key of the settings that made its output (a changed one re-runs it)
 };
 
 /// What one rank of an MPI job did (crust run under mpirun).
@@ -58,6 +59,11 @@ std::filesystem::path viewer_bundle_path();
 /// kEmbedMaxBytes, and its input points up to kOverlayMaxPoints; what is left out is listed
 /// with the reason. `source` names the JSON in error messages.
 void write_html_report(const std::filesystem::path& html, const std::string& json_text, const std::string& source);
+/// The page write_html_report writes, as text; with `mesh_file`, the (one) item's mesh is
+/// embedded from there (the output's temporary, before a run's outputs are renamed into place
+/// together).
+std::string html_report_page(const std::filesystem::path& html, const std::string& json_text, const std::string& source,
+                             const std::filesystem::path& mesh_file = {});
 
 /// `crust report PATH [-o OUT]`: PATH is a run directory (its crust-run.json) or a JSON report
 /// (crust-run or one item's); OUT defaults to report.html beside the JSON. Returns OUT.

@@ -18,11 +18,13 @@ struct RunPaths {
   std::vector<RunPath> reads;                        // inputs, config and job files
   std::vector<RunPath> writes;                       // outputs, reports, the log
   std::vector<std::filesystem::path> work_directories;  // removed at the end
+  std::vector<std::filesystem::path> replaced_directories;  // a tileset output's directory (replaced whole)
 };
 
 /// Throws crust::Error (config) naming both paths when a written path is a read one, when
-/// two written paths are the same file, or when a read or written path lies inside a work
-/// directory (which is emptied at the end). Empty paths are ignored.
+/// two written paths are the same file, when a read or written path lies inside a work
+/// directory (which is emptied at the end), or inside a directory an output replaces. Empty
+/// paths are ignored.
 void check_run_paths(const RunPaths& paths);
 
 /// True when `a` and `b` name the same file (see above).

@@ -22,12 +22,13 @@ Mesh reconstruct_points(const PointCloud& cloud, const Config& config, Report& r
 
 /// Reads INPUT, reconstructs and writes OUTPUT. Fills `report`; with `inspect`, also its
 /// inspection of the result (crust inspect's figures, with the input); with a
-/// `report_path`, writes the report there as JSON. Every output is created as a temporary
-/// before the work (an unwritable path fails at once) and all are renamed into place together
-/// at the end: after a failure or an interrupt none of them was changed.
+/// `report_path`, writes the report there as JSON; with `html_path`, the HTML report. Missing
+/// directories above the outputs are created. Every output is created as a temporary before
+/// the work (an unwritable path fails at once) and all are renamed into place together at
+/// the end: after a failure or an interrupt none of them was changed.
 void reconstruct_file(const std::filesystem::path& input, const std::filesystem::path& output,
                       const Config& config, Report& report, bool inspect = false,
-                      const std::filesystem::path& report_path = {});
+                      const std::filesystem::path& report_path = {}, const std::filesystem::path& html_path = {});
 
 /// Streams INPUT into its disk-backed grid in `workdir` (`crust grid`; created when
 /// missing, kept): the points file and the cell directory. With knn_k > 0, then queries the

@@ -1,8 +1,8 @@
 // Resuming a run after a crash (SIGKILL, OOM killer, power): each checkpointed step of the
 // run marks its result in the work directory complete with a small manifest
-// (`stages/<step>.json`): the step, a key (a hash chained over the input file's identity and
-// the configuration values each step so far depends on), the input file's identity (size,
-// mtime, a checksum of its first 64 KiB), the files of the result with their sizes and
+// (`stages/<step>.json`): the step, a key (a hash chained over the input file's size and
+// mtime and the configuration values each step so far depends on), the input file's identity
+// (size, mtime, the checksum of its whole contents), the files of the result with their sizes and
 // checksums, the stage records of the step and the step's own state. A run with
 // run.resume takes every step whose manifest matches from the work directory instead of
 // running it, up to the first that does not (logged with the reason); from there on, the
@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,8 +34,12 @@ struct KnownFile {
 class ResumeState {
  public:
   /// The manifests of `workdir` for a run of `input`; with `resume` false none is reused
-  /// (they are still written, for a later resume).
-  ResumeState(std::filesystem::path workdir, const std::filesystem::path& input, bool resume);
+  /// (they are still written, for a later resume). `input_checksum` gives the checksum of the
+  /// input's whole contents (PointStream::content_checksum: the grid pass's, which reads it
+  /// anyway): part of the input's identity in every manifest, asked for when the first
+  /// manifest is read or written.
+  ResumeState(std::filesystem::path workdir, const std::filesystem::path& input, bool resume,
+              std::function<std::uint64_t()> input_checksum);
   ~ResumeState();
   ResumeState(const ResumeState&) = delete;
   ResumeState& operator=(const ResumeState&) = delete;

@@ -28,7 +28,9 @@ class AtomicOutput {
   void commit();
   /// Makes the output a directory `target` instead (a tiled output): the file's temporary is
   /// removed and a temporary directory beside `target` takes its place; commit() replaces a
-  /// directory already at `target` only when it holds a tileset.json (an earlier tiled output).
+  /// directory already at `target` only when it is a tileset crust wrote and nothing else
+  /// (check_tileset_target: throws here, before the encoding, otherwise), removing the old
+  /// tileset file by file after the new one is in place.
   void become_directory(std::filesystem::path target);
 
  private:
@@ -53,6 +55,23 @@ class OutputSet {
  private:
   std::vector<std::unique_ptr<AtomicOutput>> outputs_;
 };
+
+/// The first entry of `dir` that is not part of a tileset crust wrote (a tileset.json naming
+/// crust as its generator, tiles/NNNN.glb and tiles/NNNN.drc, no links): `dir` itself when it
+/// is not a directory, its tileset.json when that is not crust's; empty when `dir` is wholly
+/// such a tileset.
+std::filesystem::path foreign_tileset_entry(const std::filesystem::path& dir);
+/// Throws crust::Error (resource) naming `dir` and what is in it when a tileset output may not
+/// replace it (foreign_tileset_entry is not empty); nothing when `dir` does not exist.
+void check_tileset_target(const std::filesystem::path& dir);
+/// Removes a tileset crust wrote, file by file (its tiles, tileset.json, the emptied
+/// directories): nothing else that may have come into it.
+void remove_crust_tileset(const std::filesystem::path& dir);
+
+/// Writes `bytes` into `temp`, an AtomicOutput's temporary for `target`. Throws crust::Error
+/// (resource) naming `target` and `what` it is (a full disk, a file-size limit).
+void write_bytes(const std::filesystem::path& temp, std::string_view bytes, const std::filesystem::path& target,
+                 const std::string& what);
 
 /// Writes `bytes` to `target` through an AtomicOutput (a temporary renamed into place). With
 /// `durable`, the temporary and then its directory are synced, so that after a power cut the

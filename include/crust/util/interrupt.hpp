@@ -7,6 +7,7 @@
 // cleanup runs as ordinary code, after any commit of outputs that is in progress.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <system_error>
 
@@ -40,6 +41,14 @@ class InterruptGuard {
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 };
+
+/// A memory mapping of `path` (MappedFile's): a SIGBUS at an address in it (a page of a file
+/// truncated meanwhile) ends the process like an interrupt, temporaries removed, with exit
+/// status 1 and an error naming the file (install_interrupt_handlers installs the handler;
+/// it also ignores SIGXFSZ, so that a write beyond a file-size limit fails with EFBIG).
+/// Returns a slot for release_mapping(), -1 when none is free.
+int register_mapping(const void* data, std::size_t size, const std::filesystem::path& path);
+void release_mapping(int slot);
 
 /// The exit status of an interrupt from now on (e.g. 0 once every output is in place);
 /// -1 restores the default, 128 + signal. Call it while an InterruptGuard is held.

@@ -15,6 +15,9 @@
 namespace crust {
 
 std::uint64_t peak_rss_bytes();       // VmHWM
+/// Starts peak_rss_bytes over from the current resident size (Linux: /proc/self/clear_refs
+/// "5"), so that each input of a job has its own peak; nothing where that is not supported.
+void reset_peak_rss();
 std::uint64_t current_rss_bytes();    // VmRSS
 std::uint64_t current_private_bytes();  // RssAnon
 

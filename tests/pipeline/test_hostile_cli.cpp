@@ -1,0 +1,151 @@
+// Smaller cases of issue 36 a new user or a hostile tester meets: a FIFO as input, output
+// names near the 255-byte limit, a file-size limit (SIGXFSZ), stdout on a full device, a
+// missing output directory, job outputs without a directory, `crust report -o` onto what it
+// reads, an input name that would hide the HTML report, and one run's outputs all or none.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <vector>
+
+#include "support/cli.hpp"
+#include "support/surfaces.hpp"
+#include "support/test_data.hpp"
+
+namespace crust {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_text;
+using test::run_cli;
+using test::run_program;
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+struct Scan {
+  test::TempDir dir{"hostile"};
+  fs::path input = dir / "s.xyz";
+  Scan() { test::write_xyz(input, test::sphere_uniform(2000, 1.0, {}, 8)); }
+};
+
+TEST(HostileCli, AFifoAsInputIsAnErrorNotAWaitForever) {
+  const Scan scan;
+  const fs::path fifo = scan.dir / "pipe.xyz";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto r = run_cli({"reconstruct", fifo.string(), (scan.dir / "o.ply").string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(has(r.err, fifo.string() + ": cannot read points from a FIFO (named pipe)")) << r.err;
+  const auto device = run_cli({"reconstruct", "/dev/zero", (scan.dir / "o.ply").string()});
+  EXPECT_EQ(device.status, 1) << device.err;
+}
+
+TEST(HostileCli, AnOutputNameOf250BytesIsWritten) {
+  const Scan scan;
+  const fs::path out = scan.dir / (std::string(246, 'm') + ".ply");  // 250 bytes
+  const auto r = run_cli({"reconstruct", scan.input.string(), out.string(), "--workdir", (scan.dir / "w").string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST(HostileCli, AFileSizeLimitIsAClearErrorWithNoTemporaryLeft) {
+  const Scan scan;
+  const auto r = run_program("/usr/bin/prlimit", {"--fsize=20000", CRUST_CLI_PATH, "reconstruct", scan.input.string(),
+                                                  (scan.dir / "o.ply").string()});
+  EXPECT_EQ(r.status, 1) << "not killed by SIGXFSZ\n" << r.err;
+  EXPECT_TRUE(has(r.err, "File too large")) << r.err;
+  EXPECT_EQ(test::dir_entries(scan.dir.path()), std::vector<std::string>{"s.xyz"}) << "nothing left";
+}
+
+TEST(HostileCli, TheHtmlReportFailingLeavesNoMeshEither) {
+  // the mesh is about 100 KB, the page with its viewer far more: the page's write fails
+  const Scan scan;
+  const fs::path out = scan.dir / "o.ply", page = scan.dir / "o.html";
+  const auto r = run_program("/usr/bin/prlimit", {"--fsize=400000", CRUST_CLI_PATH, "reconstruct", scan.input.string(),
+                                                  out.string(), "--html", page.string(), "--report",
+                                                  (scan.dir / "o.json").string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "all outputs or none";
+  EXPECT_FALSE(fs::exists(scan.dir / "o.json"));
+  EXPECT_EQ(test::dir_entries(scan.dir.path()), std::vector<std::string>{"s.xyz"}) << "nothing left";
+}
+
+TEST(HostileCli, WritingToAFullStdoutIsAnError) {
+  for (const std::vector<std::string> args :
+       {std::vector<std::string>{"config", "--defaults"}, std::vector<std::string>{"config", "--stages"}}) {
+    const auto r = run_program("/bin/sh", {"-c", std::string(CRUST_CLI_PATH) + " " + args[0] + " " + args[1] +
+                                                     " > /dev/full"});
+    EXPECT_EQ(r.status, 1) << args[1] << ": " << r.err;
+    EXPECT_TRUE(has(r.err, "cannot write to standard output")) << r.err;
+  }
+}
+
+TEST(HostileCli, ReconstructCreatesAMissingOutputDirectoryAsRunDoes) {
+  const Scan scan;
+  const fs::path out = scan.dir / "new" / "deeper" / "o.ply";
+  const auto r = run_cli({"reconstruct", scan.input.string(), out.string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST(HostileCli, AJobWhoseOutputsHaveNoDirectoryRuns) {
+  for (const std::string pattern : {"{stem}.ply", "./{stem}.ply"}) {
+    const Scan scan;
+    test::write_text(scan.dir / "job.toml", "inputs = [\"s.xyz\"]\noutput = \"" + pattern + "\"\n");
+    const auto r = run_cli({"run", "job.toml"}, scan.dir.path());
+    EXPECT_EQ(r.status, 0) << pattern << ": " << r.err;
+    EXPECT_TRUE(fs::exists(scan.dir / "s.ply")) << pattern;
+  }
+}
+
+TEST(HostileCli, AChangedSettingRerunsTheItemAndASkippedItemKeepsItsFigures) {
+  const Scan scan;
+  test::write_text(scan.dir / "job.toml", "inputs = [\"s.xyz\"]\noutput = \"out/{stem}.ply\"\n");
+  ASSERT_EQ(run_cli({"run", "job.toml"}, scan.dir.path()).status, 0);
+  const std::string first = read_text(scan.dir / "out" / "crust-run.json");
+  ASSERT_TRUE(has(first, "\"status\": \"ok\"")) << first;
+  const auto again = run_cli({"run", "job.toml"}, scan.dir.path());
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(has(again.err, "skipped")) << again.err;
+  const std::string skipped = read_text(scan.dir / "out" / "crust-run.json");
+  EXPECT_TRUE(has(skipped, "\"status\": \"skipped\"")) << skipped;
+  EXPECT_FALSE(has(skipped, "\"points\": 0,")) << "the figures of the run that made it\n" << skipped;
+  const auto changed = run_cli({"run", "job.toml", "--set", "crust.theta_deg=30"}, scan.dir.path());
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_TRUE(has(changed.err, "was made with other settings: made again")) << changed.err;
+  EXPECT_TRUE(has(read_text(scan.dir / "out" / "crust-run.json"), "\"status\": \"ok\""));
+}
+
+TEST(HostileCli, ReportOutputOntoWhatItReadsIsRefused) {
+  const Scan scan;
+  const fs::path out = scan.dir / "o.ply", json = scan.dir / "o.json";
+  ASSERT_EQ(run_cli({"reconstruct", scan.input.string(), out.string(), "--report", json.string()}).status, 0);
+  const std::string input = read_text(scan.input), mesh = read_text(out), report = read_text(json);
+  fs::create_symlink(json, scan.dir / "alias.html");
+  for (const fs::path& target : {scan.input, out, scan.dir / "alias.html"}) {
+    const auto r = run_cli({"report", json.string(), "-o", target.string()});
+    EXPECT_EQ(r.status, 1) << target << ": " << r.err;
+  }
+  EXPECT_EQ(read_text(scan.input), input);
+  EXPECT_EQ(read_text(out), mesh);
+  EXPECT_EQ(read_text(json), report);
+}
+
+TEST(HostileCli, AnInputNamedLikeAnHtmlCommentDoesNotHideTheReport) {
+  const Scan scan;
+  const fs::path odd = scan.dir / "<!--<script>.xyz";
+  fs::copy_file(scan.input, odd);
+  const fs::path page = scan.dir / "o.html";
+  const auto r = run_cli({"reconstruct", odd.string(), (scan.dir / "o.ply").string(), "--html", page.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_text(page);
+  const std::size_t from = html.find("id=\"crust-run\">");
+  ASSERT_NE(from, std::string::npos);
+  const std::string block = html.substr(from, html.find("</script>", from) - from);
+  EXPECT_FALSE(has(block.substr(15), "<")) << "no '<' inside the JSON block";
+  EXPECT_TRUE(has(block, "\\u003c!--\\u003cscript>.xyz")) << block.substr(0, 400);
+}
+
+}  // namespace
+}  // namespace crust
