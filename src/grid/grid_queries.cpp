@@ -59,6 +59,10 @@ std::vector<std::size_t> sorted_indices(std::vector<Candidate> c) {
 
 }  // namespace
 
+// A query far from every point (an outlier 1e4 away, a sparse point beside a dense cluster)
+// would visit rings of empty cells growing with the cube of its distance: past as many cells
+// as there are records, every record is offered instead (bounded by the points, not by their
+// spread; the same k nearest, ties by record as in the rings).
 std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
   const Impl& g = *impl_;
   const Layout& l = g.layout;
@@ -81,7 +85,11 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
     }
     return d2;
   };
+  // Far from every point, past as many cells as there are records, every record instead (below).
+  const std::uint64_t cell_budget = std::max<std::uint64_t>(4096, 2 * g.records.size());
+  std::uint64_t cells_visited = 0;
   const auto visit = [&](std::int64_t i, std::int64_t j, std::int64_t m) {
+    ++cells_visited;
     // A cell farther than the k-th candidate cannot improve the result (ties included).
     if (best.full() && cell_distance(i, j, m) > best.worst()) return;
     const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
@@ -125,6 +133,11 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
     }
     if (covered) break;
     if (best.full() && best.worst() < inner * inner) break;
+    if (cells_visited > cell_budget) {
+      KBest all(k);
+      for (std::size_t r = 0; r < g.records.size(); ++r) all.offer({squared_norm(g.rel(g.records[r]) - p), r});
+      return all.indices();
+    }
   }
   return best.indices();
 }
@@ -140,6 +153,15 @@ std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const 
     to[a] = std::min<std::int64_t>(l.dims[a] - 1, l.raw(p[a] + r, a));
   }
   std::vector<Candidate> found;
+  double box_cells = 1;  // a radius of many cells: every record is cheaper than the empty cells
+  for (int a = 0; a < 3; ++a) box_cells *= static_cast<double>(std::max<std::int64_t>(0, to[a] - from[a] + 1));
+  if (box_cells > std::max(4096.0, 2.0 * static_cast<double>(g.records.size()))) {
+    for (std::size_t e = 0; e < g.records.size(); ++e) {
+      const double d2 = squared_norm(g.rel(g.records[e]) - p);
+      if (d2 <= r * r) found.emplace_back(d2, e);
+    }
+    return sorted_indices(std::move(found));
+  }
   for (std::int64_t i = from[0]; i <= to[0]; ++i) {
     for (std::int64_t j = from[1]; j <= to[1]; ++j) {
       for (std::int64_t m = from[2]; m <= to[2]; ++m) {

@@ -19,21 +19,20 @@ constexpr std::string_view kSeparators = " \t\v\f,;";
 
 bool is_comment(std::string_view line) { return line.starts_with('#') || line.starts_with("//"); }
 
-/// Whether the numbers of `line` are separated both by whitespace alone and by ',' or ';'
-/// ("94,886 91,554 98,416": decimal commas, which would read as (94, 886, 91)).
-bool mixes_separators(std::string_view line) {
-  bool spaces = false, delimiters = false;
-  for (std::size_t i = 0; i < line.size();) {
-    if (kSeparators.find(line[i]) == std::string_view::npos) {
-      ++i;
-      continue;
-    }
-    bool delimiter = false;
-    for (; i < line.size() && kSeparators.find(line[i]) != std::string_view::npos; ++i)
-      delimiter = delimiter || line[i] == ',' || line[i] == ';';
-    (delimiter ? delimiters : spaces) = true;
+/// Whether `line` reads as numbers with decimal commas: at least two fields between
+/// whitespace, each of them digits, one ',' and digits ("94,886 91,554 98,416", which ','
+/// as a separator would read as (94, 886, 91)); "1 2,3 4" and "1.5 2.5,3.5" are only untidy.
+bool decimal_commas(std::string_view line) {
+  std::size_t fields = 0;
+  Fields words(line, kWhitespace);
+  for (std::string_view w; words.next(w); ++fields) {
+    if (!w.empty() && (w[0] == '-' || w[0] == '+')) w.remove_prefix(1);
+    const std::size_t comma = w.find(',');
+    if (comma == 0 || comma == std::string_view::npos || comma + 1 == w.size()) return false;
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (i != comma && (w[i] < '0' || w[i] > '9')) return false;
   }
-  return spaces && delimiters;
+  return fields >= 2;
 }
 
 /// Whether `text` holds a line that is neither blank nor a comment (the first such line of a
@@ -126,10 +125,10 @@ Vec3 TextPointParser::point(Fields& fields, std::string_view token) {
   if (pts_ && token == "p" && !fields.next(token)) {
     fail("expected three numbers (x y z), found none");
   }
-  if (mixes_separators(line_)) {
+  if (decimal_commas(line_)) {
     fail("'" + std::string(line_.substr(0, 60)) +
-         "' separates its numbers both by spaces and by ',' or ';': decimal commas? crust reads '.' as the decimal "
-         "point and ',' or ';' as separators; write the numbers with '.' (e.g. tr ',' '.'), or separate them one way");
+         "' has decimal commas (every field between spaces is digits, ',' and digits)? crust reads '.' as the "
+         "decimal point and ',' as a separator; write the numbers with '.' (e.g. tr ',' '.')");
   }
   std::array<double, 3> c{};
   for (std::size_t i = 0; i < 3; ++i) {

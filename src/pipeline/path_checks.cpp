@@ -1,6 +1,13 @@
 // Writes never land on reads (path_checks.hpp).
 #include "crust/pipeline/path_checks.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include "crust/pipeline/config.hpp"
+#include "crust/util/atomic_file.hpp"
+#include "crust/util/error.hpp"
+#include "io/file_buffer.hpp"
+
 #include <algorithm>
 #include <system_error>
 
@@ -68,6 +75,30 @@ void check_run_paths(const RunPaths& paths) {
           throw config_error("the " + p.role + " " + p.path.string() + " lies inside " + dir.string() +
                              ", the directory a tileset output replaces: nothing was done; put it elsewhere");
   }
+}
+
+/// Creates the missing directories above an output (as `crust run` always did).
+void create_parent_directory(const std::filesystem::path& path) {
+  if (path.empty() || path.parent_path().empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec) throw resource_error(path.string() + ": cannot create its directory " + path.parent_path().string() + " (" +
+                               ec.message() + ")");
+}
+
+/// A .drc output that may become a tileset (output.tiles, or a mesh too large for one .drc)
+/// takes the directory named after it: one that is not a tileset of crust's is refused now,
+/// before any work, when the output is a tileset for sure; otherwise a warning says that it
+/// would be refused then.
+void check_tileset_directory(const std::filesystem::path& output, const Config& config) {
+  if (io::lowercase_extension(output) != ".drc") return;
+  const std::filesystem::path dir = output.parent_path() / output.stem();
+  if (config.output.tiles) return check_tileset_target(dir);
+  if (std::error_code ec; !std::filesystem::exists(dir, ec)) return;
+  if (const std::filesystem::path foreign = foreign_tileset_entry(dir); !foreign.empty())
+    spdlog::warn("{}: should this output become a tileset (a mesh too large for one .drc), {} is in the way and "
+                 "the run would fail then: it is not a tileset of crust's",
+                 output.string(), dir.string());
 }
 
 }  // namespace crust

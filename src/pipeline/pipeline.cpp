@@ -22,7 +22,6 @@
 #include "pipeline/preprocess_stage.hpp"
 #include "crust/mesh/mesh_queries.hpp"
 #include "crust/replay/replay.hpp"
-#include "mesh/patch_retriangulation.hpp"
 #include "crust/grid/disk_grid.hpp"
 #include "crust/util/error.hpp"
 #include "crust/mesh/inspect.hpp"
@@ -38,8 +37,8 @@
 #include "pipeline/resumable_step.hpp"
 #include "pipeline/run_stages.hpp"
 #include "crust/pipeline/html_report.hpp"
+#include "crust/pipeline/path_checks.hpp"
 #include "crust/pipeline/resume.hpp"
-#include "io/file_buffer.hpp"
 
 namespace crust {
 namespace {
@@ -346,44 +345,6 @@ void run_step(const RunStep& step, RunContext& r) {
   detail::run_resumable({keep.step, depends, [&] { step.run(r); }, [&] { return keep.save(r); },
                          [&](const nlohmann::json& state) { keep.load(r, state); }},
                         *r.resume, r.config, r.report);
-}
-
-/// Creates the missing directories above an output (as `crust run` always did).
-void create_parent_directory(const std::filesystem::path& path) {
-  if (path.empty() || path.parent_path().empty()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw resource_error(path.string() + ": cannot create its directory " + path.parent_path().string() + " (" +
-                               ec.message() + ")");
-}
-
-/// Test hook (tests/pipeline/test_changed_input.cpp): CRUST_DEBUG_PAUSE_BEFORE=STAGE:MS holds
-/// the run for MS milliseconds before the step whose stages begin with STAGE, announced in
-/// the log, so that a test can change the input then.
-void debug_pause_before(std::string_view stages) {
-  const char* hook = std::getenv("CRUST_DEBUG_PAUSE_BEFORE");
-  if (!hook) return;
-  const std::string_view spec(hook);
-  const std::size_t colon = spec.find(':');
-  const std::string_view stage = spec.substr(0, colon);
-  if (colon == std::string_view::npos || stage.empty() || stages.substr(0, stages.find(' ')) != stage) return;
-  spdlog::info("test hook: pausing before {}", stage);
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(hook + colon + 1)));
-}
-
-/// A .drc output that may become a tileset (output.tiles, or a mesh too large for one .drc)
-/// takes the directory named after it: one that is not a tileset of crust's is refused now,
-/// before any work, when the output is a tileset for sure; otherwise a warning says that it
-/// would be refused then.
-void check_tileset_directory(const std::filesystem::path& output, const Config& config) {
-  if (io::lowercase_extension(output) != ".drc") return;
-  const std::filesystem::path dir = output.parent_path() / output.stem();
-  if (config.output.tiles) return check_tileset_target(dir);
-  if (std::error_code ec; !std::filesystem::exists(dir, ec)) return;
-  if (const std::filesystem::path foreign = foreign_tileset_entry(dir); !foreign.empty())
-    spdlog::warn("{}: should this output become a tileset (a mesh too large for one .drc), {} is in the way and "
-                 "the run would fail then: it is not a tileset of crust's",
-                 output.string(), dir.string());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "crust/decimate/decimation.hpp"
@@ -226,5 +227,9 @@ bool inspection_fits(std::uint64_t vertices, const Config& config);
 
 /// Stage inspect of a staged mesh when it fits the budget in memory; else skipped (logged).
 void inspect_staged_stage(const StagedMesh& staged, PointStream& stream, const Config& config, Report& report);
+
+/// Test hook (tests/pipeline/test_changed_input.cpp): CRUST_DEBUG_PAUSE_BEFORE=STAGE:MS holds
+/// the run for MS milliseconds before the step whose stages begin with STAGE.
+void debug_pause_before(std::string_view stages);
 
 }  // namespace crust

@@ -362,11 +362,11 @@ TEST_F(TextReader, DecimalCommasAreAnErrorNamingTheLineNotThreeOtherNumbers) {
   // issue 36: "94,886 91,554 98,416" was read as (94, 886, 91)
   write_file(dir_ / "comma.xyz", "94,886 91,554 98,416\n");
   const std::string msg = error_message([&] { read_points(dir_ / "comma.xyz"); });
-  EXPECT_TRUE(test::io::contains(msg, "comma.xyz: line 1: '94,886 91,554 98,416' separates its numbers both by spaces and by ','"))
+  EXPECT_TRUE(test::io::contains(msg, "comma.xyz: line 1: '94,886 91,554 98,416' has decimal commas"))
       << msg;
-  EXPECT_TRUE(test::io::contains(msg, "decimal commas?")) << msg;
-  write_file(dir_ / "later.xyz", "1 2 3\n4;5 6\n");
-  EXPECT_TRUE(test::io::contains(message_for("later.xyz", "1 2 3\n4;5 6\n"), "later.xyz: line 2:"));
+  EXPECT_TRUE(test::io::contains(msg, "crust reads '.' as the decimal point")) << msg;
+  EXPECT_EQ(read("untidy.xyz", "1 2,3 4\n1.5 2.5,3.5\n").positions, (Points{Vec3{1, 2, 3}, Vec3{1.5, 2.5, 3.5}}));
+  EXPECT_TRUE(test::io::contains(message_for("later.xyz", "1 2 3\n4,5 6,25 7,125\n"), "later.xyz: line 2:"));
 }
 
 TEST_F(TextReader, CsvTxtAndUpperCaseExtensions) {

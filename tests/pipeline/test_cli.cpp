@@ -259,12 +259,15 @@ TEST(CliRobust, LargeOffsetsKeepEveryCoordinateExact) {
 
 // ---- atomic output -----------------------------------------------------------------------
 
-TEST(CliAtomicOutput, MissingOutputDirectoryCreatesNothing) {
+TEST(CliAtomicOutput, AnOutputDirectoryThatCannotBeCreatedFailsBeforeTheWork) {
+  // a missing one is created (issue 36, as `crust run` does): one under a file cannot be
   const Sandbox box;
   test::write_xyz(box.in / "sphere.xyz", test::sphere_uniform(500));
+  write_text(box.out / "nodir", "a file, not a directory\n");
   const auto r = run_cli({"reconstruct", box.input("sphere.xyz"), box.output("nodir/mesh.ply")});
-  expect_failure(r, 1, {"nodir", "does not exist"}, box.out);
-  EXPECT_FALSE(has(r.err, "[delaunay]")) << "the missing directory is found before the work starts";
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(has(r.err, "nodir/mesh.ply: cannot create its directory")) << r.err;
+  EXPECT_FALSE(has(r.err, "[grid]")) << "found before the work starts";
 }
 
 TEST(CliAtomicOutput, FailedRunLeavesAnExistingOutputUntouched) {

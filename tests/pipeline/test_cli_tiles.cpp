@@ -89,8 +89,15 @@ TEST(CliTiles, ADirectoryThatIsNotCrustsTilesetIsRefusedBeforeAnyWorkAndKeptWhol
   const std::string scan = test::read_text(out / "scan.xyz");
   const auto r = run_cli({"reconstruct", (out / "scan.xyz").string(), files.path("out.drc"), "--set", "output.tiles=true"});
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_TRUE(has(r.err, out.string() + ": the tileset's directory is in the way")) << r.err;
+  EXPECT_TRUE(has(r.err, "lies inside " + out.string() + ", the directory a tileset output replaces")) << r.err;
   EXPECT_FALSE(has(r.err, "[grid]")) << "refused before any work\n" << r.err;
+  // the input elsewhere: the directory itself is refused
+  test::write_xyz(files.path("elsewhere.xyz"), test::sphere_uniform(2000, 1.0, {}, 3));
+  const auto in_the_way =
+      run_cli({"reconstruct", files.path("elsewhere.xyz"), files.path("out.drc"), "--set", "output.tiles=true"});
+  EXPECT_EQ(in_the_way.status, 1) << in_the_way.err;
+  EXPECT_TRUE(has(in_the_way.err, out.string() + ": the tileset's directory is in the way")) << in_the_way.err;
+  EXPECT_FALSE(has(in_the_way.err, "[grid]")) << "refused before any work\n" << in_the_way.err;
   EXPECT_EQ(test::dir_entries(out), (std::vector<std::string>{"index.html", "scan.xyz", "tileset.json"}));
   EXPECT_EQ(test::read_text(out / "scan.xyz"), scan);
   // crust's own tileset with a file of the user's added to it is not replaced either

@@ -147,5 +147,23 @@ TEST(HostileCli, AnInputNamedLikeAnHtmlCommentDoesNotHideTheReport) {
   EXPECT_TRUE(has(block, "\\u003c!--\\u003cscript>.xyz")) << block.substr(0, 400);
 }
 
+/// `crust ARGS` under a wall-clock limit: its exit status, 124 when the limit ended it.
+test::CliResult run_limited(int seconds, const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {std::to_string(seconds), CRUST_CLI_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_program("/usr/bin/timeout", argv);
+}
+
+TEST(HostileCli, OnePointFarAwayDoesNotHangTheOutliers) {
+  // the kNN's rings of empty cells grew with the cube of the distance (past 2 minutes at 1e4)
+  const test::TempDir dir{"far-point"};
+  std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 4);
+  points.push_back({1e4, 0, 0});
+  test::write_xyz(dir / "far.xyz", points);
+  const auto r = run_limited(30, {"reconstruct", (dir / "far.xyz").string(), (dir / "far.ply").string()});
+  EXPECT_EQ(r.status, 0) << "124: it hung\n" << r.err;
+  EXPECT_TRUE(has(r.err, "[outliers]")) << r.err;
+}
+
 }  // namespace
 }  // namespace crust

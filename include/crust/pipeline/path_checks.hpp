@@ -27,6 +27,17 @@ struct RunPaths {
 /// paths are ignored.
 void check_run_paths(const RunPaths& paths);
 
+/// Creates the missing directories above an output (`reconstruct` as `run`). Throws
+/// crust::Error (resource) naming the path when they cannot be created.
+void create_parent_directory(const std::filesystem::path& path);
+
+struct Config;
+/// A .drc output that may become a tileset (output.tiles, or a mesh too large for one .drc)
+/// takes the directory named after it: one that is not a tileset of crust's is refused
+/// (crust::Error, resource) now, before any work, when the output is a tileset for sure
+/// (output.tiles); otherwise a warning says that it would be refused then.
+void check_tileset_directory(const std::filesystem::path& output, const Config& config);
+
 /// True when `a` and `b` name the same file (see above).
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
