@@ -165,5 +165,21 @@ TEST(HostileCli, OnePointFarAwayDoesNotHangTheOutliers) {
   EXPECT_TRUE(has(r.err, "[outliers]")) << r.err;
 }
 
+TEST(HostileCli, ManyCopiesOfOnePointAndASparseDensityDoNotHang) {
+  // 5,000 copies of one point beside 50 others hung the outliers and the analysis; so did
+  // grid.density = 0.01
+  const test::TempDir dir{"copies"};
+  std::vector<Vec3> points(5000, Vec3{0.5, 0.25, 0.125});
+  for (const Vec3& p : test::sphere_uniform(50, 1.0, {}, 6)) points.push_back(p);
+  test::write_xyz(dir / "copies.xyz", points);
+  const auto copies = run_limited(30, {"reconstruct", (dir / "copies.xyz").string(), (dir / "c.ply").string()});
+  EXPECT_EQ(copies.status, 0) << "124: it hung\n" << copies.err;
+  EXPECT_TRUE(has(copies.err, "merged 4999 exact duplicate points")) << copies.err;
+  test::write_xyz(dir / "s.xyz", test::sphere_uniform(20000, 1.0, {}, 7));
+  const auto sparse = run_limited(30, {"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "--set",
+                                       "grid.density=0.01"});
+  EXPECT_EQ(sparse.status, 0) << "124: it hung\n" << sparse.err;
+}
+
 }  // namespace
 }  // namespace crust
