@@ -185,7 +185,9 @@ TEST(Resume, AKilledDecimationContinuesAfterItsLastCompleteIteration) {
     const auto again = run_cli(scan.reconstruct(resume));
     ASSERT_EQ(again.status, 0) << again.err;
     EXPECT_EQ(has(again.err, "decimation: continuing after iteration 2"), !corrupt) << again.err;
-    if (corrupt) EXPECT_TRUE(has(again.err, "merges.bin has other contents")) << again.err;
+    if (corrupt) {
+      EXPECT_TRUE(has(again.err, "merges.bin has other contents")) << again.err;
+    }
     EXPECT_EQ(read_file(scan.output), expected) << (corrupt ? "corrupted" : "appended to");
   }
 
