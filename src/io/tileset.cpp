@@ -21,6 +21,7 @@
 #include <unordered_map>
 
 #include "crust/util/error.hpp"
+#include "io/file_buffer.hpp"
 #include "io/mapped_file.hpp"
 #include "io/point_sink.hpp"
 #include "io/readers.hpp"
@@ -353,6 +354,11 @@ double tileset_position_step(const std::filesystem::path& path) {
   const auto& extras = doc.value("extras", json::object());
   if (!extras.contains("crust")) return 0;
   return extras["crust"].value("position_step", 0.0);
+}
+
+std::filesystem::path tileset_directory(const std::filesystem::path& output) {
+  if (io::lowercase_extension(output) != ".drc") return {};
+  return output.parent_path() / output.stem();
 }
 
 }  // namespace crust

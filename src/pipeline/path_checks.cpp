@@ -1,16 +1,14 @@
 // Writes never land on reads (path_checks.hpp).
 #include "crust/pipeline/path_checks.hpp"
 
-#include <spdlog/spdlog.h>
-
-#include "crust/pipeline/config.hpp"
-#include "crust/util/atomic_file.hpp"
-#include "crust/util/error.hpp"
-#include "io/file_buffer.hpp"
-
 #include <algorithm>
 #include <system_error>
 
+#include <spdlog/spdlog.h>
+
+#include "crust/io/tileset.hpp"
+#include "crust/pipeline/config.hpp"
+#include "crust/util/atomic_file.hpp"
 #include "crust/util/error.hpp"
 
 namespace crust {
@@ -58,23 +56,20 @@ void check_run_paths(const RunPaths& paths) {
     for (std::size_t j = i + 1; j < paths.writes.size(); ++j)
       if (!paths.writes[j].path.empty() && same_file(w.path, paths.writes[j].path)) refuse(w, "is also", paths.writes[j]);
   }
-  for (const fs::path& dir : paths.work_directories) {
-    if (dir.empty()) continue;
-    for (const auto* list : {&paths.reads, &paths.writes})
-      for (const RunPath& p : *list)
-        if (!p.path.empty() && inside(p.path, dir))
-          throw config_error("the " + p.role + " " + p.path.string() + " lies inside the work directory " +
-                             dir.string() + ", which is emptied at the end: nothing was done; choose another " +
-                             "work directory");
-  }
-  for (const fs::path& dir : paths.replaced_directories) {
-    if (dir.empty()) continue;
-    for (const auto* list : {&paths.reads, &paths.writes})
-      for (const RunPath& p : *list)
-        if (!p.path.empty() && inside(p.path, dir))
-          throw config_error("the " + p.role + " " + p.path.string() + " lies inside " + dir.string() +
-                             ", the directory a tileset output replaces: nothing was done; put it elsewhere");
-  }
+  // A path inside a directory the run empties or replaces would go with it.
+  const auto refuse_inside = [&](const std::vector<fs::path>& dirs, const std::string& before, const std::string& after) {
+    for (const fs::path& dir : dirs) {
+      if (dir.empty()) continue;
+      for (const auto* list : {&paths.reads, &paths.writes})
+        for (const RunPath& p : *list)
+          if (!p.path.empty() && inside(p.path, dir))
+            throw config_error("the " + p.role + " " + p.path.string() + " lies inside " + before + dir.string() + after);
+    }
+  };
+  refuse_inside(paths.work_directories, "the work directory ",
+                ", which is emptied at the end: nothing was done; choose another work directory");
+  refuse_inside(paths.replaced_directories, "",
+                ", the directory a tileset output replaces: nothing was done; put it elsewhere");
 }
 
 /// Creates the missing directories above an output (as `crust run` always did).
@@ -91,8 +86,8 @@ void create_parent_directory(const std::filesystem::path& path) {
 /// before any work, when the output is a tileset for sure; otherwise a warning says that it
 /// would be refused then.
 void check_tileset_directory(const std::filesystem::path& output, const Config& config) {
-  if (io::lowercase_extension(output) != ".drc") return;
-  const std::filesystem::path dir = output.parent_path() / output.stem();
+  const std::filesystem::path dir = tileset_directory(output);
+  if (dir.empty()) return;
   if (config.output.tiles) return check_tileset_target(dir);
   if (std::error_code ec; !std::filesystem::exists(dir, ec)) return;
   if (const std::filesystem::path foreign = foreign_tileset_entry(dir); !foreign.empty())

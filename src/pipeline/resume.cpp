@@ -24,11 +24,6 @@ using Json = nlohmann::ordered_json;
 constexpr int kManifestVersion = 2;  // 2: the input's identity holds the checksum of its whole contents
 constexpr const char* kManifestDir = "stages";
 
-std::string hex(std::uint64_t v) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
 
 /// The input file as the key chain knows it: size and modification time (its contents'
 /// checksum is added when first needed: Impl::identity).
@@ -87,7 +82,7 @@ struct ResumeState::Impl {
   std::function<std::uint64_t()> contents;  // the input's checksum (the grid pass's, or read when asked)
   /// The input's identity with the checksum of its whole contents.
   const Json& identity() {
-    if (!input.contains("contents")) input["contents"] = hex(contents());
+    if (!input.contains("contents")) input["contents"] = checksum_hex(contents());
     return input;
   }
   fs::path manifest(const std::string& step) const { return workdir / kManifestDir / (step + ".json"); }
@@ -101,7 +96,7 @@ std::string ResumeState::Impl::files_differ(const Json& m) const {
     const std::string name = f["name"].get<std::string>();
     const std::optional<std::uint64_t> chain = chain_of(workdir / name, f["sizes"].get<std::vector<std::uint64_t>>());
     if (!chain) return name + " is missing or shorter than at the checkpoint";
-    if (hex(*chain) != f["chain"].get<std::string>()) return name + " has other contents";
+    if (checksum_hex(*chain) != f["chain"].get<std::string>()) return name + " has other contents";
   }
   for (const Json& f : m["files"]) {
     const std::string name = f["name"].get<std::string>();
@@ -109,7 +104,7 @@ std::string ResumeState::Impl::files_differ(const Json& m) const {
     const auto size = fs::file_size(workdir / name, ec);
     if (ec) return name + " is missing";
     if (size != f["size"].get<std::uint64_t>()) return name + " has another size";
-    if (hex(file_checksum(workdir / name)) != f["checksum"].get<std::string>()) return name + " has other contents";
+    if (checksum_hex(file_checksum(workdir / name)) != f["checksum"].get<std::string>()) return name + " has other contents";
   }
   return {};
 }
@@ -135,7 +130,7 @@ ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume,
   impl_->input = input_identity(input);
   impl_->contents = std::move(input_checksum);
   impl_->reusing = resume;
-  impl_->previous = hex(bytes_checksum("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
+  impl_->previous = checksum_hex(bytes_checksum("crust " + std::to_string(kManifestVersion) + " " + impl_->input.dump()));
   std::error_code ec;
   fs::create_directories(impl_->workdir / kManifestDir, ec);
   if (ec) throw resource_error((impl_->workdir / kManifestDir).string() + ": cannot create it (" + ec.message() + ")");
@@ -146,7 +141,7 @@ ResumeState::ResumeState(fs::path workdir, const fs::path& input, bool resume,
 ResumeState::~ResumeState() = default;
 
 std::string ResumeState::key(const std::string& step, const std::string& config_values) {
-  impl_->previous = hex(bytes_checksum(impl_->previous + "\n" + step + "\n" + config_values));
+  impl_->previous = checksum_hex(bytes_checksum(impl_->previous + "\n" + step + "\n" + config_values));
   impl_->step = step;
   impl_->partial.reset();
   impl_->appended.clear();
@@ -214,7 +209,7 @@ void ResumeState::complete(const std::string& step, const std::string& key, cons
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
     sync_to_disk(file);
-    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
+    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", checksum_hex(file_checksum(file))}});
   }
   for (std::size_t i = first_record; i < report.stages.size(); ++i) m["records"].push_back(record_json(report.stages[i]));
   write_file_atomically(impl_->manifest(step), m.dump(1) + "\n", "step's manifest", true);  std::error_code ec;
@@ -231,16 +226,16 @@ void ResumeState::checkpoint(const std::vector<std::string>& files, const nlohma
     const std::uint64_t size = fs::file_size(file);
     if (!log.sizes.empty() && size < log.sizes.back()) log = {};  // cut back: a chain of its own
     log.extend(file, size);
-    m["appended"].push_back({{"name", name}, {"sizes", log.sizes}, {"chain", hex(log.chain)}});
+    m["appended"].push_back({{"name", name}, {"sizes", log.sizes}, {"chain", checksum_hex(log.chain)}});
   }
   // The files are not synced (a step's result is): a SIGKILL or the OOM killer leaves the page
   // cache intact, and after a power cut a checkpoint whose files were lost fails its checksums
   // and the step starts over. Syncing every level cost the 10M decimation 40% (16.5 -> 23.1 s).
   for (const std::string& name : files) {
     const fs::path file = impl_->workdir / name;
-    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", hex(file_checksum(file))}});
+    m["files"].push_back({{"name", name}, {"size", fs::file_size(file)}, {"checksum", checksum_hex(file_checksum(file))}});
   }
-  for (const KnownFile& f : known) m["files"].push_back({{"name", f.name}, {"size", f.size}, {"checksum", hex(f.checksum)}});
+  for (const KnownFile& f : known) m["files"].push_back({{"name", f.name}, {"size", f.size}, {"checksum", checksum_hex(f.checksum)}});
   write_file_atomically(impl_->partial_manifest(impl_->step), m.dump(1) + "\n", "step's checkpoint", true);
 }
 

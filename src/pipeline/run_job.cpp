@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "crust/io/tileset.hpp"
 #include "crust/pipeline/html_report.hpp"
 #include "crust/pipeline/resume.hpp"
 #include "crust/util/atomic_file.hpp"
@@ -55,7 +56,7 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
     paths.writes.push_back({"output", item.output});
     paths.writes.push_back({"report", item.report});
     paths.work_directories.push_back(item_work_directory(item, config, job_file.parent_path(), items.size()));
-    if (item.output.extension() == ".drc") paths.replaced_directories.push_back(item.output.parent_path() / item.output.stem());
+    paths.replaced_directories.push_back(tileset_directory(item.output));  // empty unless .drc
   }
   if (!config.job.log.empty()) paths.writes.push_back({"log", resolve_job_path(job_file.parent_path(), config.job.log)});
   if (const std::filesystem::path html = html_report_path(job_file, config, items); !html.empty()) {
@@ -68,8 +69,9 @@ void check_job_paths(const std::filesystem::path& job_file, const Config& config
 /// What an earlier run wrote for the item: its output, or the tileset a .drc output became.
 std::filesystem::path written_output(const JobItem& item) {
   std::error_code ec;
-  const std::filesystem::path tiles = item.output.parent_path() / item.output.stem();
-  if (!std::filesystem::exists(item.output, ec) && std::filesystem::exists(tiles / "tileset.json", ec)) return tiles;
+  const std::filesystem::path tiles = tileset_directory(item.output);
+  if (!tiles.empty() && !std::filesystem::exists(item.output, ec) && std::filesystem::exists(tiles / "tileset.json", ec))
+    return tiles;
   return item.output;
 }
 
@@ -127,7 +129,7 @@ void write_run_reports(const std::filesystem::path& html, const std::filesystem:
 std::string settings_key(const Config& config) {
   const std::string values = config_values(
       config, {"grid.", "outliers.", "preprocess.", "denoise.", "decimate.", "crust.", "repair.", "output."});
-  return std::to_string(bytes_checksum(values));
+  return checksum_hex(bytes_checksum(values));
 }
 
 /// The items of the job's earlier crust-run.json by output (none when there is none).
@@ -157,17 +159,19 @@ RunItemRecord run_item(const JobItem& item, std::size_t items, const std::filesy
   row.input = std::filesystem::absolute(item.input).string();  // crust report works from anywhere
   row.output = std::filesystem::absolute(written_output(item)).string();
   row.status = "ok";
-  row.settings = settings_key(config);
+  const std::string settings = settings_key(config);
+  row.settings = settings;
   const auto before = earlier.find(row.output);
   const RunItemRecord* last = before == earlier.end() ? nullptr : &before->second;
-  if (!force && up_to_date(item) && last && !last->settings.empty() && last->settings != row.settings) {
+  const bool newer = !force && up_to_date(item);
+  if (newer && last && !last->settings.empty() && last->settings != settings) {
     spdlog::info("{}: {} was made with other settings: made again", item.input.string(),
                  written_output(item).string());
-  } else if (!force && up_to_date(item)) {
+  } else if (newer) {
     spdlog::info("{}: {} is newer, skipped (--force redoes it)", item.input.string(), written_output(item).string());
     if (last && last->status == "ok") row = *last;  // its figures from the run that made it
     row.status = "skipped";
-    row.settings = settings_key(config);
+    row.settings = settings;
     if (row.report_json.empty()) row.report_json = earlier_report(item);
     row.stages_reused.clear();
     return row;
@@ -223,12 +227,12 @@ namespace {
 /// of another rank, leaves ranks in a collective call: the job stops as a whole.
 void run_shared_item(const std::vector<JobItem>& all, std::size_t index, const std::filesystem::path& job_file,
                      const Config& config, const std::filesystem::path& html, bool force, Progress* progress,
-                     detail::RankPart& part) {
+                     const std::map<std::string, RunItemRecord>& earlier, detail::RankPart& part) {
   const JobItem& item = all[index];
   const std::size_t items = all.size();
   dist::set_shared_job(true);
   if (part.figures.rank == 0) {
-    RunItemRecord row = run_item(item, items, job_file, config, html, force, progress, earlier_items(html));
+    RunItemRecord row = run_item(item, items, job_file, config, html, force, progress, earlier);
     dist::release_waiting_ranks();  // when it was skipped, failed or not decimated
     if (dist::out_of_step()) throw std::runtime_error(item.input.string() + ": " + row.error);
     part.figures.items += 1;
@@ -267,7 +271,7 @@ int run_job(const std::filesystem::path& job_file, const Config& config, bool fo
   try {
     for (std::size_t i = 0; i < items.size(); ++i) {  // the shared ones first: every rank is free for them
       if (owners[i] != detail::kEveryRank) continue;
-      run_shared_item(items, i, job_file, config, html, force, progress, part);
+      run_shared_item(items, i, job_file, config, html, force, progress, earlier, part);
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (owners[i] != ranks.rank) continue;

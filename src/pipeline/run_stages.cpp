@@ -232,7 +232,7 @@ void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config&
   const auto vertices = static_cast<double>(mesh.vertices.size());
   const auto triangles = static_cast<double>(mesh.triangles.size());
   if (const std::string why = tiles_reason(output.target(), mesh, config); !why.empty()) {
-    const std::filesystem::path file = output.target(), dir = file.parent_path() / file.stem();
+    const std::filesystem::path file = output.target(), dir = tileset_directory(file);
     output.become_directory(dir);
     RankTiles ranks;
     const TilesetStats tiles = write_tiles_on_ranks(config.output, ranks, [&](const TileEncoder& encoder) {

@@ -186,7 +186,7 @@ void write_staged_stage(AtomicOutput& output, const StagedMesh& staged, const st
   if (ext == ".ply") {
     write_staged_ply(output.temp_path(), staged, config.output);
   } else if (ext == ".drc" && (config.output.tiles || kDracoBytesPerFace * faces > static_cast<double>(budget))) {
-    const std::filesystem::path dir = file.parent_path() / file.stem();
+    const std::filesystem::path dir = tileset_directory(file);
     output.become_directory(dir);
     RankTiles ranks;
     const TilesetStats tiles = tiles_step(staged, workdir, config, report, resume, ranks);

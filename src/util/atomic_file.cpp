@@ -32,9 +32,7 @@ std::string temp_prefix(const std::filesystem::path& target) {
   const std::string name = target.filename().string();
   constexpr std::size_t kNameMax = 255, kTail = 6 + 10 + 1 + 10;  // ".tmp-" pid "-" counter
   if (name.size() + kTail <= kNameMax) return "." + name + ".tmp-";
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(bytes_checksum(name)));
-  return ".crust-" + std::string(hex) + ".tmp-";
+  return ".crust-" + checksum_hex(bytes_checksum(name)) + ".tmp-";
 }
 
 /// Temporaries `.<name>.tmp-<pid>-<n>` of processes that no longer exist.

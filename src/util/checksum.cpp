@@ -2,6 +2,7 @@
 #include "crust/util/checksum.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <vector>
@@ -26,6 +27,12 @@ void Checksum::mix(std::uint64_t w) {
   h ^= w + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
   h *= 0xFF51AFD7ED558CCDull;
   h ^= h >> 33;
+}
+
+std::string checksum_hex(std::uint64_t checksum) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(checksum));
+  return text;
 }
 
 std::uint64_t bytes_checksum(std::string_view bytes) {

@@ -2,6 +2,7 @@
 #include "crust/util/safe_directory.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
@@ -40,10 +41,12 @@ void check_own_directory(const fs::path& dir) {
   if (st.st_uid != ::geteuid())
     throw resource_error(dir.string() + ": the work directory belongs to another user (" + owner_name(st.st_uid) +
                          ", this run is " + owner_name(::geteuid()) + ")" + advice);
-  if (others_may_write(st))
-    throw resource_error(dir.string() + ": others may write into the work directory (mode " +
-                         std::to_string((st.st_mode >> 6) & 7) + std::to_string((st.st_mode >> 3) & 7) +
-                         std::to_string(st.st_mode & 7) + "): they could plant links to your files there" + advice);
+  if (others_may_write(st)) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
+    throw resource_error(dir.string() + ": others may write into the work directory (mode " + mode +
+                         "): they could plant links to your files there" + advice);
+  }
 }
 
 void check_shared_directory(const fs::path& dir, const fs::path& target) {

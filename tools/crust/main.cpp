@@ -25,6 +25,7 @@
 #include "crust/util/memory.hpp"
 #include "crust/pipeline/html_report.hpp"
 #include "crust/pipeline/job.hpp"
+#include "crust/io/tileset.hpp"
 #include "crust/io/mesh_io.hpp"
 #include "crust/pipeline/path_checks.hpp"
 #include "crust/pipeline/pipeline.hpp"
@@ -64,8 +65,7 @@ void check_reconstruct_paths(const ReconstructArgs& a, const crust::Config& conf
   paths.reads = {{"input", a.input}, {"config", a.config_file}};
   paths.writes = {{"output", a.output}, {"report", a.report}, {"HTML report", a.html}, {"log", log_file}};
   paths.work_directories = {crust::work_directory_for(a.output, config)};
-  const std::filesystem::path out(a.output);
-  if (out.extension() == ".drc") paths.replaced_directories = {out.parent_path() / out.stem()};  // a tileset's
+  paths.replaced_directories = {crust::tileset_directory(a.output)};  // a .drc output's, should it be tiled
   crust::check_run_paths(paths);
 }
 
@@ -281,7 +281,8 @@ int main(int argc, char** argv) {
     if (*grid) {
       crust::check_run_paths({{{"input", grid_args.input}, {"config", grid_args.config_file}},
                               {{"report", grid_args.report}, {"log", log_file}},
-                              {workdir}});
+                              {workdir},
+                              {}});
     }
     if (!log_file.empty()) {
       auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file);

@@ -108,6 +108,10 @@ std::uint64_t tileset_faces(const std::filesystem::path& path);
 /// The root bounding box of tileset.json.
 Bounds tileset_bounds(const std::filesystem::path& path);
 
+/// The directory a .drc `output` becomes when it is written as a tileset: the output without
+/// its extension (out/bunny.drc -> out/bunny); empty for other formats.
+std::filesystem::path tileset_directory(const std::filesystem::path& output);
+
 /// Whether `path` names a tileset (a tileset.json, or a directory holding one).
 bool is_tileset_path(const std::filesystem::path& path);
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace crust {
@@ -20,6 +21,8 @@ struct Checksum {
 inline constexpr std::size_t kChecksumBlock = std::size_t{1} << 20;
 
 std::uint64_t bytes_checksum(std::string_view bytes);
+/// A checksum as 16 lower-case hex digits (manifests, names).
+std::string checksum_hex(std::uint64_t checksum);
 /// Throws crust::Error (resource) naming the file when it cannot be read.
 std::uint64_t file_checksum(const std::filesystem::path& path);
 /// The checksum of bytes [from, to) of `path`, as bytes_checksum of them.
