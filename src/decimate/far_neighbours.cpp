@@ -64,7 +64,7 @@ std::vector<Answer> answers_here(const RankLevel& l, const std::vector<FarQuery>
         if (s < l.own_first || s >= l.own_last) return;  // a halo record is nearer: its owner answers
         const GridRecord& rec = g.record(s);
         const Vec3 at = g.position(rec);
-        best[i] = {l.node[s], me, s, at.x, at.y, at.z, squared_norm(Vec3{rec.x, rec.y, rec.z} - (p - g.origin())),
+        best[i] = {l.node[s], me, s, at.x, at.y, at.z, squared_norm(at - p),
                    l.weight[s]};
         return;
       }

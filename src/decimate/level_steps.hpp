@@ -56,7 +56,7 @@ inline PairMerge merge_pair(const Vec3& a, std::uint32_t wa, const Vec3& b, std:
   const double fa = wa, fb = wb;
   const Vec3 p = (a * fa + b * fb) / (fa + fb);
   const Vec3 rel = p - origin0;
-  return {p, {static_cast<float>(rel.x), static_cast<float>(rel.y), static_cast<float>(rel.z), wa + wb}};
+  return {p, {rel.x, rel.y, rel.z, wa + wb}};
 }
 
 /// The nearest other record of record r (ties by record number), or kNoNeighbour.
@@ -83,8 +83,8 @@ inline void write_leaves(const DiskGrid& g, const io::PositionedFile& nodes) {
     const std::size_t count = std::min(PointStream::kBatchSize, g.size() - first);
     chunk.clear();
     for (std::size_t r = first; r < first + count; ++r) {
-      const GridRecord& rec = g.record(r);
-      chunk.push_back({rec.x, rec.y, rec.z, 1});
+      const Vec3 rel = g.record(r).position() - g.origin();
+      chunk.push_back({rel.x, rel.y, rel.z, 1});
     }
     nodes.write_at(chunk.data(), chunk.size() * sizeof(GraphNode), first * sizeof(GraphNode));
   }

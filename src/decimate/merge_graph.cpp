@@ -19,7 +19,7 @@ constexpr char kIter[4] = {'I', 'T', 'E', 'R'};
 constexpr std::size_t kHeader = 24;
 constexpr std::size_t kIterHeader = 16;
 
-static_assert(sizeof(Merge) == 24 && sizeof(GraphNode) == 16);
+static_assert(sizeof(Merge) == 24 && sizeof(GraphNode) == 32);
 
 /// The file's header (kHeader bytes at `d`) and an iteration's (kIterHeader bytes at `h`).
 void put_header(char* d, std::uint64_t leaves) {

@@ -53,7 +53,7 @@ void distribute_first(const LevelSource& s, bool parts, RankLevel& l, const fs::
       },
       [&](std::uint64_t i, std::vector<int>& dest) {
         const GridRecord& r = from->record(i);
-        destinations(s.geometry, l.cuts, s.geometry.cell_of({r.x, r.y, r.z}), l.width, dest);
+        destinations(s.geometry, l.cuts, s.geometry.cell_of(r.position() - s.geometry.origin), l.width, dest);
       },
       out);
   out.close();

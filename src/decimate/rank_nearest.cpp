@@ -85,7 +85,7 @@ std::unordered_map<std::uint64_t, std::uint64_t> halo_nearest(const RankLevel& l
   std::vector<int> to;
   for (std::size_t r = l.own_first; r < l.own_last; ++r) {
     const GridRecord& rec = l.grid->record(r);
-    destinations(l.geometry, l.cuts, l.geometry.cell_of({rec.x, rec.y, rec.z}), l.width, to);
+    destinations(l.geometry, l.cuts, l.geometry.cell_of(rec.position() - l.geometry.origin), l.width, to);
     const std::uint64_t pair[2] = {l.node[r], n.nearest_node(l, r)};
     for (const int t : to)
       if (t != me) out[static_cast<std::size_t>(t)].append(reinterpret_cast<const char*>(pair), sizeof pair);

@@ -23,12 +23,19 @@ struct CellCounts {
   std::vector<std::uint64_t> count;
 };
 
-/// Records hold positions relative to the bounding-box centre as float32: points beyond that
-/// range are an input error naming `source`, how many they are, the first, and the point with
-/// the largest coordinate (usually a stray point that stretched the bounding box). One pass
-/// over `scan` when the bounds do not fit.
+/// The outputs hold positions relative to the bounding-box centre as float32: points beyond
+/// that range are an input error naming `source`, how many they are, the first, and the point
+/// with the largest coordinate (usually a stray point that stretched the bounding box). One
+/// pass over `scan` when the bounds do not fit.
 void check_float_range(const DiskGrid::Scan& scan, const Bounds& bounds, std::uint64_t count, const Vec3& origin,
                        const std::string& source);
+
+/// The smallest extent (longest side of the bounding box) the reconstruction can work with:
+/// below it the squared distances of the normals and filters underflow (a sphere of radius
+/// 1e-310 gave an empty mesh) and float32 outputs cannot tell the points apart.
+inline constexpr double kMinExtent = 1e-30;
+/// An input error naming `source` when more than one distinct point spans less than kMinExtent.
+void check_extent(const Bounds& bounds, std::uint64_t count, const std::string& source);
 
 /// The cell codes of a batch's points (in parallel).
 void cell_codes(const PointBatch& batch, const Layout& layout, const Vec3& origin, std::vector<std::uint64_t>& codes);

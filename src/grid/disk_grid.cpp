@@ -43,7 +43,7 @@ DiskGrid DiskGrid::open(const fs::path& workdir) {
   }
   grid::GridMeta meta;
   impl->directory = grid::CellDirectory::load(cells, meta);
-  impl->origin = meta.origin;
+  impl->layout.origin = meta.origin;
   impl->layout.lo = meta.lo;
   impl->layout.cell = meta.cell;
   impl->layout.dims = meta.dims;
@@ -58,14 +58,14 @@ DiskGrid DiskGrid::open(const fs::path& workdir) {
 
 std::size_t DiskGrid::size() const { return impl_->records.size(); }
 double DiskGrid::cell_size() const { return impl_->layout.cell; }
-Vec3 DiskGrid::origin() const { return impl_->origin; }
-Vec3 DiskGrid::min_corner() const { return impl_->origin + impl_->layout.lo; }
+Vec3 DiskGrid::origin() const { return impl_->layout.origin; }
+Vec3 DiskGrid::min_corner() const { return impl_->layout.origin + impl_->layout.lo; }
 std::array<int, 3> DiskGrid::dims() const { return impl_->layout.dims; }
 std::size_t DiskGrid::cell_count() const { return impl_->directory.cell_count(); }
 std::span<const GridRecord> DiskGrid::records() const { return impl_->records; }
 const GridRecord& DiskGrid::record(std::size_t i) const { return impl_->records[i]; }
 const fs::path& DiskGrid::point_file() const { return impl_->point_file; }
-Vec3 DiskGrid::position(const GridRecord& r) const { return impl_->origin + impl_->rel(r); }
+Vec3 DiskGrid::position(const GridRecord& r) const { return r.position(); }
 std::uint64_t DiskGrid::directory_bytes() const { return impl_->directory.memory_bytes(); }
 
 std::span<const GridRecord> DiskGrid::cell(int i, int j, int k) const {

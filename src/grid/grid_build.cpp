@@ -43,7 +43,7 @@ SourceSummary summarize(const DiskGrid::Scan& scan) {
   return s;
 }
 
-/// Whether `p` - `origin` fits the float32 coordinates of a record (NaN does not).
+/// Whether `p` - `origin` fits the float32 coordinates of the outputs (NaN does not).
 bool fits_float(const Vec3& p, const Vec3& origin) {
   constexpr double kMax = std::numeric_limits<float>::max();
   for (int a = 0; a < 3; ++a) {
@@ -74,6 +74,15 @@ void grid::check_float_range(const DiskGrid::Scan& scan, const Bounds& bounds, s
                                 std::to_string(first) + " (0-based, in file order); the largest "
                                 "coordinate, " + io::number_text(largest_abs) + " in magnitude, is point " +
                                 std::to_string(largest) + "'s: remove such stray points");
+}
+
+void grid::check_extent(const Bounds& bounds, std::uint64_t count, const std::string& source) {
+  const Vec3 size = bounds.max - bounds.min;
+  const double extent = std::fmax(size.x, std::fmax(size.y, size.z));
+  if (count < 2 || extent == 0 || extent >= kMinExtent) return;
+  throw input_error(source, "the points span only " + io::number_text(extent) +
+                                " (the longest side of their bounding box), less than " + io::number_text(kMinExtent) +
+                                ": their squared distances underflow; scale the coordinates (to metres, say)");
 }
 
 namespace {
@@ -115,9 +124,10 @@ DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::
   if (within && summary.count > 0) summary.bounds = *within;
   spdlog::debug("grid: pass 1 (bounds) done at {:.3f} s", since());
   const std::uint64_t n = summary.count;
-  impl->origin = summary.bounds.centre();
-  grid::check_float_range(scan, summary.bounds, summary.count, impl->origin, source);
-  grid::CellCounts counted = grid::choose_cells(scan, summary.bounds, n, impl->origin, params);
+  const Vec3 origin = summary.bounds.centre();
+  grid::check_float_range(scan, summary.bounds, summary.count, origin, source);
+  grid::check_extent(summary.bounds, summary.count, source);
+  grid::CellCounts counted = grid::choose_cells(scan, summary.bounds, n, origin, params);
   impl->layout = counted.layout;
   const Layout& layout = impl->layout;
   const grid::CellTable& table = counted.table;
@@ -155,7 +165,7 @@ DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::
       std::vector<std::uint32_t> ranks;
       scan([&](const PointBatch& batch) {
         // The cells' ranks in parallel (prefetched lookups), then the records in order.
-        grid::cell_codes(batch, layout, impl->origin, codes);
+        grid::cell_codes(batch, layout, origin, codes);
         ranks.resize(codes.size());
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& range) {
           for (std::size_t i = range.begin(); i < range.end(); ++i) {
@@ -166,9 +176,8 @@ DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::
         });
         for (std::size_t i = 0; i < codes.size(); ++i) {
           if (ranks[i] == grid::CellTable::kMissing) throw resource_error("the point source changed between passes");
-          const Vec3 r = grid::relative(batch.positions[i], impl->origin);
-          scatter.add(ranks[i], GridRecord{static_cast<float>(r.x), static_cast<float>(r.y),
-                                           static_cast<float>(r.z), batch.input_index[i]});
+          const Vec3& p = batch.positions[i];
+          scatter.add(ranks[i], GridRecord{p.x, p.y, p.z, batch.input_index[i]});
         }
       });
       spdlog::debug("grid: pass 3 records in {} buckets at {:.3f} s, {} private", scatter.bucket_count(), since(), format_byte_size(current_private_bytes()));
@@ -179,7 +188,7 @@ DiskGrid DiskGrid::build_grid(const Scan& scan, const Bounds* within, const fs::
     output.commit();
     impl->map_records(n);
     impl->directory.save(workdir / "cells.vdb",
-                         grid::GridMeta{impl->origin, layout.lo, layout.cell, layout.dims, n});
+                         grid::GridMeta{origin, layout.lo, layout.cell, layout.dims, n});
   } catch (const Error& e) {
     throw resource_error(workdir.string() + ": cannot write the grid (" + e.what() + ")");
   }

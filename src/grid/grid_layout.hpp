@@ -36,7 +36,8 @@ inline std::array<int, 3> cell_of_code(std::uint64_t code) {
 
 /// Cell geometry (all in origin-relative doubles).
 struct Layout {
-  Vec3 lo;  // corner of cell (0, 0, 0) relative to the origin
+  Vec3 origin;  // absolute: the records' positions are found in cells relative to it
+  Vec3 lo;      // corner of cell (0, 0, 0) relative to the origin
   double cell = 1;
   std::array<int, 3> dims{1, 1, 1};
 
@@ -55,12 +56,13 @@ struct Layout {
     return morton_code(static_cast<std::uint32_t>(c[0]), static_cast<std::uint32_t>(c[1]),
                        static_cast<std::uint32_t>(c[2]));
   }
-  std::uint64_t code(const GridRecord& r) const { return code(Vec3{r.x, r.y, r.z}); }
+  std::uint64_t code(const GridRecord& r) const { return code(r.position() - origin); }
 };
 
 /// The layout for points in `b` (absolute) with cells of (at least) `cell`.
 inline Layout make_layout(const Bounds& b, const Vec3& origin, double cell) {
   Layout l;
+  l.origin = origin;
   l.lo = b.min - origin;
   const Vec3 size = b.max - b.min;
   const double extent = std::fmax(size.x, std::fmax(size.y, size.z));
@@ -71,37 +73,21 @@ inline Layout make_layout(const Bounds& b, const Vec3& origin, double cell) {
   return l;
 }
 
-/// `v` rounded to float. The empty asm has the compiler make the float itself: GCC 12's SLP
-/// vectoriser (-O3 -frounding-math) dropped the rounding of a packed x, y pair in
-/// grid_on_ranks.cpp, so that a point went to the rank owning its unrounded cell (30M points
-/// on 2 ranks: one record out of cell order).
-inline double rounded_to_float(double v) {
-  float f = static_cast<float>(v);
-#if defined(__GNUC__)
-  __asm__("" : "+x"(f));
-#endif
-  return f;
-}
-
-/// `p` relative to `origin`, rounded to float as stored, so that cells match the records.
-inline Vec3 relative(const Vec3& p, const Vec3& origin) {
-  const Vec3 d = p - origin;
-  return {rounded_to_float(d.x), rounded_to_float(d.y), rounded_to_float(d.z)};
-}
+/// `p` relative to `origin`: what every cell lookup of a point or a record starts from, so
+/// that a point's cell is the same at every pass, on every rank.
+inline Vec3 relative(const Vec3& p, const Vec3& origin) { return p - origin; }
 
 }  // namespace crust::grid
 
 namespace crust {
 
 struct DiskGrid::Impl {
-  Vec3 origin;
-  grid::Layout layout;
+  grid::Layout layout;  // with the origin
   std::filesystem::path point_file;
   io::MappedFile map;
   std::span<const GridRecord> records;
   grid::CellDirectory directory;
 
-  Vec3 rel(const GridRecord& r) const { return {r.x, r.y, r.z}; }
   std::span<const GridRecord> cell(int i, int j, int k) const {
     const grid::CellRange c = directory.find(i, j, k);
     return records.subspan(c.first, c.count);

@@ -68,7 +68,7 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
   const Layout& l = g.layout;
   k = std::min(k, size());
   if (k == 0) return {};
-  const Vec3 p = q - g.origin;
+  const Vec3 p = q - g.layout.origin;
   const std::array<std::int64_t, 3> c{l.raw(p.x, 0), l.raw(p.y, 1), l.raw(p.z, 2)};
   KBest best(k);
   // Squared distance from p to cell (i, j, m); border cells reach out to infinity, since
@@ -95,7 +95,7 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
     const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
     const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
     for (std::size_t r = 0; r < cell.size(); ++r) {
-      best.offer({squared_norm(g.rel(cell[r]) - p), base + r});
+      best.offer({squared_norm(cell[r].position() - q), base + r});
     }
   };
   const auto lo = [&](int a, std::int64_t r) { return std::max<std::int64_t>(0, c[a] - r); };
@@ -135,7 +135,7 @@ std::vector<std::size_t> DiskGrid::knn(const Vec3& q, std::size_t k) const {
     if (best.full() && best.worst() < inner * inner) break;
     if (cells_visited > cell_budget) {
       KBest all(k);
-      for (std::size_t r = 0; r < g.records.size(); ++r) all.offer({squared_norm(g.rel(g.records[r]) - p), r});
+      for (std::size_t r = 0; r < g.records.size(); ++r) all.offer({squared_norm(g.records[r].position() - q), r});
       return all.indices();
     }
   }
@@ -146,7 +146,7 @@ std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const 
   const Impl& g = *impl_;
   const Layout& l = g.layout;
   if (!(r >= 0) || size() == 0) return {};
-  const Vec3 p = q - g.origin;
+  const Vec3 p = q - g.layout.origin;
   std::array<std::int64_t, 3> from{}, to{};
   for (int a = 0; a < 3; ++a) {
     from[a] = std::max<std::int64_t>(0, l.raw(p[a] - r, a));
@@ -157,7 +157,7 @@ std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const 
   for (int a = 0; a < 3; ++a) box_cells *= static_cast<double>(std::max<std::int64_t>(0, to[a] - from[a] + 1));
   if (box_cells > std::max(4096.0, 2.0 * static_cast<double>(g.records.size()))) {
     for (std::size_t e = 0; e < g.records.size(); ++e) {
-      const double d2 = squared_norm(g.rel(g.records[e]) - p);
+      const double d2 = squared_norm(g.records[e].position() - q);
       if (d2 <= r * r) found.emplace_back(d2, e);
     }
     return sorted_indices(std::move(found));
@@ -168,7 +168,7 @@ std::vector<std::size_t> DiskGrid::radius_search(const Vec3& q, double r) const 
         const auto cell = g.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(m));
         const std::size_t base = static_cast<std::size_t>(cell.data() - g.records.data());
         for (std::size_t e = 0; e < cell.size(); ++e) {
-          const double d2 = squared_norm(g.rel(cell[e]) - p);
+          const double d2 = squared_norm(cell[e].position() - q);
           if (d2 <= r * r) found.emplace_back(d2, base + e);
         }
       }

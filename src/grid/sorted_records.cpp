@@ -13,6 +13,7 @@ namespace {
 
 grid::Layout layout_of(const GridGeometry& g) {
   grid::Layout l;
+  l.origin = g.origin;
   l.lo = g.lo;
   l.cell = g.cell;
   l.dims = g.dims;
@@ -25,14 +26,13 @@ std::uint64_t GridGeometry::code(const Vec3& rel) const { return layout_of(*this
 std::array<int, 3> GridGeometry::cell_of(const Vec3& rel) const { return layout_of(*this).of(rel); }
 
 GridGeometry DiskGrid::geometry() const {
-  return {impl_->origin, impl_->layout.lo, impl_->layout.cell, impl_->layout.dims};
+  return {impl_->layout.origin, impl_->layout.lo, impl_->layout.cell, impl_->layout.dims};
 }
 
 std::uint64_t DiskGrid::cell_code(const GridRecord& r) const { return impl_->layout.code(r); }
 
 DiskGrid DiskGrid::from_sorted_records(const GridGeometry& geometry, const std::filesystem::path& workdir) {
   auto impl = std::make_unique<Impl>();
-  impl->origin = geometry.origin;
   impl->layout = layout_of(geometry);
   impl->point_file = workdir / "points.bin";
   std::error_code ec;
@@ -53,7 +53,7 @@ DiskGrid DiskGrid::from_sorted_records(const GridGeometry& geometry, const std::
     impl->directory.insert(xyz[0], xyz[1], xyz[2], grid::CellRange{first, last - first});
     first = last;
   }
-  impl->directory.save(workdir / "cells.vdb", grid::GridMeta{impl->origin, impl->layout.lo, impl->layout.cell,
+  impl->directory.save(workdir / "cells.vdb", grid::GridMeta{impl->layout.origin, impl->layout.lo, impl->layout.cell,
                                                              impl->layout.dims, records.size()});
   return DiskGrid(std::move(impl));
 }

@@ -90,14 +90,20 @@ void embed_points(nlohmann::ordered_json& files, std::size_t item, const std::fi
   if (std::filesystem::file_size(input) > kEmbedMaxBytes) return omit(files, item, "points", "the input is too large");
   const PointCloud cloud = read_points(input);
   if (cloud.positions.size() > kOverlayMaxPoints) return omit(files, item, "points", too_many(cloud.positions.size()));
+  // float32 relative to the points' centre (the entry's "origin"): absolute float32 put the
+  // points of a georeferenced scan on 0.5 m steps beside the mesh
+  Bounds bounds;
+  for (const Vec3& p : cloud.positions) bounds.extend(p);
+  const Vec3 centre = bounds.empty() ? Vec3{} : bounds.centre();
   std::string bytes(cloud.positions.size() * 3 * sizeof(float), '\0');
   auto* out = reinterpret_cast<float*>(bytes.data());  // little endian, as on every target
   for (const Vec3& p : cloud.positions) {
-    *out++ = static_cast<float>(p.x);
-    *out++ = static_cast<float>(p.y);
-    *out++ = static_cast<float>(p.z);
+    *out++ = static_cast<float>(p.x - centre.x);
+    *out++ = static_cast<float>(p.y - centre.y);
+    *out++ = static_cast<float>(p.z - centre.z);
   }
   add_file(files, item, "points", input.filename().string(), "xyz32", bytes);
+  files["files"].back()["origin"] = {centre.x, centre.y, centre.z};
 }
 
 }  // namespace

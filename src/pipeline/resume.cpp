@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr int kManifestVersion = 2;  // 2: the input's identity holds the checksum of its whole contents
+constexpr int kManifestVersion = 3;  // 2: the input's identity holds the checksum of its whole contents; 3: grid records of double positions
 constexpr const char* kManifestDir = "stages";
 
 

@@ -59,7 +59,7 @@ std::vector<std::uint8_t> reorder_vertices(CornerMesh& m, std::size_t vertex_cap
     const std::uint64_t x = key[i - 1].first ^ key[i].first;
     cell_level[i] = x == 0 ? 0 : static_cast<std::uint8_t>((63 - std::countl_zero(x)) / 3 + 1);
   });
-  std::vector<Float3> position;
+  std::vector<Vec3> position;
   std::vector<CompactNodeId> node;
   node.reserve(std::max<std::size_t>(vertex_capacity, live));
   node.resize(live);
@@ -173,12 +173,11 @@ CornerMesh build_corner_mesh(const Mesh& mesh) {
   m.vertex_corner.assign(mesh.vertices.size(), kNoCorner);
   m.position.resize(mesh.vertices.size());
   m.node.assign(mesh.vertices.size(), CompactNodeId{0});
-  Bounds b;  // float32 relative to the centre, whatever the mesh's origin
+  Bounds b;  // relative to the centre, whatever the mesh's origin
   for (const Vec3& p : mesh.vertices) b.extend(p);
   const Vec3 centre = b.empty() ? Vec3{} : b.centre();
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vec3 p = mesh.vertices[v] - centre;
-    m.position[v] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+    m.position[v] = mesh.vertices[v] - centre;
   }
   for (std::uint32_t t = 0; t < nt; ++t) {
     for (std::uint32_t i = 0; i < 3; ++i) {

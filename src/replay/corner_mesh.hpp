@@ -31,12 +31,8 @@ inline CompactNodeId compact(NodeId node) {
   return node.value < kNoNode.value ? CompactNodeId{static_cast<std::uint32_t>(node.value)} : kNoNode;
 }
 
-struct Float3 {
-  float x, y, z;
-};
-
 struct CornerMesh {
-  std::vector<Float3> position;            // per vertex, unless `nodes` is set
+  std::vector<Vec3> position;              // per vertex (relative to the centre), unless `nodes` is set
   const GraphNode* nodes = nullptr;        // else the position of vertex v is nodes[node[v]]
   std::vector<CompactNodeId> node;         // per vertex: the merge graph node it stands for
   std::vector<std::uint32_t> vertex_corner;  // per vertex: one of its corners
@@ -53,7 +49,7 @@ struct CornerMesh {
       const GraphNode& g = nodes[node[v].value];
       return {g.x, g.y, g.z};
     }
-    return {position[v].x, position[v].y, position[v].z};
+    return position[v];
   }
 
   /// The corner at the same vertex in the next triangle across the edge (v, vertex[next(c)]),

@@ -69,6 +69,7 @@ async function show(viewer, files, index, meshFile, tilesetFile) {
     const count = 3 * Math.floor(bytes.byteLength / 12);
     const aligned = bytes.byteOffset % 4 === 0 ? bytes : bytes.slice();
     const cloud = pointCloud(new Float32Array(aligned.buffer, aligned.byteOffset, count));
+    if (pointsFile.origin) cloud.position.fromArray(pointsFile.origin);  // float32 relative to it
     cloud.visible = false;
     viewer.content.add(cloud);
     viewer.addToggle('input points', false, (on) => { cloud.visible = on; });

@@ -179,7 +179,7 @@ export function segments(positions, pairs, colour, centre) {
   return lines;
 }
 
-/** The input points (float32 x, y, z, content frame) as dots of a few pixels. */
+/** The input points (float32 x, y, z, content frame, relative to the object's position) as dots of a few pixels. */
 export function pointCloud(xyz) {
   const geometry = new BufferGeometry();
   geometry.setAttribute('position', new BufferAttribute(xyz, 3));

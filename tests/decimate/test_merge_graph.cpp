@@ -144,12 +144,11 @@ TEST(MergeGraph, ReadingNamesTheFileAndWhatIsWrong) {
 std::vector<std::size_t> brute_nearest(const DiskGrid& g) {
   std::vector<std::size_t> nn(g.size());
   for (std::size_t r = 0; r < g.size(); ++r) {
-    const Vec3 p = g.position(g.record(r)) - g.origin();
+    const Vec3 p = g.position(g.record(r));
     std::pair<double, std::size_t> best{1e300, 0};
     for (std::size_t s = 0; s < g.size(); ++s) {
       if (s == r) continue;
-      const GridRecord& o = g.record(s);
-      best = std::min(best, {squared_norm(Vec3{o.x, o.y, o.z} - p), s});
+      best = std::min(best, {squared_norm(g.record(s).position() - p), s});
     }
     nn[r] = best.second;
   }

@@ -60,7 +60,7 @@ void expect_same_grid(const fs::path& a, const fs::path& b, const std::string& w
   for (std::size_t i = 0; i < one.size(); ++i) {
     const GridRecord &r = one.record(i), &s = two.record(i);
     differing += r.x != s.x || r.y != s.y || r.z != s.z || r.index != s.index;
-    const auto c = one.geometry().cell_of({r.x, r.y, r.z});
+    const auto c = one.geometry().cell_of(r.position() - one.origin());
     const auto p = one.cell(c[0], c[1], c[2]), q = two.cell(c[0], c[1], c[2]);
     cells_differing += p.data() - one.records().data() != q.data() - two.records().data() || p.size() != q.size();
   }

@@ -32,10 +32,8 @@ PointCloud random_cloud(std::size_t n, unsigned seed, double flat_z = -1) {
 
 std::vector<std::size_t> brute_knn(const DiskGrid& g, const Vec3& q, std::size_t k) {
   std::vector<std::pair<double, std::size_t>> d;
-  const Vec3 p = q - g.origin();
   for (std::size_t i = 0; i < g.size(); ++i) {
-    const GridRecord& r = g.record(i);
-    d.emplace_back(squared_norm(Vec3{r.x, r.y, r.z} - p), i);
+    d.emplace_back(squared_norm(g.record(i).position() - q), i);
   }
   std::sort(d.begin(), d.end());
   std::vector<std::size_t> out;
@@ -60,7 +58,7 @@ TEST(DiskGrid, RecordsMatchInputAndCells) {
     const GridRecord& r = g.record(i);
     ASSERT_LT(r.index, g.size());
     ++seen[r.index];
-    EXPECT_LT(norm(g.position(r) - cloud.positions[r.index]), 1e-6 * 100);
+    EXPECT_EQ(g.position(r), cloud.positions[r.index]);  // exactly as given
   }
   EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int s) { return s == 1; }));
   // Cells: bounds, file order along the Morton curve, and they cover all records.
@@ -68,7 +66,7 @@ TEST(DiskGrid, RecordsMatchInputAndCells) {
   std::vector<std::pair<std::uint64_t, std::size_t>> order;  // code, first record
   std::size_t total = 0, cells = 0;
   const Vec3 lo = g.min_corner() - g.origin();
-  const double tol = 1e-6 * 100;  // float rounding of the edge points (clamped to the grid)
+  const double tol = 1e-9 * 100;  // the rounding of the cell corners
   for (int i = 0; i < d[0]; ++i)
     for (int j = 0; j < d[1]; ++j)
       for (int k = 0; k < d[2]; ++k) {
@@ -79,7 +77,7 @@ TEST(DiskGrid, RecordsMatchInputAndCells) {
         order.emplace_back(morton_code(i, j, k),
                            static_cast<std::size_t>(cell.data() - g.records().data()));
         for (const GridRecord& r : cell) {
-          const Vec3 p{r.x, r.y, r.z};
+          const Vec3 p = r.position() - g.origin();
           const int c[3] = {i, j, k};
           for (int a = 0; a < 3; ++a) {
             EXPECT_GE(p[a], lo[a] + c[a] * g.cell_size() - tol);
@@ -181,6 +179,56 @@ TEST(DiskGrid, PointsBeyondFloatRangeOfTheCentreAreAnInputErrorNamingThem) {
       EXPECT_NE(message.find(part), std::string::npos) << part << " missing: " << message;
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "nothing is written before the check";
+}
+
+TEST(DiskGrid, DistinctPointsFarApartStayDistinctAndExact) {
+  // float32 records relative to the bounding-box centre merged 1,737 of 10,000 points of two
+  // unit spheres 1e6 apart (steps of 0.03 at 5e5 from the centre)
+  test::TempDir dir("disk_grid_far");
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  PointCloud cloud;
+  for (int i = 0; i < 10000; ++i) {
+    Vec3 v{normal(rng), normal(rng), normal(rng)};
+    v = v / norm(v) + Vec3{i < 5000 ? 0.0 : 1e6, 0, i < 5000 ? 0.0 : 1e6};
+    cloud.positions.push_back(v);
+  }
+  cloud.positions.push_back(cloud.positions[0] + Vec3{1e-12, 0, 0});  // distinct by one part in 1e12
+  const DiskGrid g = DiskGrid::build(cloud, dir.path(), {});
+  ASSERT_EQ(g.size(), cloud.positions.size());
+  std::vector<Vec3> seen;
+  for (const GridRecord& r : g.records()) {
+    EXPECT_EQ(g.position(r), cloud.positions[r.index]);
+    seen.push_back(r.position());
+  }
+  std::sort(seen.begin(), seen.end(), [](const Vec3& a, const Vec3& b) {
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+  });
+  EXPECT_EQ(std::unique(seen.begin(), seen.end()), seen.end()) << "no two records share a position";
+  // the nearest neighbour of the planted point is the point it was planted beside
+  const std::vector<std::size_t> nn = g.knn(cloud.positions[10000], 2);
+  ASSERT_EQ(nn.size(), 2u);
+  EXPECT_EQ(g.record(nn[0]).index, 10000u);
+  EXPECT_EQ(g.record(nn[1]).index, 0u);
+}
+
+TEST(DiskGrid, AnExtentTooSmallForSquaredDistancesIsAnInputError) {
+  // a sphere of radius 1e-310 (denormal coordinates) made an empty mesh, exit 0
+  test::TempDir dir("disk_grid_tiny");
+  PointCloud cloud = random_cloud(100, 12);
+  for (Vec3& p : cloud.positions) p = p * 1e-312;
+  try {
+    (void)DiskGrid::build(cloud, dir.path(), {}, "tiny.xyz");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(e.kind(), Error::Kind::input) << message;
+    for (const char* part : {"tiny.xyz: ", "the points span only ", "less than 1e-30", "scale the coordinates"})
+      EXPECT_NE(message.find(part), std::string::npos) << part << " missing: " << message;
+  }
+  for (Vec3& p : cloud.positions) p = p * 1e282;  // 1e-30 of the original 100: small, but fine
+  std::filesystem::create_directory(dir / "fine");
+  EXPECT_EQ(DiskGrid::build(cloud, dir / "fine", {}).size(), 100u);
 }
 
 TEST(DiskGrid, BadWorkdirThrowsNamingIt) {

@@ -71,8 +71,7 @@ TEST(GridStream, BuildFromAStreamEqualsBuildFromMemory) {
     ASSERT_EQ(ra.y, rb.y);
     ASSERT_EQ(ra.z, rb.z);
     ++seen[ra.index];
-    // float32 relative to the bbox centre: within 1e-7 of the extent
-    EXPECT_LT(norm(a.position(ra) - cloud.positions[ra.index]), 1e-5);
+    EXPECT_EQ(a.position(ra), cloud.positions[ra.index]);
   }
   EXPECT_EQ(seen[5], 0);
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(a.size()));
@@ -136,8 +135,7 @@ TEST(GridBricks, BricksPartitionTheRecordsAndContainTheirCells) {
       const bool single_cell = b.hi[0] - b.lo[0] == 1 && b.hi[1] - b.lo[1] == 1 && b.hi[2] - b.lo[2] == 1;
       EXPECT_TRUE(b.size() <= max || single_cell);
       for (std::size_t r = b.first; r < b.last; ++r) {
-        const GridRecord& rec = g.record(r);
-        const double p[3] = {rec.x, rec.y, rec.z};
+        const Vec3 p = g.record(r).position() - g.origin();
         for (int a = 0; a < 3; ++a) {
           const int c = std::clamp(static_cast<int>(std::floor((p[a] - lo[a]) / g.cell_size())), 0, g.dims()[a] - 1);
           ASSERT_GE(c, b.lo[a]);
@@ -166,8 +164,7 @@ TEST(GridBricks, HaloHoldsExactlyTheRecordsOfTheSurroundingCells) {
     for (const int width : {1, 2}) {
       std::vector<std::size_t> expected;
       for (std::size_t r = 0; r < g.size(); ++r) {
-        const GridRecord& rec = g.record(r);
-        const double p[3] = {rec.x, rec.y, rec.z};
+        const Vec3 p = g.record(r).position() - g.origin();
         bool near = true, inside = true;
         for (int a = 0; a < 3; ++a) {
           const int c = std::clamp(static_cast<int>(std::floor((p[a] - lo[a]) / g.cell_size())), 0, g.dims()[a] - 1);
@@ -263,11 +260,7 @@ TEST(GridClusters, TwoClustersAMillionUnitsApart) {
       const Vec3 query = c.positions[q * 401];
       const auto nn = g.knn(query, 8);
       std::vector<std::pair<double, std::size_t>> brute;  // the same arithmetic as the grid's
-      const Vec3 rel = query - g.origin();
-      for (std::size_t r = 0; r < g.size(); ++r) {
-        const GridRecord& rec = g.record(r);
-        brute.emplace_back(squared_norm(Vec3{rec.x, rec.y, rec.z} - rel), r);
-      }
+      for (std::size_t r = 0; r < g.size(); ++r) brute.emplace_back(squared_norm(g.record(r).position() - query), r);
       std::partial_sort(brute.begin(), brute.begin() + 8, brute.end());
       for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(nn[k], brute[k].second) << "query " << q << " k " << k;
       // the neighbours come from the query's own cluster

@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "crust/io/mesh_io.hpp"
 #include "support/cli.hpp"
 #include "support/surfaces.hpp"
 #include "support/test_data.hpp"
@@ -72,7 +73,7 @@ TEST(HostileCli, TheHtmlReportFailingLeavesNoMeshEither) {
 }
 
 TEST(HostileCli, WritingToAFullStdoutIsAnError) {
-  for (const std::vector<std::string> args :
+  for (const std::vector<std::string>& args :
        {std::vector<std::string>{"config", "--defaults"}, std::vector<std::string>{"config", "--stages"}}) {
     const auto r = run_program("/bin/sh", {"-c", std::string(CRUST_CLI_PATH) + " " + args[0] + " " + args[1] +
                                                      " > /dev/full"});
@@ -179,6 +180,67 @@ TEST(HostileCli, ManyCopiesOfOnePointAndASparseDensityDoNotHang) {
   const auto sparse = run_limited(30, {"reconstruct", (dir / "s.xyz").string(), (dir / "s.ply").string(), "--set",
                                        "grid.density=0.01"});
   EXPECT_EQ(sparse.status, 0) << "124: it hung\n" << sparse.err;
+}
+
+TEST(HostileCli, TwoSpheresFarApartKeepEveryPointAndATinyOneIsRefused) {
+  // the grid's float32 records merged 1,737 of 10,000 distinct points as "exact duplicates"
+  const test::TempDir dir{"far-spheres"};
+  std::vector<Vec3> points = test::sphere_uniform(5000, 1.0, {}, 9);
+  for (const Vec3& p : test::sphere_uniform(5000, 1.0, {1e6, 0, 1e6}, 10)) points.push_back(p);
+  test::write_xyz(dir / "two.xyz", points);
+  const auto r = run_cli({"reconstruct", (dir / "two.xyz").string(), (dir / "two.ply").string(), "--report",
+                          (dir / "two.json").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string report = read_text(dir / "two.json");
+  EXPECT_TRUE(has(report, "\"not_vertex_duplicate\": 0,")) << report.substr(0, 2000);
+  EXPECT_TRUE(has(report, "\"vertices\": 10000,")) << report.substr(0, 2000);
+  const auto inspect = run_cli({"inspect", (dir / "two.ply").string()});
+  ASSERT_EQ(inspect.status, 0) << inspect.err;
+  EXPECT_TRUE(has(inspect.out, "components             2")) << inspect.out;
+  EXPECT_TRUE(has(inspect.out, "boundary loops         0")) << inspect.out;
+  // a sphere of radius 1e-310 made an empty mesh, exit 0: now a clear error
+  std::vector<Vec3> tiny = test::sphere_uniform(3000, 1.0, {}, 11);
+  for (Vec3& p : tiny) p = p * 1e-310;
+  test::write_xyz(dir / "tiny.xyz", tiny);
+  const auto refused = run_cli({"reconstruct", (dir / "tiny.xyz").string(), (dir / "tiny.ply").string()});
+  EXPECT_EQ(refused.status, 1) << refused.err;
+  EXPECT_TRUE(has(refused.err, "tiny.xyz: the points span only ")) << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "tiny.ply"));
+}
+
+/// Triangles whose normal is more than 25 degrees off the radius of the nearer of two spheres.
+std::size_t tilted_triangles(const Mesh& mesh, const Vec3& c0, const Vec3& c1) {
+  std::size_t tilted = 0;
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices[t[0]] + mesh.origin, b = mesh.vertices[t[1]] + mesh.origin,
+               c = mesh.vertices[t[2]] + mesh.origin;
+    const Vec3 n = cross(b - a, c - a), m = (a + b + c) / 3.0;
+    const Vec3 r = norm(m - c0) < norm(m - c1) ? m - c0 : m - c1;
+    tilted += std::fabs(dot(n, r)) < 0.9 * norm(n) * norm(r);
+  }
+  return tilted;
+}
+
+TEST(HostileCli, DecimatedSpheresFarApartAreReplayedAsWellAsNearOnes) {
+  // the merge graph's float32 positions, 0.06 steps 1e6 from the bounding-box centre, folded
+  // the replay: 1,285 of 80k triangles tilted, against 2 for spheres 3 apart
+  const test::TempDir dir{"far-replay"};
+  std::size_t tilted[2] = {0, 0};
+  for (const int far : {0, 1}) {
+    const Vec3 other = far ? Vec3{1e6, -2e6, 1e6} : Vec3{3, 0, 0};
+    std::vector<Vec3> points = test::sphere_uniform(20000, 1.0, {}, 12);
+    for (const Vec3& p : test::sphere_uniform(20000, 1.0, other, 13)) points.push_back(p);
+    const fs::path in = dir / ("s" + std::to_string(far) + ".xyz"), out = dir / ("s" + std::to_string(far) + ".ply");
+    test::write_xyz(in, points);
+    const auto r = run_cli({"reconstruct", in.string(), out.string(), "--set", "decimate.target_points=10000"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(has(r.err, "[replay]")) << r.err;
+    const Mesh mesh = read_mesh(out);
+    EXPECT_EQ(mesh.vertices.size(), points.size());
+    tilted[far] = tilted_triangles(mesh, {}, other);
+  }
+  EXPECT_LE(tilted[1], tilted[0] + 10) << tilted[0] << " tilted for spheres 3 apart";
+  EXPECT_LT(tilted[1], 80u);
 }
 
 }  // namespace

@@ -119,8 +119,10 @@ TEST(HtmlReport, AJobWritesItsRunJsonAndAPageWithEveryItemAndTheFilesItShows) {
   ASSERT_EQ(xyz.size(), b.sphere.size() * 3 * sizeof(float));
   float last[3];
   std::memcpy(last, xyz.data() + xyz.size() - sizeof last, sizeof last);
-  EXPECT_FLOAT_EQ(last[0], static_cast<float>(b.sphere.back().x));
-  EXPECT_FLOAT_EQ(last[2], static_cast<float>(b.sphere.back().z));
+  const json& origin = (*points[0])["origin"];  // the points are float32 relative to it
+  ASSERT_TRUE(origin.is_array() && origin.size() == 3) << *points[0];
+  EXPECT_NEAR(last[0] + origin[0].get<double>(), b.sphere.back().x, 1e-6);
+  EXPECT_NEAR(last[2] + origin[2].get<double>(), b.sphere.back().z, 1e-6);
   bool failed_mesh_omitted = false;
   for (const json& o : files["omitted"]) failed_mesh_omitted |= o["item"] == 1 && o["role"] == "mesh";
   EXPECT_TRUE(failed_mesh_omitted) << files["omitted"];

@@ -31,7 +31,7 @@ struct GridOnRanks {
 /// 4. Rank 0 gathers the parts in rank order into `workdir`: DiskGrid::build's grid of the
 ///    whole file (its records and cells; the records' padding bytes are not set), and every
 ///    rank keeps its part in `part_dir` (for the decimation's first level).
-/// A malformed input (any share) or a coordinate beyond the records' float range fails on
+/// A malformed input (any share) or a coordinate beyond the outputs' float32 range fails on
 /// rank 0 with the error one process gives; the other ranks then return no grid.
 GridOnRanks build_grid_on_ranks(PointStream& stream, const std::filesystem::path& workdir,
                                 const std::filesystem::path& part_dir, const GridParams& params);

@@ -3,10 +3,12 @@
 // points (ids leaves, leaves + 1, ... in order of creation); the roots are the reduced points.
 //
 // On disk, in the work directory, append-only:
-//   merges.bin  "CRUSTMRG", uint32 version (1), uint32 0, uint64 leaves, then per iteration
+//   merges.bin  "CRUSTMRG", uint32 version (2), uint32 0, uint64 leaves, then per iteration
 //               "ITER", uint32 iteration, uint64 merge count, count x {uint64 parent, a, b}
-//   nodes.bin   per node id: float32 x, y, z (relative to the first grid's origin) and
-//               uint32 weight (the number of original points it stands for)
+//   nodes.bin   per node id: float64 x, y, z (relative to the first grid's origin), uint32
+//               weight (the number of original points it stands for) and uint32 0
+// Version 1 held float32 positions: 1e6 from the origin their steps of 0.06 folded the
+// replay of unit spheres (1,285 of 80k triangles tilted past 25 degrees, against 2).
 // All integers little endian.
 #pragma once
 
@@ -25,11 +27,12 @@ struct Merge {
 };
 
 struct GraphNode {
-  float x, y, z;
+  double x, y, z;
   std::uint32_t weight;
+  std::uint32_t reserved = 0;  // written as 0: no uninitialised padding reaches the file
 };
 
-inline constexpr std::uint32_t kMergeGraphVersion = 1;
+inline constexpr std::uint32_t kMergeGraphVersion = 2;
 
 /// Appends iterations to merges.bin. Throws crust::Error (resource) naming the file.
 class MergeGraphWriter {

@@ -18,16 +18,19 @@
 namespace crust {
 
 
-/// One point in the grid file: its position relative to the grid origin (the bbox centre)
-/// and its index in the cloud the grid was built from.
+/// One point in the grid file: its absolute position, exactly as read (doubles: float32
+/// relative to the bounding-box centre merged distinct points of a scan whose extent is 1e6
+/// times its spacing, and could not hold coordinates near 1e-310), and its index in the
+/// cloud the grid was built from.
 struct GridRecord {
-  float x, y, z;
+  double x, y, z;
   std::uint64_t index;
+  Vec3 position() const { return {x, y, z}; }
 };
 
-/// The cells of a grid exactly as its records use them: records hold positions relative to
-/// `origin` (as float32), cell (0, 0, 0) starts at `lo` (relative), cells are `cell` wide,
-/// `dims` per axis. A rank of an MPI job builds its part of a grid with the same geometry.
+/// The cells of a grid exactly as its records use them: cells are found from positions
+/// relative to `origin` (`record.position() - origin`), cell (0, 0, 0) starts at `lo`
+/// (relative), cells are `cell` wide, `dims` per axis. A rank of an MPI job builds its part of a grid with the same geometry.
 struct GridGeometry {
   Vec3 origin, lo;
   double cell = 1;
@@ -61,8 +64,8 @@ class DiskGrid {
   /// (a counting sort). Private memory: the cell counts and the directory, checked against
   /// the budget. Records keep the source's input_index. `workdir` must exist. Throws
   /// crust::Error (resource) naming `workdir`, or the stream's input errors, or (input)
-  /// naming `source` when points lie beyond the float32 range of the records relative to
-  /// the bounding-box centre.
+  /// naming `source` when points lie beyond the float32 range relative to the bounding-box
+  /// centre (no output could hold them).
   static DiskGrid build(const Scan& scan, const std::filesystem::path& workdir,
                         const GridParams& params = {}, const std::string& source = "the points");
   /// As build, with the cells of the points in `bounds` (which hold every point of `scan`)
