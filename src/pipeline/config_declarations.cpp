@@ -90,8 +90,8 @@ std::vector<KeyDecl> preprocess_keys() {
       enum_key<DenoiseMethod>("denoise.method", [](Config& c) -> DenoiseMethod& { return c.denoise.method; },
                {{"auto", DenoiseMethod::automatic}, {"none", DenoiseMethod::none}, {"laplace", DenoiseMethod::laplace},
                 {"normal", DenoiseMethod::normal}, {"jet", DenoiseMethod::jet}},
-               "point denoising: auto (measure the noise on a sample; clean input is left as it is, noisy input is "
-               "jet-denoised until its residual is below denoise.target_residual), laplace (7.2.1), normal (7.2.2, "
+               "point denoising: auto (measure the noise on a sample, region by region; clean regions are left as "
+               "they are, noisy ones are jet-denoised until their residual is below denoise.target_residual), laplace (7.2.1), normal (7.2.2, "
                "onto the PCA plane of the neighbours), jet (onto the quadric fitted to the neighbours), or none"),
       int_key("denoise.k", [](Config& c) -> std::size_t& { return c.denoise.k; }, 3, 1000,
               "nearest neighbours of the denoising"),
@@ -99,9 +99,19 @@ std::vector<KeyDecl> preprocess_keys() {
               "denoising iterations; 0 = the method's default (laplace 1, normal 2, jet 2, auto at most 4); more "
               "Laplace iterations cluster the points (a warning says so)"),
       real_key("denoise.noisy_residual", [](Config& c) -> double& { return c.denoise.noisy_residual; }, 0.0, 10.0,
-               "auto: the input is noisy when the median residual of local quadric fits, relative to the point "
-               "spacing, is above this (clean scans and meshes' vertices: 0.01-0.07, raw merged range scans and "
-               "noisy samples 0.14-0.35)"),
+               "auto: a region can be noisy only when the median residual of local quadric fits, relative to the "
+               "point spacing, is above this (clean scans and meshes' vertices: 0.01-0.14, raw merged range scans "
+               "and noisy samples 0.11-0.38), and then only when its deviations behave as noise (the next two)"),
+      real_key("denoise.noise_plane_fraction", [](Config& c) -> double& { return c.denoise.noise_plane_fraction; }, 0.0,
+               2.0,
+               "auto: noise when the quadric keeps at least this fraction of what pure noise keeps of a plane's "
+               "residual (0.91 for k = 20; clean vertices and samples 0.24-0.72 of the plane's, noisy 0.86-0.95): "
+               "detail and curvature are what a quadric follows"),
+      real_key("denoise.noise_scale_factor", [](Config& c) -> double& { return c.denoise.noise_scale_factor; }, 0.0,
+               10.0,
+               "auto: noise when the quadric's residual over 2k neighbours is at most this many times pure noise's "
+               "growth over k (1.09 for k = 20; clean 1.38-2.28, noisy 1.09-1.26): detail grows with the "
+               "neighbourhood, noise does not"),
       real_key("denoise.target_residual", [](Config& c) -> double& { return c.denoise.target_residual; }, 0.0, 10.0,
                "auto: denoise until the median residual is below this; points whose own residual is below it stay"),
       bool_key("denoise.translate_back", [](Config& c) -> bool& { return c.denoise.translate_back; },

@@ -46,6 +46,15 @@ void account_points(Report& report) {
                "merged, {} in stray components, {} left out by the reconstruction{}",
                in_file, vertices, nonfinite, outliers, duplicates, stray, not_placed,
                decimated > 0 ? fmt::format(", {} merged by the decimation (no replay)", decimated) : "");
+  if (report.stage("denoise") && report.count("denoise", "moved_sampled", 0) > 0) {
+    const double moved = report.count("denoise", "points_moved", 0);
+    report.summary.insert(report.summary.end(), {{"points_moved", moved},
+                                                 {"median_move", report.count("denoise", "median_move", 0)},
+                                                 {"max_move", report.count("denoise", "max_move", 0)}});
+    spdlog::info("points: {:.0f} of them moved by the denoising, by {:.3g} at the median{}", moved,
+                 report.count("denoise", "median_move", 0),
+                 moved < vertices ? "; the other vertices are where they were measured" : "");
+  }
   if (unaccounted != 0)
     spdlog::warn("points: {} of the input's points are neither vertices nor counted for a reason", unaccounted);
 }

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "crust/dist/collectives.hpp"
+#include "crust/preprocess/moved_points.hpp"
 #include "crust/preprocess/preprocess.hpp"
 #include "pipeline/run_stages.hpp"
 #include "crust/util/error.hpp"
@@ -42,6 +43,39 @@ std::optional<DiskGrid> outlier_stage(const DiskGrid& grid, const std::filesyste
 
 namespace {
 
+/// How many points the denoising moved and how far, in the stage's counts and on the console.
+void record_moved_points(StageTimer& stage, const DiskGrid& before, const DiskGrid& after) {
+  const MovedPoints m = measure_moved_points(before, after);
+  record(stage, m);
+  spdlog::info("denoise: {}{:.0f} of {} points moved ({:.1f}%), by {:.3g} at the median, {:.3g} at the 90th "
+               "percentile, {:.3g} at most{}",
+               m.sampled < after.size() ? "about " : "", m.points_moved, after.size(), 100 * m.moved_fraction,
+               m.median_move, m.p90_move, m.max_move,
+               m.sampled < after.size() ? fmt::format(" (of {} sampled)", m.sampled) : "");
+}
+
+/// What the analysis measured and decided, on the console.
+void log_noise_analysis(const NoiseAnalysis& a, const DenoiseParams& params) {
+  const bool noise_like = a.median_plane_ratio >= params.noise_plane_fraction * a.noise_plane_ratio &&
+                          a.median_scale_ratio <= params.noise_scale_factor * a.noise_scale_ratio;
+  spdlog::info("analyse: over {} sampled points, median jet residual {:.3f} of the spacing (denoise.noisy_residual = "
+               "{}); the quadric keeps {:.2f} of a plane's residual (noise: {:.2f}) and {:.2f} times it over twice the "
+               "neighbours (noise: {:.2f}): {}",
+               a.sampled, a.median_residual, params.noisy_residual, a.median_plane_ratio, a.noise_plane_ratio,
+               a.median_scale_ratio, a.noise_scale_ratio,
+               a.median_residual <= params.noisy_residual ? "smooth" : noise_like ? "noise" : "detail, not noise");
+  if (a.noisy())
+    spdlog::info("analyse: {} of {} regions noisy ({:.0f}% of the samples{}): jet denoising there", a.noisy_regions,
+                 a.regions, 100 * a.noisy_fraction, a.table.noisy_elsewhere && a.unmeasured > 0 ? ", with the regions too sparse to measure" : "");
+  else if (a.noise_like_regions > 0)
+    spdlog::info("analyse: {} of {} regions look like noise, too few to be a sensor's (thin parts whose two sides "
+                 "share a neighbourhood look alike): clean, no point is moved",
+                 a.noise_like_regions, a.regions);
+  else
+    spdlog::info("analyse: none of {} regions noisy: clean, no point is moved", a.regions);
+}
+
+
 /// In a shared job (rank 0), every denoising iteration over all ranks (pass_on_ranks); the
 /// first from the ranks' parts when `input` is the grid they built (`part` rank 0's).
 struct SharedPasses {
@@ -52,6 +86,8 @@ struct SharedPasses {
     runner = [this, grid_params, input, part](const DiskGrid& from, const std::filesystem::path& dir,
                                               const GridPass& pass, std::uint64_t& moved) {
       dist::announce_work(kSharedDenoise);
+      std::string regions = pass.regions.bytes();  // where the automatic step may move points
+      dist::broadcast(regions);
       if (&from == input && part) spdlog::info("denoise: the first iteration from the ranks' parts of the grid");
       return std::move(*pass_on_ranks(&from, dir, dir.string() + ".rank-part", grid_params, pass, &moved, &figures,
                                       &from == input ? part : nullptr));
@@ -81,14 +117,11 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
   bool noisy = false;
   {
     StageTimer stage(report, StageId::analyse);
-    before = analyse_noise(grid, params.k);
-    noisy = is_noisy(before, params);
+    before = analyse_noise(grid, params);
+    noisy = before.noisy();
     record(stage, before);
     stage.count("noisy", noisy ? 1 : 0);
-    spdlog::info("analyse: median jet residual {:.3f} of the spacing (90th percentile {:.3f}) over {} sampled "
-                 "points, {} denoise.noisy_residual = {}: {}",
-                 before.median_residual, before.p90_residual, before.sampled, noisy ? "above" : "not above",
-                 params.noisy_residual, noisy ? "jet denoising" : "clean, no point is moved");
+    log_noise_analysis(before, params);
   }
   if (!noisy) return std::nullopt;
   StageTimer stage(report, StageId::denoise);
@@ -96,6 +129,7 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
   const SharedPasses shared(grid_params, &grid, part);
   DiskGrid out = jet_denoise(grid, workdir, params, grid_params, threads, before, &stats, shared.runner);
   record(stage, stats);
+  record_moved_points(stage, grid, out);
   shared.record(stage);
   return out;
 }
@@ -111,6 +145,7 @@ std::optional<DiskGrid> denoise_stage(const DiskGrid& grid, const std::filesyste
   const SharedPasses shared(grid_params, &grid, part);
   DiskGrid out = denoise(grid, dir, params, grid_params, threads, &stats, shared.runner);
   record(stage, stats);
+  record_moved_points(stage, grid, out);
   shared.record(stage);
   return out;
 }

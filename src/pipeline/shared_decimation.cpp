@@ -68,8 +68,10 @@ int serve_shared_job(const std::filesystem::path& input, const std::filesystem::
       if (!part) throw std::logic_error("rank 0 asked for the outliers' candidates: this rank has no part of the grid");
       outlier_candidates_on_ranks(*part, 0, 0, nullptr);
     } else if (work == kSharedDenoise) {
-      pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise), nullptr, nullptr,
-                    part ? &*part : nullptr);
+      std::string regions;  // rank 0's noise regions (the automatic step's)
+      dist::broadcast(regions);
+      pass_on_ranks(nullptr, {}, dir / "pass", config.grid, denoise_pass(config.denoise, NoiseRegions::from_bytes(regions)),
+                    nullptr, nullptr, part ? &*part : nullptr);
     } else if (work == kSharedReplay) {
       replay_on_ranks(nullptr, nullptr, nullptr, dir, {}, mesh.emplace());
     } else if (work == kSharedGather) {

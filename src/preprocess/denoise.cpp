@@ -78,9 +78,10 @@ DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int
 
 }  // namespace
 
-GridPass denoise_pass(const DenoiseParams& params) {
+GridPass denoise_pass(const DenoiseParams& params, const NoiseRegions& regions) {
   GridPass pass;
   pass.k = params.k;
+  pass.regions = regions;
   switch (params.method) {
     case DenoiseMethod::laplace:
       pass.step = [k = params.k](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> { return laplace(g, r, k); };
@@ -91,7 +92,9 @@ GridPass denoise_pass(const DenoiseParams& params) {
       };
       break;
     case DenoiseMethod::automatic:  // jet_denoise's: a point whose own fit is clean stays
-      pass.step = [k = params.k, target = params.target_residual](const DiskGrid& g, std::size_t r) -> std::optional<Vec3> {
+      pass.step = [k = params.k, target = params.target_residual, regions](const DiskGrid& g,
+                                                                           std::size_t r) -> std::optional<Vec3> {
+        if (!regions.is_noisy(g.position(g.record(r)))) return g.position(g.record(r));
         const neighbourhood::JetFit fit = neighbourhood::fit_jet(g, r, k);
         if (!fit.valid || fit.residual <= target) return g.position(g.record(r));
         return fit.projected;
@@ -112,11 +115,12 @@ DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
   NoiseAnalysis after = before;
   DenoiseParams automatic = params;
   automatic.method = DenoiseMethod::automatic;
-  DiskGrid result = iterate(grid, workdir, max_iterations, grid_params, threads, denoise_pass(automatic), runner, moved,
-                            [&](const DiskGrid& next) {
+  DiskGrid result = iterate(grid, workdir, max_iterations, grid_params, threads, denoise_pass(automatic, before.table),
+                            runner, moved, [&](const DiskGrid& next) {
                               ++iterations;
-                              after = analyse_noise(next, params.k);
-                              spdlog::info("denoise: iteration {}: median jet residual {:.3f} of the spacing",
+                              after = analyse_noise(next, params, 10000, &before.table);
+                              spdlog::info("denoise: iteration {}: median jet residual {:.3f} of the spacing in the "
+                                           "noisy regions",
                                            iterations, after.median_residual);
                               return after.median_residual <= params.target_residual;
                             });

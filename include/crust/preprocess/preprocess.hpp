@@ -83,11 +83,13 @@ std::optional<DiskGrid> remove_local_outliers(const DiskGrid& grid, const std::f
 struct GridPass {
   std::size_t k = 0;
   std::function<std::optional<Vec3>(const DiskGrid& g, std::size_t r)> step;
+  NoiseRegions regions;  // automatic: where points may move (sent to the ranks with the pass)
 };
 
 /// The iteration of denoise.method: Laplace, normal, jet, or automatic's jet step (a point
-/// whose own fit is clean, residual at most target_residual, stays: jet_denoise's).
-GridPass denoise_pass(const DenoiseParams& params);
+/// in a noisy region of `regions` whose own fit is not clean, residual above target_residual,
+/// moves: jet_denoise's).
+GridPass denoise_pass(const DenoiseParams& params, const NoiseRegions& regions = {});
 
 /// Who runs a pass over `from` into a new grid in `dir` with the cells of `from`, counting
 /// in `moved` the points whose position changed. Empty: this process, brick by brick.
@@ -102,16 +104,11 @@ DiskGrid denoise(const DiskGrid& grid, const std::filesystem::path& workdir, con
                  const GridParams& grid_params, int threads, DenoiseStats* stats = nullptr,
                  const PassRunner& runner = {});
 
-/// Whether the automatic denoising finds `analysis` noisy (median residual above
-/// params.noisy_residual).
-inline bool is_noisy(const NoiseAnalysis& analysis, const DenoiseParams& params) {
-  return analysis.median_residual > params.noisy_residual;
-}
-
-/// The automatic denoising's jet step, for a grid `before` found noisy: each point onto the
-/// quadric of its k nearest neighbours (points whose own fit is clean staying), iteration
-/// after iteration until the median residual is below target_residual (at most
-/// `iterations`, 0 = 4). Every decision is logged. `moves`: the points whose position changed.
+/// The automatic denoising's jet step, for a grid `before` found noisy: each point of its
+/// noisy regions onto the quadric of its k nearest neighbours (points whose own fit is clean
+/// staying), iteration after iteration until the median residual of those regions is below
+/// target_residual (at most `iterations`, 0 = 4). Every decision is logged. `moves`: the
+/// points whose position changed.
 DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir, const DenoiseParams& params,
                      const GridParams& grid_params, int threads, const NoiseAnalysis& before,
                      DenoiseStats* stats = nullptr, const PassRunner& runner = {});

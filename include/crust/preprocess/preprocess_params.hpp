@@ -30,10 +30,17 @@ struct DenoiseParams {
   DenoiseMethod method = DenoiseMethod::automatic;
   std::size_t k = 20;
   int iterations = 0;             // 0 = the method's default: laplace 1, normal 2, jet 2, automatic up to 4
-  // automatic: the input is noisy when the median jet residual (relative to the spacing) of a
-  // sample is above noisy_residual; it is then jet-denoised, leaving points whose own residual
-  // is below target_residual, until the median falls below target_residual.
-  double noisy_residual = 0.08;
+  // automatic (noise_analysis.hpp): a region is noisy when the median jet residual (relative
+  // to the spacing) of its samples is above noisy_residual and its deviations behave as noise:
+  // the quadric keeps at least noise_plane_fraction of what pure noise keeps of the plane's
+  // residual (0.913 for k = 20; clean meshes' vertices and samples measured 0.24-0.72, noisy
+  // samples, merged scans, frames and lidar 0.86-0.95), and its residual over 2k neighbours is
+  // at most noise_scale_factor times pure noise's growth over k (1.093; clean 1.38-2.28,
+  // noisy 1.09-1.26). Its points are then jet-denoised, leaving points whose own residual is
+  // below target_residual, until the median of the noisy regions falls below target_residual.
+  double noisy_residual = 0.05;
+  double noise_plane_fraction = 0.88;
+  double noise_scale_factor = 1.2;
   double target_residual = 0.01;
   bool translate_back = false;    // vertices back to the input points after reconstruction (7.2.2)
 };
