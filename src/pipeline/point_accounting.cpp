@@ -19,7 +19,8 @@ double summary_value(const Report& report, const std::string& key) {
 
 void account_points(Report& report) {
   const double in_file = report.count("grid", "points_in_file", 0);
-  const double vertices = summary_value(report, "vertices");
+  // a pinched vertex split by the last check is one input point in two vertices
+  const double vertices = summary_value(report, "vertices") - report.count("manifold", "vertices_split", 0);
   const double nonfinite = report.count("grid", "dropped_nonfinite", 0);
   const double outliers = report.count("outliers", "removed", 0);
   double duplicates = 0, stray = 0, not_placed = 0;

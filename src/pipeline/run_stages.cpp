@@ -9,6 +9,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "crust/mesh/make_manifold.hpp"
+
 #include "crust/decimate/grid_on_ranks.hpp"
 #include "crust/dist/collectives.hpp"
 #include "crust/grid/brick_iteration.hpp"
@@ -226,8 +228,21 @@ std::string tiles_reason(const std::filesystem::path& target, const Mesh& mesh, 
 
 }  // namespace
 
-/// The mesh into its output's temporary; counts: what was written (after decimation and replay).
+/// Stage manifold, the last check: no non-manifold edge or vertex reaches an output.
+void manifold_stage(Mesh& mesh, Report& report) {
+  StageTimer stage(report, StageId::manifold);
+  const ManifoldRepair r = make_manifold(mesh);
+  record(stage, r);
+  if (r.nonmanifold_edges + r.pinched_vertices > 0)
+    spdlog::info("manifold: {} edges on three or more triangles ({} triangles removed), {} pinched vertices ({} copies "
+                 "made, each at its input point)",
+                 r.nonmanifold_edges, r.triangles_removed, r.pinched_vertices, r.vertices_split);
+}
+
+/// The mesh into its output's temporary, after the last check; counts: what was written
+/// (after decimation and replay).
 void write_stage(AtomicOutput& output, Mesh& mesh, bool keep_mesh, const Config& config, Report& report) {
+  manifold_stage(mesh, report);
   StageTimer stage(report, StageId::write);
   const auto vertices = static_cast<double>(mesh.vertices.size());
   const auto triangles = static_cast<double>(mesh.triangles.size());
@@ -276,8 +291,13 @@ void inspect_stage(const Mesh& mesh, PointStream& stream, Report& report) {
     result.used_input_fraction = distinct / static_cast<double>(stream.points_in_file());
   }
   report.inspection_json = inspection_json(result);
+  if (result.topology.nonmanifold_edges + result.topology.nonmanifold_vertices > 0)  // a streamed output's
+    spdlog::warn("the output has {} non-manifold edges and {} non-manifold vertices (the last check, stage manifold, "
+                 "runs on meshes in memory; this one was streamed)",
+                 result.topology.nonmanifold_edges, result.topology.nonmanifold_vertices);
   stage.count("boundary_loops", static_cast<double>(result.topology.boundary_loops));
   stage.count("nonmanifold_edges", static_cast<double>(result.topology.nonmanifold_edges));
+  stage.count("nonmanifold_vertices", static_cast<double>(result.topology.nonmanifold_vertices));
   stage.count("components", static_cast<double>(result.topology.components));
 }
 

@@ -15,7 +15,7 @@ bool in_order(const Config& c, const char* step) {
   return std::find(c.preprocess.order.begin(), c.preprocess.order.end(), step) != c.preprocess.order.end();
 }
 
-constexpr std::array<StageInfo, 24> kStages{{
+constexpr std::array<StageInfo, 25> kStages{{
     {StageId::grid, "grid", StageGroup::front, "the input read into the disk-backed 3D grid (7.1)", always},
     {StageId::knn, "knn", StageGroup::front, "k nearest neighbours of every point (crust grid --knn only)",
      [](const Config&) { return false; }},
@@ -55,6 +55,8 @@ constexpr std::array<StageInfo, 24> kStages{{
     {StageId::translate_back, "translate_back", StageGroup::back,
      "denoised vertices moved back to their raw positions where no fold follows (7.2)",
      [](const Config& c) { return c.denoise.translate_back; }},
+    {StageId::manifold, "manifold", StageGroup::back,
+     "the last check: triangles beyond two on an edge removed, a pinched vertex split (in memory)", always},
     {StageId::write, "write", StageGroup::back, "the output mesh written (PLY, OFF, OBJ, Draco)", always},
     {StageId::inspect, "inspect", StageGroup::back, "topology and distances of the result (with a report)", always},
 }};

@@ -49,5 +49,25 @@ TEST(RawScans, TranslationBackOnARealFrameAddsNoFoldAndNoNonManifoldEdge) {
       << "no more fold-overs than the reconstruction of the denoised points had";
 }
 
+TEST(RawScans, TheRealFramesHaveNoNonManifoldEdgeOrVertexWithTheDefaults) {
+  // issue 37: two non-manifold edges each, and a pinched vertex, before the last check
+  for (const char* name : {"single_view/kinect_frame_20121214T142255.ply",
+                           "single_view/table_scene_mug_stereo_textured.ply"}) {
+    const auto frame = test::shared_data_unzipped(name);
+    if (!frame) GTEST_SKIP() << "../shared/data not found";
+    test::TempDir dir("raw_frame_manifold");
+    Report report;
+    reconstruct_file(*frame, dir / "out.ply", Config{}, report);
+    const Topology t = analyze_topology(read_mesh(dir / "out.ply"));
+    EXPECT_EQ(t.nonmanifold_edges, 0u) << name;
+    EXPECT_EQ(t.nonmanifold_vertices, 0u) << name;
+    double unaccounted = -1;
+    for (const auto& [key, value] : report.summary)
+      if (key == "not_vertex_unaccounted") unaccounted = value;
+    EXPECT_EQ(unaccounted, 0.0)
+        << name << ": every point a vertex or counted, a split vertex counted once";
+  }
+}
+
 }  // namespace
 }  // namespace crust

@@ -17,7 +17,7 @@ namespace crust {
 enum class StageId : std::uint8_t {
   grid, knn, outliers, analyse, denoise, decimate, load, prepare, delaunay, circumcentres, normals,
   voronoi_filter, prefilter, manifold_extraction, fan_filter, boundary_filter, hole_filling, stray_components,
-  assemble, replay, input_positions, translate_back, write, inspect,
+  assemble, replay, input_positions, translate_back, manifold, write, inspect,
 };
 
 /// The groups: the front end (input to the points handed to the core), the CRUST core, the
