@@ -43,10 +43,16 @@ def vertices_of(mesh, name):
 
 
 def decimated(mesh, name, ratio):
+    """The mesh decimated by CGAL's edge collapse, or None when that fails or takes more than
+    two minutes (the dragon's 10%: its open borders)."""
     out = os.path.join(BENCH, f"{name}_dec{ratio}.ply")
     if not os.path.exists(out):
-        subprocess.run([os.path.join(BUILD, "compare_simplify"), mesh, out, str(ratio)], check=True,
-                       stdout=subprocess.DEVNULL)
+        try:
+            subprocess.run([os.path.join(BUILD, "compare_simplify"), mesh, out, str(ratio)], check=True,
+                           stdout=subprocess.DEVNULL, timeout=120)
+        except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as e:
+            print(f"{name} decimated to {ratio}: {e}", file=sys.stderr)
+            return None
     return out
 
 
@@ -85,7 +91,9 @@ def families_table():
         key = name.split()[0]
         inputs = [("vertices", vertices_of(mesh, key))]
         for ratio in (0.5, 0.2, 0.1, 0.05, 0.02):
-            inputs.append((f"decimated to {ratio:.0%}", vertices_of(decimated(mesh, key, ratio), f"{key}_dec{ratio}")))
+            dec = decimated(mesh, key, ratio)
+            if dec:
+                inputs.append((f"decimated to {ratio:.0%}", vertices_of(dec, f"{key}_dec{ratio}")))
         for n in (20000, 200000):
             inputs.append((f"{n // 1000}k random samples", crustlib.sample(mesh, os.path.join(BENCH, f"{key}_{n}.ply"), n, 3)))
         for label, path in inputs:

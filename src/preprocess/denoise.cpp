@@ -118,7 +118,7 @@ DiskGrid jet_denoise(const DiskGrid& grid, const std::filesystem::path& workdir,
   DiskGrid result = iterate(grid, workdir, max_iterations, grid_params, threads, denoise_pass(automatic, before.table),
                             runner, moved, [&](const DiskGrid& next) {
                               ++iterations;
-                              after = analyse_noise(next, params, 10000, &before.table);
+                              after = analyse_noise(next, params, 0, &before.table);
                               spdlog::info("denoise: iteration {}: median jet residual {:.3f} of the spacing in the "
                                            "noisy regions",
                                            iterations, after.median_residual);

@@ -17,8 +17,8 @@ namespace crust {
 
 namespace {
 
-constexpr std::size_t kSamplesPerRegion = 200;
-constexpr std::size_t kMinRegionSamples = 50;
+constexpr std::size_t kSamplesPerRegion = 100;
+constexpr std::size_t kMinRegionSamples = 30;
 // Sensor noise is a property of the acquisition: it covers a scan, or each scan of a merged
 // set, not a few of its regions. Noise-like regions among mostly coherent ones are thin parts
 // whose two sides are within one neighbourhood (CGAL's lion-head: 1 of 23 regions, the
@@ -107,6 +107,7 @@ NoiseRegions NoiseRegions::from_bytes(const std::string& bytes) {
 NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples,
                             const NoiseRegions* within) {
   const std::size_t n = grid.size(), k = params.k;
+  if (max_samples == 0) max_samples = std::clamp<std::size_t>(n / 10, 1000, 10000);
   const std::size_t stride = std::max<std::size_t>(1, (n + max_samples - 1) / std::max<std::size_t>(1, max_samples));
   const std::size_t count = (n + stride - 1) / stride;
   NoiseAnalysis a;

@@ -55,13 +55,13 @@ TEST(NoiseAnalysis, CleanSamplesAndMeshVerticesScoreLowNoisyOnesHigh) {
   const DenoiseParams params;
   const NoiseAnalysis a = analyse_noise(clean_grid, params);
   const NoiseAnalysis b = analyse_noise(noisy_grid, params);
-  EXPECT_EQ(a.sampled, 10000u) << "every second point of 20,000: at most 10,000 by default";
+  EXPECT_EQ(a.sampled, 2000u) << "every tenth point of 20,000 by default";
   EXPECT_LT(a.median_residual, 0.3 * params.noisy_residual) << "a clean sphere is clean";
   EXPECT_GT(b.median_residual, 1.5 * params.noisy_residual) << "noise of 0.3 spacings is noise";
   EXPECT_NEAR(a.median_spacing, 2.4 * spacing, 1.0 * spacing) << "mean distance to 20 neighbours";
   // Sampling: at most the given number of points, the same answer to a few percent.
-  const NoiseAnalysis sampled = analyse_noise(noisy_grid, params, 2000);
-  EXPECT_LE(sampled.sampled, 2000u);
+  const NoiseAnalysis sampled = analyse_noise(noisy_grid, params, 500);
+  EXPECT_LE(sampled.sampled, 500u);
   EXPECT_NEAR(sampled.median_residual, b.median_residual, 0.1 * b.median_residual);
   if (const auto bunny = test::cgal_data_file("data/meshes/bunny00.off")) {
     const DiskGrid g = DiskGrid::build(read_points(*bunny), dir / "bunny");

@@ -44,7 +44,7 @@ TEST(NoiseOrDetail, CleanDetailAtTheSamplingScaleIsNotNoise) {
   EXPECT_LT(detail.median_plane_ratio, 0.8 * detail.noise_plane_ratio) << "a quadric follows the bumps";
   EXPECT_GT(detail.median_scale_ratio, 1.3 * detail.noise_scale_ratio) << "more of them in a larger neighbourhood";
   EXPECT_FALSE(detail.noisy());
-  EXPECT_GT(detail.regions, 10u);
+  EXPECT_GT(detail.regions, 5u);
   // the same surface with noise of 0.3 spacings is noise where the bumps do not dominate
   // (their amplitude is 1.5 spacings), and a smooth sphere with it is noise everywhere
   const NoiseAnalysis bumpy = analysed(test::with_noise(bumpy_sphere(6, 1), 0.3 * kSpacing, 2), dir, "bumpy");

@@ -66,10 +66,12 @@ struct NoiseAnalysis {
 
 /// Probes the k = params.k nearest neighbours (and 2k) of at most `max_samples` records,
 /// evenly spread over the grid's records (Morton order: spread over space), in parallel, and
-/// decides region by region (regions of about 200 samples; one with fewer than 50 takes the
+/// decides region by region (regions of about 100 samples; one with fewer than 30 takes the
 /// whole input's decision). With `within`, nothing is decided: the medians are those of the
 /// samples in within's noisy regions (a denoising iteration's progress), the table is within.
-NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples = 10000,
+/// `max_samples` 0: a tenth of the points, at least 1,000 and at most 10,000 (the analysis
+/// then costs a few percent of a clean input's run).
+NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples = 0,
                             const NoiseRegions* within = nullptr);
 
 }  // namespace crust
