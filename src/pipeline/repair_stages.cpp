@@ -61,7 +61,7 @@ void repair_mesh(const std::vector<Vec3>& points, const std::vector<Vec3>& norma
   if (params.stray_component_vertices > 0) {
     StageTimer stage(report, StageId::stray_components);
     const StrayComponentStats s = remove_stray_components(
-        triangles, points.size(), static_cast<std::size_t>(params.stray_component_vertices), stray_vertices);
+        triangles, points.size(), static_cast<std::size_t>(params.stray_component_vertices), stray_vertices, &points);
     stage.count("components", static_cast<double>(s.components));
     stage.count("removed", static_cast<double>(s.removed));
     stage.count("stray_points", static_cast<double>(s.vertices));

@@ -213,5 +213,38 @@ TEST(StrayComponents, NeverRemovesComponentsOfComparableSize) {
   EXPECT_EQ(tris.size(), 4u);
 }
 
+TEST(StrayComponents, ASparseComponentOfScatteredPointsIsStrayWhateverItsSize) {
+  // a grid of 100 x 100 points at spacing 1 (a surface) and one of 8 x 8 at spacing 20 (64
+  // vertices: more than 32, but outliers triangulated among themselves, 20 times as sparse)
+  std::vector<Vec3> points;
+  std::vector<Triangle> tris;
+  const auto add_grid = [&](int n, double step, double z) {
+    const auto first = static_cast<PointId>(points.size());
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) points.push_back({i * step, j * step, z});
+    for (int i = 0; i + 1 < n; ++i)
+      for (int j = 0; j + 1 < n; ++j) {
+        const auto at = [&](int a, int b) { return static_cast<PointId>(first + a * n + b); };
+        tris.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        tris.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  };
+  add_grid(100, 1.0, 0);
+  add_grid(8, 20.0, 500);
+  std::vector<Triangle> without_points = tris;
+  EXPECT_EQ(remove_stray_components(without_points, points.size(), 32).removed, 0u) << "64 vertices: not by size";
+  std::vector<PointId> stray;
+  const StrayComponentStats s = remove_stray_components(tris, points.size(), 32, &stray, &points);
+  EXPECT_EQ(s.removed, 1u);
+  EXPECT_EQ(s.vertices, 64u);
+  EXPECT_EQ(tris.size(), 2u * 99 * 99);
+  // as dense as the surface, the same small grid stays
+  points.resize(10000);
+  tris.clear();
+  add_grid(100, 1.0, 0);
+  add_grid(8, 1.0, 500);
+  EXPECT_EQ(remove_stray_components(tris, points.size(), 32, nullptr, &points).removed, 0u);
+}
+
 }  // namespace
 }  // namespace crust
