@@ -65,8 +65,10 @@ void log_noise_analysis(const NoiseAnalysis& a, const DenoiseParams& params) {
                a.median_scale_ratio, a.noise_scale_ratio,
                a.median_residual <= params.noisy_residual ? "smooth" : noise_like ? "noise" : "detail, not noise");
   if (a.noisy())
-    spdlog::info("analyse: {} of {} regions noisy ({:.0f}% of the samples{}): jet denoising there", a.noisy_regions,
-                 a.regions, 100 * a.noisy_fraction, a.table.noisy_elsewhere && a.unmeasured > 0 ? ", with the regions too sparse to measure" : "");
+    spdlog::info("analyse: {} of {} regions noisy ({:.0f}% of the samples{}): jet denoising there{}", a.noisy_regions,
+                 a.regions, 100 * a.noisy_fraction,
+                 a.table.noisy_elsewhere && a.unmeasured > 0 ? ", with the regions too sparse to measure" : "",
+                 a.table.k > 0 ? fmt::format(", over {} neighbours (the noise is wider than {})", a.table.k, params.k) : "");
   else if (a.noise_like_regions > 0)
     spdlog::info("analyse: {} of {} regions look like noise, too few to be a sensor's (thin parts whose two sides "
                  "share a neighbourhood look alike): clean, no point is moved",
@@ -121,6 +123,7 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
     noisy = before.noisy();
     record(stage, before);
     stage.count("noisy", noisy ? 1 : 0);
+    stage.count("denoise_k", static_cast<double>(before.table.k > 0 ? before.table.k : params.k));
     log_noise_analysis(before, params);
   }
   if (!noisy) return std::nullopt;

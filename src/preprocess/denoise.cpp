@@ -80,7 +80,7 @@ DiskGrid iterate(const DiskGrid& grid, const std::filesystem::path& workdir, int
 
 GridPass denoise_pass(const DenoiseParams& params, const NoiseRegions& regions) {
   GridPass pass;
-  pass.k = params.k;
+  pass.k = params.method == DenoiseMethod::automatic && regions.k > 0 ? regions.k : params.k;
   pass.regions = regions;
   switch (params.method) {
     case DenoiseMethod::laplace:
@@ -92,7 +92,7 @@ GridPass denoise_pass(const DenoiseParams& params, const NoiseRegions& regions) 
       };
       break;
     case DenoiseMethod::automatic:  // jet_denoise's: a point whose own fit is clean stays
-      pass.step = [k = params.k, target = params.target_residual, regions](const DiskGrid& g,
+      pass.step = [k = pass.k, target = params.target_residual, regions](const DiskGrid& g,
                                                                            std::size_t r) -> std::optional<Vec3> {
         if (!regions.is_noisy(g.position(g.record(r)))) return g.position(g.record(r));
         const neighbourhood::JetFit fit = neighbourhood::fit_jet(g, r, k);

@@ -82,7 +82,7 @@ std::string NoiseRegions::bytes() const {
   const auto put = [&out](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
   const std::uint64_t counts[2] = {measured.size(), noisy.size()};
   const std::uint8_t elsewhere = noisy_elsewhere ? 1 : 0;
-  put(&origin, sizeof origin), put(&size, sizeof size), put(&elsewhere, 1), put(counts, sizeof counts);
+  put(&origin, sizeof origin), put(&size, sizeof size), put(&elsewhere, 1), put(&k, sizeof k), put(counts, sizeof counts);
   put(measured.data(), measured.size() * 8), put(noisy.data(), noisy.size() * 8);
   return out;
 }
@@ -97,7 +97,8 @@ NoiseRegions NoiseRegions::from_bytes(const std::string& bytes) {
   };
   std::uint64_t counts[2];
   std::uint8_t elsewhere = 0;
-  get(&r.origin, sizeof r.origin), get(&r.size, sizeof r.size), get(&elsewhere, 1), get(counts, sizeof counts);
+  get(&r.origin, sizeof r.origin), get(&r.size, sizeof r.size), get(&elsewhere, 1), get(&r.k, sizeof r.k);
+  get(counts, sizeof counts);
   r.noisy_elsewhere = elsewhere != 0;
   r.measured.resize(counts[0]), r.noisy.resize(counts[1]);
   get(r.measured.data(), counts[0] * 8), get(r.noisy.data(), counts[1] * 8);
@@ -161,11 +162,15 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
     first = last;
   }
   a.regions = table.measured.size(), a.noise_like_regions = table.noisy.size();
-  if (static_cast<double>(table.noisy.size()) < kMinNoisyShare * static_cast<double>(a.regions) && !table.noisy_elsewhere) {
+  // (and one region of several is never enough: the bunny's 706-vertex mesh, 1 of 4)
+  const bool few = static_cast<double>(table.noisy.size()) < kMinNoisyShare * static_cast<double>(a.regions) ||
+                   (table.noisy.size() == 1 && a.regions > 1);
+  if (few && !table.noisy_elsewhere) {
     table.noisy.clear();
     noisy_samples = 0;
   }
   a.noisy_regions = table.noisy.size();
+  if (a.median_scale_ratio > params.noise_scale_factor * a.noise_scale_ratio) table.k = static_cast<std::uint32_t>(2 * k);
   a.noisy_fraction = samples.empty() ? 0.0 : static_cast<double>(noisy_samples) / static_cast<double>(samples.size());
   return a;
 }

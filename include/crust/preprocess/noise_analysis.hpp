@@ -31,6 +31,7 @@ struct NoiseRegions {
   std::vector<std::uint64_t> measured;  // sorted: regions decided by their own samples
   std::vector<std::uint64_t> noisy;     // sorted, within measured
   bool noisy_elsewhere = false;         // the whole input's decision, for the other regions
+  std::uint32_t k = 0;                  // the jet step's neighbours; 0: denoise.k (see analyse_noise)
   std::uint64_t key(const Vec3& p) const;
   bool is_noisy(const Vec3& p) const;
   /// For sending to the ranks of an MPI job (the same bytes back into the same table).
@@ -70,7 +71,9 @@ struct NoiseAnalysis {
 /// whole input's decision). With `within`, nothing is decided: the medians are those of the
 /// samples in within's noisy regions (a denoising iteration's progress), the table is within.
 /// `max_samples` 0: a tenth of the points, at least 1,000 and at most 10,000 (the analysis
-/// then costs a few percent of a clean input's run).
+/// then costs a few percent of a clean input's run). Noise wider than the neighbourhood (its
+/// residual grows over 2k more than noise_scale_factor times pure noise's) is denoised over
+/// 2k neighbours (table.k): the bunny at 0.5% of the diagonal, F@0.5% 0.982 -> 0.992.
 NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples = 0,
                             const NoiseRegions* within = nullptr);
 
