@@ -17,8 +17,8 @@ namespace crust {
 
 namespace {
 
-constexpr std::size_t kSamplesPerRegion = 100;
-constexpr std::size_t kMinRegionSamples = 30;
+constexpr std::size_t kSamplesPerRegion = 50;
+constexpr std::size_t kMinRegionSamples = 20;
 // Sensor noise is a property of the acquisition: it covers a scan, or each scan of a merged
 // set, not a few of its regions. Noise-like regions among mostly coherent ones are thin parts
 // whose two sides are within one neighbourhood (CGAL's lion-head: 1 of 23 regions, the
@@ -108,7 +108,7 @@ NoiseRegions NoiseRegions::from_bytes(const std::string& bytes) {
 NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples,
                             const NoiseRegions* within) {
   const std::size_t n = grid.size(), k = params.k;
-  if (max_samples == 0) max_samples = std::clamp<std::size_t>(n / 10, 1000, 10000);
+  if (max_samples == 0) max_samples = std::clamp<std::size_t>(n / 20, 1000, 10000);
   const std::size_t stride = std::max<std::size_t>(1, (n + max_samples - 1) / std::max<std::size_t>(1, max_samples));
   const std::size_t count = (n + stride - 1) / stride;
   NoiseAnalysis a;
@@ -170,7 +170,14 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
     noisy_samples = 0;
   }
   a.noisy_regions = table.noisy.size();
-  if (a.median_scale_ratio > params.noise_scale_factor * a.noise_scale_ratio) table.k = static_cast<std::uint32_t>(2 * k);
+  // The noisy regions' own growth says whether their noise is wider than the neighbourhood.
+  std::vector<Sample> noisy;
+  for (const Sample& s : samples)
+    if (std::binary_search(table.noisy.begin(), table.noisy.end(), s.region) ||
+        (table.noisy_elsewhere && !std::binary_search(table.measured.begin(), table.measured.end(), s.region)))
+      noisy.push_back(s);
+  if (medians(noisy.data(), noisy.data() + noisy.size()).scale_ratio > params.noise_scale_factor * a.noise_scale_ratio)
+    table.k = static_cast<std::uint32_t>(2 * k);
   a.noisy_fraction = samples.empty() ? 0.0 : static_cast<double>(noisy_samples) / static_cast<double>(samples.size());
   return a;
 }

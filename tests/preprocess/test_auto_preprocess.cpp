@@ -55,7 +55,7 @@ TEST(NoiseAnalysis, CleanSamplesAndMeshVerticesScoreLowNoisyOnesHigh) {
   const DenoiseParams params;
   const NoiseAnalysis a = analyse_noise(clean_grid, params);
   const NoiseAnalysis b = analyse_noise(noisy_grid, params);
-  EXPECT_EQ(a.sampled, 2000u) << "every tenth point of 20,000 by default";
+  EXPECT_EQ(a.sampled, 1000u) << "every twentieth point of 20,000 by default";
   EXPECT_LT(a.median_residual, 0.3 * params.noisy_residual) << "a clean sphere is clean";
   EXPECT_GT(b.median_residual, 1.5 * params.noisy_residual) << "noise of 0.3 spacings is noise";
   EXPECT_NEAR(a.median_spacing, 2.4 * spacing, 1.0 * spacing) << "mean distance to 20 neighbours";

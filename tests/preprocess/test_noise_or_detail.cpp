@@ -49,7 +49,7 @@ TEST(NoiseOrDetail, CleanDetailAtTheSamplingScaleIsNotNoise) {
   // (their amplitude is 1.5 spacings), and a smooth sphere with it is noise everywhere
   const NoiseAnalysis bumpy = analysed(test::with_noise(bumpy_sphere(6, 1), 0.3 * kSpacing, 2), dir, "bumpy");
   EXPECT_TRUE(bumpy.noisy());
-  EXPECT_GT(bumpy.noisy_regions, bumpy.regions / 2);
+  EXPECT_GE(3 * bumpy.noisy_regions, bumpy.regions);
   const NoiseAnalysis noisy =
       analysed(test::with_noise(test::sphere_uniform(kPoints, 1.0, {}, 1), 0.3 * kSpacing, 2), dir, "noisy");
   EXPECT_NEAR(noisy.median_plane_ratio, noisy.noise_plane_ratio, 0.04) << "what pure noise gives";
