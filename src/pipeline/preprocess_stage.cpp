@@ -64,6 +64,10 @@ void log_noise_analysis(const NoiseAnalysis& a, const DenoiseParams& params) {
                a.sampled, a.median_residual, params.noisy_residual, a.median_plane_ratio, a.noise_plane_ratio,
                a.median_scale_ratio, a.noise_scale_ratio,
                a.median_residual <= params.noisy_residual ? "smooth" : noise_like ? "noise" : "detail, not noise");
+  if (a.noisy() && !a.noisy_bounds.empty())
+    spdlog::info("analyse: the noisy regions' samples lie within ({:.6g}, {:.6g}, {:.6g}) - ({:.6g}, {:.6g}, {:.6g})",
+                 a.noisy_bounds.min.x, a.noisy_bounds.min.y, a.noisy_bounds.min.z, a.noisy_bounds.max.x,
+                 a.noisy_bounds.max.y, a.noisy_bounds.max.z);
   if (a.noisy())
     spdlog::info("analyse: {} of {} regions noisy ({:.0f}% of the samples{}): jet denoising there{}", a.noisy_regions,
                  a.regions, 100 * a.noisy_fraction,

@@ -34,6 +34,7 @@ double quantile(std::vector<double> v, double q) {
 
 struct Sample {
   std::uint64_t region = 0;
+  Vec3 at;
   double residual = 0, spacing = 0, plane_ratio = 0, scale_ratio = 0;
   bool ratios = false;
 };
@@ -128,7 +129,7 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
     const neighbourhood::NoiseProbe& p = probes[i];
     const Vec3 at = grid.position(grid.record(i * stride));
     if (!p.fit.valid || (within && !within->is_noisy(at))) continue;
-    samples.push_back({table.key(at), p.fit.residual, p.fit.spacing, p.plane_ratio, p.scale_ratio, p.valid});
+    samples.push_back({table.key(at), at, p.fit.residual, p.fit.spacing, p.plane_ratio, p.scale_ratio, p.valid});
   }
   const Medians all = medians(samples.data(), samples.data() + samples.size());
   a.sampled = all.count, a.median_residual = all.residual, a.p90_residual = all.p90, a.median_spacing = all.spacing;
@@ -175,7 +176,7 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
   for (const Sample& s : samples)
     if (std::binary_search(table.noisy.begin(), table.noisy.end(), s.region) ||
         (table.noisy_elsewhere && !std::binary_search(table.measured.begin(), table.measured.end(), s.region)))
-      noisy.push_back(s);
+      noisy.push_back(s), a.noisy_bounds.extend(s.at);
   if (medians(noisy.data(), noisy.data() + noisy.size()).scale_ratio > params.noise_scale_factor * a.noise_scale_ratio)
     table.k = static_cast<std::uint32_t>(2 * k);
   a.noisy_fraction = samples.empty() ? 0.0 : static_cast<double>(noisy_samples) / static_cast<double>(samples.size());

@@ -70,6 +70,9 @@ TEST(NoiseOrDetail, OnlyTheNoisyHalfOfASphereIsDenoised) {
   ASSERT_TRUE(out.has_value());
   const double regions = report.count("analyse", "regions"), noisy_regions = report.count("analyse", "noisy_regions");
   EXPECT_GT(noisy_regions, 0.3 * regions);
+  // where: the noisy regions' samples lie in the noisy half, within a region of the equator
+  EXPECT_GT(report.count("analyse", "noisy_min_z"), -0.3);
+  EXPECT_GT(report.count("analyse", "noisy_max_z"), 0.9);
   EXPECT_LT(noisy_regions, 0.7 * regions);
   std::size_t clean_moved = 0, clean_far = 0, noisy_moved = 0, noisy_far = 0;
   for (const GridRecord& r : out->records()) {

@@ -39,6 +39,9 @@ struct NoiseRegions {
   static NoiseRegions from_bytes(const std::string& bytes);
 };
 
+inline constexpr const char* kAxisMin[3] = {"noisy_min_x", "noisy_min_y", "noisy_min_z"};
+inline constexpr const char* kAxisMax[3] = {"noisy_max_x", "noisy_max_y", "noisy_max_z"};
+
 struct NoiseAnalysis {
   std::size_t sampled = 0;         // points whose neighbourhood was fitted
   double median_residual = 0;      // jet residual / spacing (JetFit::residual)
@@ -52,6 +55,7 @@ struct NoiseAnalysis {
   std::size_t noisy_regions = 0;
   double noisy_fraction = 0;       // of the samples, in noisy regions
   std::size_t unmeasured = 0;      // samples in regions of too few to decide
+  Bounds noisy_bounds;             // of the samples in noisy regions: where the points will move
   NoiseRegions table;
   bool noisy() const { return !table.noisy.empty() || table.noisy_elsewhere; }
   template <class F>
@@ -62,6 +66,8 @@ struct NoiseAnalysis {
     f("noise_scale_ratio", noise_scale_ratio), f("regions", regions), f("noise_like_regions", noise_like_regions);
     f("noisy_regions", noisy_regions);
     f("noisy_fraction", noisy_fraction), f("unmeasured_samples", unmeasured);
+    if (!noisy_bounds.empty())
+      for (int a = 0; a < 3; ++a) f(kAxisMin[a], noisy_bounds.min[a]), f(kAxisMax[a], noisy_bounds.max[a]);
   }
 };
 
