@@ -46,12 +46,16 @@ def decimated(mesh, name, ratio):
     """The mesh decimated by CGAL's edge collapse, or None when that fails or takes more than
     two minutes (the dragon's 10%: its open borders)."""
     out = os.path.join(BENCH, f"{name}_dec{ratio}.ply")
+    failed = out + ".failed"  # once is enough: the next run skips it at once
+    if os.path.exists(failed):
+        return None
     if not os.path.exists(out):
         try:
             subprocess.run([os.path.join(BUILD, "compare_simplify"), mesh, out, str(ratio)], check=True,
                            stdout=subprocess.DEVNULL, timeout=120)
         except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as e:
             print(f"{name} decimated to {ratio}: {e}", file=sys.stderr)
+            open(failed, "w").close()
             return None
     return out
 

@@ -109,7 +109,7 @@ NoiseRegions NoiseRegions::from_bytes(const std::string& bytes) {
 NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, std::size_t max_samples,
                             const NoiseRegions* within) {
   const std::size_t n = grid.size(), k = params.k;
-  if (max_samples == 0) max_samples = std::clamp<std::size_t>(n / 20, 1000, 10000);
+  if (max_samples == 0) max_samples = std::clamp<std::size_t>(n / 20, 300, 10000);
   const std::size_t stride = std::max<std::size_t>(1, (n + max_samples - 1) / std::max<std::size_t>(1, max_samples));
   const std::size_t count = (n + stride - 1) / stride;
   NoiseAnalysis a;

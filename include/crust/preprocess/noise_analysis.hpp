@@ -76,7 +76,7 @@ struct NoiseAnalysis {
 /// decides region by region (regions of about 50 samples; one with fewer than 20 takes the
 /// whole input's decision). With `within`, nothing is decided: the medians are those of the
 /// samples in within's noisy regions (a denoising iteration's progress), the table is within.
-/// `max_samples` 0: a twentieth of the points, at least 1,000 and at most 10,000 (the analysis
+/// `max_samples` 0: a twentieth of the points, at least 300 and at most 10,000 (the analysis
 /// then costs a few percent of a clean input's run). Noise wider than the neighbourhood (its
 /// residual grows over 2k more than noise_scale_factor times pure noise's) is denoised over
 /// 2k neighbours (table.k): the bunny at 0.5% of the diagonal, F@0.5% 0.982 -> 0.992.
