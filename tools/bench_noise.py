@@ -77,7 +77,8 @@ def row(family, name, path, ref, fkey, points=None):
     q = crustlib.inspect(out, ref, points=points)
     moved = r.get("points_moved", 0)
     line = (f"| {family} | {name} | {int(st['grid']['points']):,} | {int(a.get('noisy_regions', 0))} / "
-            f"{int(a.get('regions', 0))} | {int(moved):,} | {q.get('used_input_fraction', float('nan')):.4f} | "
+            f"{int(a.get('regions', 0))} | {int(moved):,} | "
+            f"{format(q['used_input_fraction'], '.4f') if points else '-'} | "
             f"{q['distances'][fkey]:.4f} | {q['boundary_loops']} | {q['components']} | {q['non_manifold_edges']} | "
             f"{100 * a.get('seconds', 0) / total:.1f}% |")
     print(line, file=sys.stderr)
