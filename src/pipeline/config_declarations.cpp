@@ -112,6 +112,10 @@ std::vector<KeyDecl> preprocess_keys() {
                "auto: noise when the quadric's residual over 2k neighbours is at most this many times pure noise's "
                "growth over k (1.09 for k = 20; clean 1.38-2.28, noisy 1.09-1.26): detail grows with the "
                "neighbourhood, noise does not"),
+      int_key("denoise.min_points", [](Config& c) -> std::size_t& { return c.denoise.min_points; }, 0,
+              std::int64_t{1} << 40,
+              "auto: below this many points nothing is denoised (a shape sampled too sparsely for its detail is "
+              "noise to every neighbourhood statistic; sensor scans have far more points)"),
       real_key("denoise.target_residual", [](Config& c) -> double& { return c.denoise.target_residual; }, 0.0, 10.0,
                "auto: denoise until the median residual is below this; points whose own residual is below it stay"),
       bool_key("denoise.translate_back", [](Config& c) -> bool& { return c.denoise.translate_back; },

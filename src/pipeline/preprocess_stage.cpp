@@ -124,11 +124,15 @@ std::optional<DiskGrid> auto_denoise(const DiskGrid& grid, const std::filesystem
   {
     StageTimer stage(report, StageId::analyse);
     before = analyse_noise(grid, params);
-    noisy = before.noisy();
+    noisy = before.noisy() && grid.size() >= params.min_points;
     record(stage, before);
     stage.count("noisy", noisy ? 1 : 0);
     stage.count("denoise_k", static_cast<double>(before.table.k > 0 ? before.table.k : params.k));
     log_noise_analysis(before, params);
+    if (before.noisy() && !noisy)
+      spdlog::info("analyse: but {} points are fewer than denoise.min_points = {} (a shape sampled this sparsely "
+                   "looks like noise): no point is moved",
+                   grid.size(), params.min_points);
   }
   if (!noisy) return std::nullopt;
   StageTimer stage(report, StageId::denoise);

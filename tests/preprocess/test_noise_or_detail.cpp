@@ -123,5 +123,25 @@ TEST(NoiseOrDetail, ARunThatDenoisesSaysHowManyPointsMovedInItsSummary) {
   EXPECT_LT(median, 1.0 * kSpacing);
 }
 
+TEST(NoiseOrDetail, TooFewPointsToTellAreLeftAsMeasured) {
+  // 3,000 points of a sphere with noise of 0.3 spacings: noise to the analysis, but a shape
+  // sampled this sparsely (CGAL's camel decimated to 2,000 vertices) would be too; with
+  // denoise.min_points = 0 they are denoised
+  const test::TempDir dir("too_few");
+  const std::size_t n = 3000;
+  const double spacing = std::sqrt(4 * M_PI / static_cast<double>(n));
+  std::filesystem::create_directories(dir / "in");
+  const DiskGrid grid = DiskGrid::build(
+      test::to_point_cloud(test::with_noise(test::sphere_uniform(n, 1.0, {}, 7), 0.3 * spacing, 8)), dir / "in");
+  Report report;
+  EXPECT_FALSE(auto_denoise(grid, dir / "out", DenoiseParams{}, GridParams{}, 2, report).has_value());
+  EXPECT_EQ(report.count("analyse", "noisy"), 0.0);
+  EXPECT_GT(report.count("analyse", "noisy_regions"), 0.0) << "measured as noise all the same";
+  DenoiseParams any;
+  any.min_points = 0;
+  Report denoised;
+  EXPECT_TRUE(auto_denoise(grid, dir / "out2", any, GridParams{}, 2, denoised).has_value());
+}
+
 }  // namespace
 }  // namespace crust

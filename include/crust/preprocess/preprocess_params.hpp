@@ -42,6 +42,11 @@ struct DenoiseParams {
   double noise_plane_fraction = 0.88;
   double noise_scale_factor = 1.2;
   double target_residual = 0.01;
+  // automatic: below this many points nothing is denoised. A shape sampled too sparsely for
+  // its detail is noise to every neighbourhood statistic (CGAL's Chinese dragon, camel and
+  // elephant decimated to 2,000 vertices and fewer; the 3,000-point Warsaw lidar, F@0.5% 0.29
+  // denoised against 0.50), while sensor scans have hundreds of thousands.
+  std::size_t min_points = 5000;
   bool translate_back = false;    // vertices back to the input points after reconstruction (7.2.2)
 };
 
