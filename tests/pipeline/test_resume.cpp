@@ -40,7 +40,7 @@ struct Scan {
   fs::path input = dir / "noisy.xyz";
   fs::path output = dir / "noisy.ply";
   Scan() {
-    std::vector<Vec3> points = test::sphere_uniform(4000, 1.0, {0.25, 0.5, -0.75}, 21);
+    std::vector<Vec3> points = test::sphere_uniform(5000, 1.0, {0.25, 0.5, -0.75}, 21);  // denoise.min_points
     std::mt19937 random(5);
     std::normal_distribution<double> noise(0.0, 0.01);
     for (Vec3& p : points) p = p + Vec3{noise(random), noise(random), noise(random)};
