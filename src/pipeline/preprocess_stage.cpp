@@ -56,14 +56,14 @@ void record_moved_points(StageTimer& stage, const DiskGrid& before, const DiskGr
 
 /// What the analysis measured and decided, on the console.
 void log_noise_analysis(const NoiseAnalysis& a, const DenoiseParams& params) {
-  const bool noise_like = a.median_plane_ratio >= params.noise_plane_fraction * a.noise_plane_ratio &&
-                          a.median_scale_ratio <= params.noise_scale_factor * a.noise_scale_ratio;
   spdlog::info("analyse: over {} sampled points, median jet residual {:.3f} of the spacing (denoise.noisy_residual = "
                "{}); the quadric keeps {:.2f} of a plane's residual (noise: {:.2f}) and {:.2f} times it over twice the "
                "neighbours (noise: {:.2f}): {}",
                a.sampled, a.median_residual, params.noisy_residual, a.median_plane_ratio, a.noise_plane_ratio,
                a.median_scale_ratio, a.noise_scale_ratio,
-               a.median_residual <= params.noisy_residual ? "smooth" : noise_like ? "noise" : "detail, not noise");
+               a.median_residual <= params.noisy_residual ? "smooth"
+               : a.looks_like_noise(params)              ? "noise"
+                                                         : "detail, not noise");
   if (a.noisy() && !a.noisy_bounds.empty())
     spdlog::info("analyse: the noisy regions' samples lie within ({:.6g}, {:.6g}, {:.6g}) - ({:.6g}, {:.6g}, {:.6g})",
                  a.noisy_bounds.min.x, a.noisy_bounds.min.y, a.noisy_bounds.min.z, a.noisy_bounds.max.x,

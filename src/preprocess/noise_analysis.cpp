@@ -54,6 +54,15 @@ Medians medians(const Sample* first, const Sample* last) {
           quantile(plane, 0.5), quantile(scale, 0.5)};
 }
 
+/// Noise wider than the spacing fills a slab, whose k nearest grow as a ball (k^(1/3): 1.26
+/// times noise's growth): there the quadric's share alone, close to noise's, decides.
+bool noise_like(double residual, double plane_ratio, double scale_ratio, const DenoiseParams& params,
+                double noise_plane, double noise_scale) {
+  if (!(residual > params.noisy_residual)) return false;
+  if (plane_ratio >= (1 + params.noise_plane_fraction) / 2 * noise_plane) return true;
+  return plane_ratio >= params.noise_plane_fraction * noise_plane && scale_ratio <= params.noise_scale_factor * noise_scale;
+}
+
 /// The region side: cubes of about (occupied cells / regions) cells on a surface.
 double region_size(const DiskGrid& grid, std::size_t regions) {
   const double cells_per_region = static_cast<double>(grid.cell_count()) / static_cast<double>(std::max<std::size_t>(regions, 1));
@@ -72,10 +81,14 @@ std::uint64_t NoiseRegions::key(const Vec3& p) const {
   return morton_code(c[0], c[1], c[2]);
 }
 
-bool NoiseRegions::is_noisy(const Vec3& p) const {
-  const std::uint64_t k = key(p);
-  if (std::binary_search(noisy.begin(), noisy.end(), k)) return true;
-  return std::binary_search(measured.begin(), measured.end(), k) ? false : noisy_elsewhere;
+bool NoiseRegions::is_noisy_key(std::uint64_t region) const {
+  if (std::binary_search(noisy.begin(), noisy.end(), region)) return true;
+  return std::binary_search(measured.begin(), measured.end(), region) ? false : noisy_elsewhere;
+}
+
+bool NoiseAnalysis::looks_like_noise(const DenoiseParams& params) const {
+  return noise_like(median_residual, median_plane_ratio, median_scale_ratio, params, noise_plane_ratio,
+                    noise_scale_ratio);
 }
 
 std::string NoiseRegions::bytes() const {
@@ -135,30 +148,23 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
   a.sampled = all.count, a.median_residual = all.residual, a.p90_residual = all.p90, a.median_spacing = all.spacing;
   a.median_plane_ratio = all.plane_ratio, a.median_scale_ratio = all.scale_ratio;
   if (within) return a;
-  // Noise wider than the spacing fills a slab, whose k nearest grow as a ball (k^(1/3): 1.26
-  // times noise's growth): there the quadric's share alone, close to noise's, decides.
-  const auto noise_like = [&](const Medians& m) {
-    if (!(m.residual > params.noisy_residual)) return false;
-    if (m.plane_ratio >= (1 + params.noise_plane_fraction) / 2 * a.noise_plane_ratio) return true;
-    return m.plane_ratio >= params.noise_plane_fraction * a.noise_plane_ratio &&
-           m.scale_ratio <= params.noise_scale_factor * a.noise_scale_ratio;
+  const auto region_noisy = [&](const Medians& m) {
+    return noise_like(m.residual, m.plane_ratio, m.scale_ratio, params, a.noise_plane_ratio, a.noise_scale_ratio);
   };
-  table.noisy_elsewhere = noise_like(all);
+  table.noisy_elsewhere = a.looks_like_noise(params);
   std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) { return x.region < y.region; });
-  std::size_t noisy_samples = 0;
   for (std::size_t first = 0; first < samples.size();) {
     std::size_t last = first;
     while (last < samples.size() && samples[last].region == samples[first].region) ++last;
     if (last - first >= kMinRegionSamples) {
       const Medians m = medians(samples.data() + first, samples.data() + last);
       table.measured.push_back(samples[first].region);
-      const bool noisy = noise_like(m);
-      if (noisy) table.noisy.push_back(samples[first].region), noisy_samples += last - first;
+      const bool noisy = region_noisy(m);
+      if (noisy) table.noisy.push_back(samples[first].region);
       spdlog::debug("analyse: region {} ({} samples): residual {:.3f}, plane ratio {:.3f}, scale ratio {:.3f}: {}",
                     samples[first].region, m.count, m.residual, m.plane_ratio, m.scale_ratio, noisy ? "noisy" : "clean");
     } else {
       a.unmeasured += last - first;
-      if (table.noisy_elsewhere) noisy_samples += last - first;
     }
     first = last;
   }
@@ -166,20 +172,15 @@ NoiseAnalysis analyse_noise(const DiskGrid& grid, const DenoiseParams& params, s
   // (and one region of several is never enough: the bunny's 706-vertex mesh, 1 of 4)
   const bool few = static_cast<double>(table.noisy.size()) < kMinNoisyShare * static_cast<double>(a.regions) ||
                    (table.noisy.size() == 1 && a.regions > 1);
-  if (few && !table.noisy_elsewhere) {
-    table.noisy.clear();
-    noisy_samples = 0;
-  }
+  if (few && !table.noisy_elsewhere) table.noisy.clear();
   a.noisy_regions = table.noisy.size();
   // The noisy regions' own growth says whether their noise is wider than the neighbourhood.
   std::vector<Sample> noisy;
   for (const Sample& s : samples)
-    if (std::binary_search(table.noisy.begin(), table.noisy.end(), s.region) ||
-        (table.noisy_elsewhere && !std::binary_search(table.measured.begin(), table.measured.end(), s.region)))
-      noisy.push_back(s), a.noisy_bounds.extend(s.at);
+    if (table.is_noisy_key(s.region)) noisy.push_back(s), a.noisy_bounds.extend(s.at);
   if (medians(noisy.data(), noisy.data() + noisy.size()).scale_ratio > params.noise_scale_factor * a.noise_scale_ratio)
     table.k = static_cast<std::uint32_t>(2 * k);
-  a.noisy_fraction = samples.empty() ? 0.0 : static_cast<double>(noisy_samples) / static_cast<double>(samples.size());
+  a.noisy_fraction = samples.empty() ? 0.0 : static_cast<double>(noisy.size()) / static_cast<double>(samples.size());
   return a;
 }
 

@@ -33,7 +33,8 @@ struct NoiseRegions {
   bool noisy_elsewhere = false;         // the whole input's decision, for the other regions
   std::uint32_t k = 0;                  // the jet step's neighbours; 0: denoise.k (see analyse_noise)
   std::uint64_t key(const Vec3& p) const;
-  bool is_noisy(const Vec3& p) const;
+  bool is_noisy(const Vec3& p) const { return is_noisy_key(key(p)); }
+  bool is_noisy_key(std::uint64_t region) const;
   /// For sending to the ranks of an MPI job (the same bytes back into the same table).
   std::string bytes() const;
   static NoiseRegions from_bytes(const std::string& bytes);
@@ -58,6 +59,8 @@ struct NoiseAnalysis {
   Bounds noisy_bounds;             // of the samples in noisy regions: where the points will move
   NoiseRegions table;
   bool noisy() const { return !table.noisy.empty() || table.noisy_elsewhere; }
+  /// Whether the whole sample's medians are noise's (the rule each region is decided by).
+  bool looks_like_noise(const DenoiseParams& params) const;
   template <class F>
   void each(F&& f) const {
     f("sampled", sampled), f("median_residual", median_residual), f("p90_residual", p90_residual);
