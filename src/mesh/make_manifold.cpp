@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "crust/mesh/vertex_triangles.hpp"
-#include "mesh/union_find.hpp"
+#include "mesh/vertex_fans.hpp"
 
 namespace crust {
 
@@ -73,26 +73,12 @@ ManifoldRepair make_manifold(Mesh& mesh) {
   const std::size_t n = mesh.vertices.size();
   const VertexTriangles vt = vertex_triangles(mesh.triangles, n);
   const bool indexed = mesh.vertex_input_index.size() == n;
-  std::vector<std::size_t> label, size;
+  std::vector<int> label, size;
   for (PointId v = 0; v < n; ++v) {
     const std::span<const FaceId> around = vt.of(v);
     if (around.size() < 2) continue;
-    // Fans: the triangles around v joined through the edges at v they share.
-    UnionFind fans(around.size());
-    for (std::size_t i = 0; i < around.size(); ++i)
-      for (std::size_t j = i + 1; j < around.size(); ++j) {
-        int shared = 0;
-        for (const PointId p : mesh.triangles[around[i]])
-          if (p != v && std::find(mesh.triangles[around[j]].begin(), mesh.triangles[around[j]].end(), p) !=
-                            mesh.triangles[around[j]].end())
-            ++shared;
-        if (shared > 0) fans.unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-      }
-    label.assign(around.size(), 0);
-    size.assign(around.size(), 0);
-    for (std::size_t i = 0; i < around.size(); ++i) ++size[label[i] = fans.find(static_cast<std::uint32_t>(i))];
-    const std::size_t keep = static_cast<std::size_t>(std::max_element(size.begin(), size.end()) - size.begin());
-    if (size[keep] == around.size()) continue;
+    const int keep = mesh::label_fans(mesh.triangles, around, v, label, size);
+    if (size[keep] == static_cast<int>(around.size())) continue;
     ++r.pinched_vertices;
     std::vector<PointId> copy(around.size(), kNone);  // per fan root: its vertex
     for (std::size_t i = 0; i < around.size(); ++i) {

@@ -4,14 +4,10 @@
 #include <algorithm>
 
 #include "crust/mesh/vertex_triangles.hpp"
+#include "mesh/vertex_fans.hpp"
 
 namespace crust {
 namespace {
-
-// The two corners of triangle t other than v.
-std::array<PointId, 2> others(const Triangle& t, PointId v) {
-  return t[0] == v ? std::array{t[1], t[2]} : (t[1] == v ? std::array{t[2], t[0]} : std::array{t[0], t[1]});
-}
 
 // Marks for removal the triangles of every fan of v but the largest; triangles sharing an
 // edge through v (a second common corner) belong to one fan. Returns how many it marked.
@@ -27,25 +23,8 @@ std::size_t drop_small_fans(const std::vector<Triangle>& tris, const VertexTrian
   for (FaceId t : vt.of(v))
     if (!removed[t]) around.push_back(t);
   if (around.size() < 2) return 0;
-  auto& label = scratch.label;
-  label.resize(around.size());
-  for (std::size_t i = 0; i < around.size(); ++i) label[i] = static_cast<int>(i);
-  const auto find = [&](int x) {
-    while (label[x] != x) x = label[x] = label[label[x]];
-    return x;
-  };
-  for (std::size_t i = 0; i < around.size(); ++i) {
-    const auto a = others(tris[around[i]], v);
-    for (std::size_t j = i + 1; j < around.size(); ++j) {
-      const auto b = others(tris[around[j]], v);
-      if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1])
-        label[find(static_cast<int>(i))] = find(static_cast<int>(j));
-    }
-  }
-  auto& size = scratch.size;
-  size.assign(around.size(), 0);
-  for (std::size_t i = 0; i < around.size(); ++i) ++size[label[i] = find(static_cast<int>(i))];
-  const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  auto &label = scratch.label, &size = scratch.size;
+  const int keep = mesh::label_fans(tris, around, v, label, size);
   if (size[keep] == static_cast<int>(around.size())) return 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < around.size(); ++i)
