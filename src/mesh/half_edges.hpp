@@ -20,11 +20,11 @@ struct HalfEdge {
   std::uint32_t corner(bool low) const { return 3 * face + ((forward == low) ? slot : (slot + 1) % 3); }
 };
 
-inline std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) {
+inline std::vector<HalfEdge> sorted_half_edges(const std::vector<Triangle>& triangles) {
   std::vector<HalfEdge> h;
-  h.reserve(3 * mesh.triangles.size());
-  for (FaceId f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
+  h.reserve(3 * triangles.size());
+  for (FaceId f = 0; f < triangles.size(); ++f) {
+    const Triangle& t = triangles[f];
     if (is_degenerate(t)) continue;
     for (std::uint8_t s = 0; s < 3; ++s) {
       const std::uint64_t a = t[s], b = t[(s + 1) % 3];
@@ -34,5 +34,7 @@ inline std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) {
   std::sort(h.begin(), h.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
   return h;
 }
+
+inline std::vector<HalfEdge> sorted_half_edges(const Mesh& mesh) { return sorted_half_edges(mesh.triangles); }
 
 }  // namespace crust::detail

@@ -6,48 +6,36 @@
 #include <vector>
 
 #include "crust/mesh/vertex_triangles.hpp"
+#include "mesh/half_edges.hpp"
 #include "mesh/vertex_fans.hpp"
 
 namespace crust {
 
 namespace {
 
-struct EdgeUse {
-  PointId a, b;  // a < b
-  FaceId t;
-  bool forward;  // the triangle runs a -> b
-};
-
 /// Removes the triangles beyond two on each edge of three or more; returns the edges.
 std::size_t remove_extra_triangles(std::vector<Triangle>& triangles, std::size_t& removed) {
-  std::vector<EdgeUse> uses;
-  uses.reserve(3 * triangles.size());
-  for (FaceId t = 0; t < triangles.size(); ++t)
-    for (int i = 0; i < 3; ++i) {
-      const PointId p = triangles[t][i], q = triangles[t][(i + 1) % 3];
-      uses.push_back({std::min(p, q), std::max(p, q), t, p < q});
-    }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.t < y.t;
-  });
+  const std::vector<detail::HalfEdge> h = detail::sorted_half_edges(triangles);
   std::vector<std::uint8_t> drop(triangles.size(), 0);
+  std::vector<detail::HalfEdge> live;  // of one edge, triangles not dropped at another edge yet
   std::size_t edges = 0;
-  for (std::size_t first = 0; first < uses.size();) {
+  for (std::size_t first = 0; first < h.size();) {
     std::size_t last = first;
-    while (last < uses.size() && uses[last].a == uses[first].a && uses[last].b == uses[first].b) ++last;
-    std::vector<std::size_t> live;  // triangles not dropped at another edge yet
+    while (last < h.size() && h[last].key == h[first].key) ++last;
+    live.clear();
     for (std::size_t u = first; u < last; ++u)
-      if (!drop[uses[u].t]) live.push_back(u);
+      if (!drop[h[u].face]) live.push_back(h[u]);
     if (live.size() > 2) {
       ++edges;
-      std::size_t partner = live[1];
+      std::sort(live.begin(), live.end(), [](const auto& x, const auto& y) { return x.face < y.face; });
+      std::size_t partner = 1;
       for (std::size_t i = 1; i < live.size(); ++i)
-        if (uses[live[i]].forward != uses[live[0]].forward) {
-          partner = live[i];
+        if (live[i].forward != live[0].forward) {
+          partner = i;
           break;
         }
       for (std::size_t i = 1; i < live.size(); ++i)
-        if (live[i] != partner) drop[uses[live[i]].t] = 1;
+        if (i != partner) drop[live[i].face] = 1;
     }
     first = last;
   }

@@ -2,8 +2,9 @@
 #include "crust/repair/stray_components.hpp"
 
 #include <algorithm>
-#include <tuple>
+#include <span>
 
+#include "mesh/half_edges.hpp"
 #include "mesh/union_find.hpp"
 
 namespace crust {
@@ -13,25 +14,17 @@ namespace {
 /// Triangles joined through the edges they share: a flap hanging from the surface at one
 /// vertex is a component of its own (the outliers a noisy scan keeps attach so).
 UnionFind edge_components(const std::vector<Triangle>& triangles) {
-  std::vector<std::tuple<PointId, PointId, std::uint32_t>> edges;
-  edges.reserve(3 * triangles.size());
-  for (std::uint32_t t = 0; t < triangles.size(); ++t)
-    for (int i = 0; i < 3; ++i) {
-      const PointId a = triangles[t][i], b = triangles[t][(i + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b), t);
-    }
-  std::sort(edges.begin(), edges.end());
+  const std::vector<detail::HalfEdge> h = detail::sorted_half_edges(triangles);
   UnionFind sets(triangles.size());
-  for (std::size_t i = 1; i < edges.size(); ++i)
-    if (std::get<0>(edges[i]) == std::get<0>(edges[i - 1]) && std::get<1>(edges[i]) == std::get<1>(edges[i - 1]))
-      sets.unite(std::get<2>(edges[i]), std::get<2>(edges[i - 1]));
+  for (std::size_t i = 1; i < h.size(); ++i)
+    if (h[i].key == h[i - 1].key) sets.unite(h[i].face, h[i - 1].face);
   return sets;
 }
 
 /// The median of the edge lengths of the triangles in `of` (every 16th for a big one: the
 /// median is the same).
 double median_edge(const std::vector<Triangle>& triangles, const std::vector<Vec3>& points,
-                   const std::vector<std::uint32_t>& of) {
+                   std::span<const std::uint32_t> of) {
   std::vector<double> len;
   const std::size_t step = of.size() > 4096 ? 16 : 1;
   for (std::size_t k = 0; k < of.size(); k += step)
@@ -48,31 +41,41 @@ StrayComponentStats remove_stray_components(std::vector<Triangle>& triangles, st
                                             const std::vector<Vec3>* points) {
   StrayComponentStats stats;
   UnionFind sets = edge_components(triangles);
-  // Per component (by its root triangle): its triangles and its vertices.
-  std::vector<std::vector<std::uint32_t>> members(triangles.size());
-  for (std::uint32_t t = 0; t < triangles.size(); ++t) members[sets.find(t)].push_back(t);
-  std::vector<std::size_t> vertices(triangles.size(), 0);
+  // Per component (by its root triangle): its triangles, count[root] of them from
+  // order[start[root]], and its vertices.
+  const std::size_t nt = triangles.size();
+  std::vector<std::uint32_t> root_of(nt), count(nt, 0), start(nt, 0), order(nt);
+  for (std::uint32_t t = 0; t < nt; ++t) ++count[root_of[t] = sets.find(t)];
+  for (std::size_t r = 1; r < nt; ++r) start[r] = start[r - 1] + count[r - 1];
+  {
+    std::vector<std::uint32_t> at = start;  // the next slot of each component
+    for (std::uint32_t t = 0; t < nt; ++t) order[at[root_of[t]]++] = t;
+  }
+  const auto members = [&](std::uint32_t root) {
+    return std::span<const std::uint32_t>(order).subspan(start[root], count[root]);
+  };
+  std::vector<std::size_t> vertices(nt, 0);
   std::vector<std::uint32_t> seen(vertex_count, ~std::uint32_t{0});
   std::size_t largest = 0;
   std::uint32_t largest_root = 0;
-  for (std::uint32_t root = 0; root < triangles.size(); ++root) {
-    if (members[root].empty()) continue;
+  for (std::uint32_t root = 0; root < nt; ++root) {
+    if (members(root).empty()) continue;
     ++stats.components;
-    for (const std::uint32_t t : members[root])
+    for (const std::uint32_t t : members(root))
       for (const PointId v : triangles[t])
         if (seen[v] != root) seen[v] = root, ++vertices[root];
     if (vertices[root] > largest) largest = vertices[root], largest_root = root;
   }
-  const double surface_edge = points && largest > 0 ? median_edge(triangles, *points, members[largest_root]) : 0;
+  const double surface_edge = points && largest > 0 ? median_edge(triangles, *points, members(largest_root)) : 0;
   std::vector<std::uint8_t> removed(triangles.size(), 0);
-  for (std::uint32_t root = 0; root < triangles.size(); ++root) {
+  for (std::uint32_t root = 0; root < nt; ++root) {
     const std::size_t n = vertices[root];
-    if (members[root].empty() || root == largest_root) continue;
+    if (members(root).empty() || root == largest_root) continue;
     const bool stray = (n < max_vertices && largest >= 10 * n) ||
-                       (points && 100 * n < largest && median_edge(triangles, *points, members[root]) > 8 * surface_edge);
+                       (points && 100 * n < largest && median_edge(triangles, *points, members(root)) > 8 * surface_edge);
     if (!stray) continue;
     ++stats.removed;
-    for (const std::uint32_t t : members[root]) removed[t] = 1;
+    for (const std::uint32_t t : members(root)) removed[t] = 1;
   }
   // A removed component's vertex is stray unless a kept triangle still uses it.
   std::vector<std::uint8_t> kept(vertex_count, 0), dropped(vertex_count, 0);
